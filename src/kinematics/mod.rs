@@ -1,0 +1,1 @@
+//! Kinematics of a serial chain in Product-of-Exponentials form.
