@@ -1,1 +1,18 @@
-//! Kinematics of a serial chain in Product-of-Exponentials form.
+//! Kinematics of a serial chain in Product-of-Exponentials (PoE) form:
+//! `T_ee(q) = exp(ξ₁q₁) ⋯ exp(ξₙqₙ) · T_home`, twists ξ = [v; ω] in the space frame.
+//!
+//! [`Chain`] is derived once from a [`crate::model::RobotModel`] and never changes; functions take
+//! it and a configuration (`fk(&chain, q)`), in the manner of Pinocchio's Model/Data split.
+
+mod chain;
+mod fk;
+mod jacobian;
+pub mod se3;
+pub mod so3;
+
+pub use chain::{Chain, ChainJoint, ChainLink};
+pub use fk::{Frames, fk, tree_fk, tree_fk_ee};
+pub use jacobian::{angular_jacobian, point_jacobian, space_jacobian};
+
+#[cfg(test)]
+pub(crate) mod test_chain;

@@ -1,0 +1,123 @@
+//! Forward kinematics: PoE poses of the end-effector and every link, and an independent tree walk
+//! over the model's body transforms to check them against.
+
+use nalgebra::{Isometry3, Vector6};
+
+use super::chain::{Chain, joint_motion, path_from_root};
+use super::se3;
+use crate::model::RobotModel;
+
+/// The PoE products of one configuration, from which poses and Jacobians are read.
+///
+/// `prefix[i] = Π_{j<i} exp(ξⱼ qⱼ)` (so `prefix[0] = I`, `prefix[n]` the whole product), and
+/// `twists[i] = Ad_{prefix[i]} ξᵢ`, the i-th column of the space Jacobian.
+#[derive(Clone, Debug)]
+pub struct Frames {
+    pub prefix: Vec<Isometry3<f64>>,
+    pub twists: Vec<Vector6<f64>>,
+    /// End-effector pose `prefix[n] · T_home`.
+    pub ee: Isometry3<f64>,
+}
+
+impl Frames {
+    /// Evaluates the chain at joint values `q` (radians / metres, one per chain joint).
+    pub fn new(chain: &Chain, q: &[f64]) -> Frames {
+        let n = chain.dof();
+        debug_assert_eq!(q.len(), n, "one joint value per chain joint");
+        let mut prefix = Vec::with_capacity(n + 1);
+        let mut twists = Vec::with_capacity(n);
+        let mut product = Isometry3::identity();
+        prefix.push(product);
+        for (xi, &qi) in chain.screw_axes().iter().zip(q) {
+            twists.push(se3::adjoint(&product, xi));
+            product *= se3::exp(xi, qi);
+            prefix.push(product);
+        }
+        let ee = product * chain.home();
+        Frames { prefix, twists, ee }
+    }
+
+    /// World pose of chain link `link` (index into [`Chain::links`]).
+    pub fn link_pose(&self, chain: &Chain, link: usize) -> Isometry3<f64> {
+        let l = &chain.links()[link];
+        self.prefix[l.n_joints] * l.home
+    }
+}
+
+/// End-effector pose at joint values `q`, by the product of exponentials.
+pub fn fk(chain: &Chain, q: &[f64]) -> Isometry3<f64> {
+    Frames::new(chain, q).ee
+}
+
+/// World poses of every chain link, found by walking the model's body transforms and joint
+/// motions directly (no screw axes): the independent reference for [`fk`].
+pub fn tree_fk(model: &RobotModel, chain: &Chain, q: &[f64]) -> Vec<Isometry3<f64>> {
+    let last = chain.links().last().map_or(0, |l| l.body);
+    let mut poses = Vec::with_capacity(chain.links().len());
+    let mut world_from_body = Isometry3::identity();
+    let mut qi = q.iter();
+    for b in path_from_root(model, last) {
+        let body = &model.bodies[b];
+        world_from_body *= body.parent_from_body;
+        for joint in &body.joints {
+            let value = qi.next().copied().unwrap_or(0.0);
+            world_from_body *= joint_motion(joint, value - joint.reference);
+        }
+        poses.push(world_from_body);
+    }
+    poses
+}
+
+/// End-effector pose by [`tree_fk`].
+pub fn tree_fk_ee(model: &RobotModel, chain: &Chain, q: &[f64]) -> Isometry3<f64> {
+    let last = tree_fk(model, chain, q)
+        .pop()
+        .unwrap_or_else(Isometry3::identity);
+    last * chain.link_from_ee()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::test_chain;
+
+    #[test]
+    fn poe_matches_the_tree_walk_for_every_link() {
+        let (model, q) = test_chain::skewed_arm();
+        let chain = Chain::from_model(&model, None).expect("test chain");
+        let frames = Frames::new(&chain, &q);
+        let tree = tree_fk(&model, &chain, &q);
+        assert_eq!(tree.len(), chain.links().len());
+        for (i, reference) in tree.iter().enumerate() {
+            let poe = frames.link_pose(&chain, i);
+            let err = (poe.to_homogeneous() - reference.to_homogeneous())
+                .abs()
+                .max();
+            assert!(err < 1e-14, "link {i}: {err}");
+        }
+        let err = (fk(&chain, &q).to_homogeneous()
+            - tree_fk_ee(&model, &chain, &q).to_homogeneous())
+        .abs()
+        .max();
+        assert!(err < 1e-14);
+    }
+
+    #[test]
+    fn at_the_reference_values_the_model_is_in_its_modelled_pose() {
+        let (model, _) = test_chain::skewed_arm();
+        let chain = Chain::from_model(&model, None).expect("test chain");
+        let refs: Vec<f64> = model
+            .bodies
+            .iter()
+            .flat_map(|b| b.joints.iter().map(|j| j.reference))
+            .collect();
+        let mut expected = Isometry3::identity();
+        for body in &model.bodies[1..] {
+            expected *= body.parent_from_body;
+        }
+        let err = (fk(&chain, &refs).to_homogeneous() - expected.to_homogeneous())
+            .abs()
+            .max();
+        assert!(err < 1e-14, "{err}");
+    }
+}
