@@ -11,7 +11,7 @@ pub mod se3;
 pub mod so3;
 
 pub use chain::{Chain, ChainJoint, ChainLink};
-pub use fk::{Frames, fk, tree_fk, tree_fk_ee};
+pub use fk::{Frames, fk, self_test, tree_fk, tree_fk_ee};
 pub use jacobian::{angular_jacobian, point_jacobian, space_jacobian};
 
 #[cfg(test)]

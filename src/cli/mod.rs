@@ -1,0 +1,72 @@
+//! Command-line interface: argument definitions and dispatch, one file per subcommand.
+
+mod check;
+mod fk;
+mod json;
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+/// Time-optimal, constraint-satisfying trajectories for robot arms.
+#[derive(Parser, Debug)]
+#[command(name = "trajopt", version, about, propagate_version = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Inspect a robot model: its tree, chain, screw axes, home pose and a PoE self-test.
+    Check(check::Args),
+    /// End-effector pose for joint values.
+    Fk(fk::Args),
+}
+
+/// How a command that ran to the end came out.
+pub enum Outcome {
+    /// Everything asked for was done and holds.
+    Success,
+    /// The command ran, but its result did not pass its own checks.
+    NotVerified,
+}
+
+impl Outcome {
+    /// Process exit code: 0 success, 1 not verified (2, bad input, is the `Err` path).
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Outcome::Success => 0,
+            Outcome::NotVerified => 1,
+        }
+    }
+}
+
+/// Runs the parsed command. `Err` means bad input (exit code 2); the message says what to fix.
+pub fn run(cli: Cli) -> Result<Outcome, String> {
+    match cli.command {
+        Command::Check(args) => check::run(&args),
+        Command::Fk(args) => fk::run(&args),
+    }
+}
+
+/// Loads a model and builds its chain, for the commands that take `ROBOT [--ee NAME]`.
+fn load_chain(
+    robot: &PathBuf,
+    ee: Option<&str>,
+) -> Result<(trajopt::model::RobotModel, trajopt::kinematics::Chain), String> {
+    let model = trajopt::model::load(robot).map_err(|e| e.to_string())?;
+    let chain = trajopt::kinematics::Chain::from_model(&model, ee).map_err(|e| e.to_string())?;
+    Ok((model, chain))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn argument_definitions_are_consistent() {
+        Cli::command().debug_assert();
+    }
+}
