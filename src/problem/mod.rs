@@ -1,0 +1,136 @@
+//! Problems: a TOML problem file ⇒ a resolved [`Problem`] the solver can run.
+//!
+//! [`Problem`] is what the solver sees: names resolved to indices, units converted (radians,
+//! metres, seconds), defaults applied, everything validated. The file format lives in `file.rs`
+//! and only `resolve.rs` turns one into the other.
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use crate::kinematics::Chain;
+
+/// A resolved trajectory-optimisation problem: reach the waypoints in order, in minimum time,
+/// within every limit and path constraint.
+#[derive(Clone, Debug)]
+pub struct Problem {
+    /// Problem name (the file stem unless the file names it).
+    pub name: String,
+    /// The robot's kinematic chain, root to end-effector.
+    pub chain: Chain,
+    /// Per-joint limits, chain order.
+    pub limits: JointLimits,
+    /// Diagonal joint-space inertia (kg·m² or kg): the dynamics are `inertia ∘ q̈ = τ`.
+    pub inertia: Vec<f64>,
+    /// Number of nodes N of the time grid (node 0 … N − 1).
+    pub n_nodes: usize,
+    /// Waypoints in order; the first is at node 0 and the last at node N − 1.
+    pub waypoints: Vec<Waypoint>,
+    /// Starting configuration; `None` ⇒ inverse kinematics onto the first waypoint from `ik_seed`.
+    pub start: Option<Vec<f64>>,
+    /// Seed of the inverse kinematics that builds the initial guess (e.g. the `home` keyframe).
+    pub ik_seed: Vec<f64>,
+    /// End-effector orientation windows (angle from a target orientation, over node ranges).
+    pub orientation_windows: Vec<OrientationWindow>,
+    /// End-effector height bound: EE z ≥ floor (metres); `None` ⇒ no floor.
+    pub floor: Option<f64>,
+    /// Link capsules used for obstacle clearance.
+    pub capsules: Vec<LinkCapsule>,
+    /// Spherical obstacles.
+    pub obstacles: Vec<SphereObstacle>,
+    pub time: TimeBounds,
+    /// Sample period of the dense output trajectory (s).
+    pub output_period: f64,
+}
+
+/// Joint limits, one entry per chain joint.
+#[derive(Clone, Debug)]
+pub struct JointLimits {
+    /// Position bounds (rad or m).
+    pub q_min: Vec<f64>,
+    pub q_max: Vec<f64>,
+    /// Symmetric velocity bound |q̇| ≤ qd_max (rad/s or m/s).
+    pub qd_max: Vec<f64>,
+    /// Symmetric torque bound |τ| ≤ tau_max (N·m or N).
+    pub tau_max: Vec<f64>,
+}
+
+/// A point the end-effector must pass through at a given node.
+#[derive(Clone, Debug)]
+pub struct Waypoint {
+    pub name: String,
+    /// The node at which the end-effector must be there.
+    pub node: usize,
+    /// Target position of the end-effector origin (world, m).
+    pub position: Vector3<f64>,
+    /// Allowed distance from `position` (m).
+    pub tolerance: f64,
+    /// Desired orientation, used to seed the initial guess by IK (not a constraint; orientation
+    /// constraints are [`OrientationWindow`]s).
+    pub orientation: UnitQuaternion<f64>,
+}
+
+/// `angle(R_targetᵀ R_ee(t)) ≤ max_angle` for every t from node `start` to node `end`.
+#[derive(Clone, Debug)]
+pub struct OrientationWindow {
+    pub name: String,
+    pub start: usize,
+    pub end: usize,
+    pub target: UnitQuaternion<f64>,
+    /// Largest allowed rotation angle from `target` (rad).
+    pub max_angle: f64,
+}
+
+/// A point of the chain that moves with it: the base, a joint anchor or the end-effector.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Keypoint {
+    /// The world origin (the robot base).
+    Base,
+    /// The anchor of chain joint i (0-based): a point on its axis, moving with link i.
+    Joint(usize),
+    /// The end-effector origin.
+    Ee,
+}
+
+/// A capsule between two keypoints: the swept sphere of `radius` along the segment.
+#[derive(Clone, Debug)]
+pub struct LinkCapsule {
+    pub name: String,
+    pub from: Keypoint,
+    pub to: Keypoint,
+    pub radius: f64,
+}
+
+/// A spherical obstacle every capsule must stay clear of.
+#[derive(Clone, Debug)]
+pub struct SphereObstacle {
+    pub name: String,
+    pub center: Vector3<f64>,
+    pub radius: f64,
+}
+
+/// Time grid bounds (free final time).
+#[derive(Clone, Debug)]
+pub struct TimeBounds {
+    /// Initial guess of the total duration (s); also the reference of the dilation bounds.
+    pub horizon_guess: f64,
+    /// Upper bound on the total duration (s).
+    pub max_duration: f64,
+    /// Bounds of the time dilation s = dt/dτ on τ ∈ [0, 1]: every node interval lasts between
+    /// `dilation[0] / (N − 1)` and `dilation[1] / (N − 1)` seconds.
+    pub dilation: [f64; 2],
+}
+
+impl Problem {
+    /// Number of joints.
+    pub fn nq(&self) -> usize {
+        self.chain.dof()
+    }
+
+    /// Bounds on the duration of one node interval (s).
+    pub fn interval_bounds(&self) -> [f64; 2] {
+        let segments = (self.n_nodes - 1) as f64;
+        [
+            self.time.dilation[0] / segments,
+            self.time.dilation[1] / segments,
+        ]
+    }
+}

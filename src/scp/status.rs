@@ -1,0 +1,102 @@
+//! What the solver returns: a [`Solution`] with its [`ScpStatus`] and one [`IterationRecord`] per
+//! iteration. Non-convergence is a status, not an error.
+
+/// How the SCP loop ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ScpStatus {
+    /// Feasible and stationary: the predicted reduction fell below tolerance.
+    Converged,
+    /// The iteration limit was reached first; the message says what was still violated.
+    IterationLimit { violated: String },
+    /// The trust region shrank to its limit without an acceptable step.
+    TrustRegionCollapsed { violated: String },
+    /// Clarabel could not solve a subproblem.
+    SubproblemFailed { clarabel_status: String },
+}
+
+impl ScpStatus {
+    /// Short machine-readable name: `converged`, `iteration_limit`, `trust_region_collapsed`,
+    /// `subproblem_failed`.
+    pub fn code(&self) -> &'static str {
+        match self {
+            ScpStatus::Converged => "converged",
+            ScpStatus::IterationLimit { .. } => "iteration_limit",
+            ScpStatus::TrustRegionCollapsed { .. } => "trust_region_collapsed",
+            ScpStatus::SubproblemFailed { .. } => "subproblem_failed",
+        }
+    }
+
+    /// One sentence for people.
+    pub fn message(&self) -> String {
+        match self {
+            ScpStatus::Converged => "converged".into(),
+            ScpStatus::IterationLimit { violated } => {
+                format!("iteration limit reached; still violated: {violated}")
+            }
+            ScpStatus::TrustRegionCollapsed { violated } => {
+                format!(
+                    "no acceptable step even with the tightest trust region; still violated: {violated}"
+                )
+            }
+            ScpStatus::SubproblemFailed { clarabel_status } => {
+                format!("Clarabel could not solve the convex subproblem ({clarabel_status})")
+            }
+        }
+    }
+}
+
+/// One SCP iteration, as written to iterations.csv.
+#[derive(Clone, Debug, Default)]
+pub struct IterationRecord {
+    pub iteration: usize,
+    /// Final time of the candidate (s).
+    pub cost: f64,
+    /// Trust-region step norm ‖δz‖₂ in scaled units.
+    pub trust_step: f64,
+    /// L1 norm of the virtual control (scaled dynamics defects).
+    pub virtual_control: f64,
+    /// L1 norm of the virtual buffers (constraint violations of the linearised model).
+    pub buffer: f64,
+    pub predicted_reduction: f64,
+    pub actual_reduction: f64,
+    pub accepted: bool,
+    /// Trust-region weight used for this iteration.
+    pub trust_weight: f64,
+    pub clarabel_status: String,
+    pub clarabel_iterations: u32,
+    pub ms_discretize: f64,
+    pub ms_assemble: f64,
+    pub ms_clarabel: f64,
+}
+
+/// The trajectory at the nodes: the solver's answer.
+#[derive(Clone, Debug)]
+pub struct NodeTrajectory {
+    /// Node times (s), `time[0] = 0`.
+    pub time: Vec<f64>,
+    /// Interval durations (s), N − 1 of them.
+    pub durations: Vec<f64>,
+    /// Joint values per node.
+    pub q: Vec<Vec<f64>>,
+    /// Joint velocities per node.
+    pub qd: Vec<Vec<f64>>,
+    /// Joint torques per node; torque is linear in time between nodes (first-order hold).
+    pub tau: Vec<Vec<f64>>,
+}
+
+/// The result of a solve.
+#[derive(Clone, Debug)]
+pub struct Solution {
+    pub status: ScpStatus,
+    pub nodes: NodeTrajectory,
+    pub iterations: Vec<IterationRecord>,
+    /// Milliseconds spent building the initial guess by IK.
+    pub ms_initial_guess: f64,
+}
+
+impl Solution {
+    /// Whether the loop converged.
+    pub fn converged(&self) -> bool {
+        self.status == ScpStatus::Converged
+    }
+}

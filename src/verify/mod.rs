@@ -1,0 +1,1 @@
+//! Dense rollout of a solution and its independent checks.
