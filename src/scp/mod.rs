@@ -6,3 +6,5 @@ mod status;
 
 pub use settings::ScpSettings;
 pub use status::{IterationRecord, NodeTrajectory, ScpStatus, Solution};
+mod constraints;
+mod interval;

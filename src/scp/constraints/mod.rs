@@ -1,0 +1,317 @@
+//! Path constraints `g(q(t), q̇(t)) ≤ 0`, one file per kind, dispatched by [`PathConstraint`].
+//!
+//! Each kind gives its value and its gradient with respect to the configuration q and velocity
+//! q̇ at one point of the trajectory ([`PointKinematics`]). Values are in the constraint's own
+//! unit (m, rad, rad/s), already shifted by the solver's safety margin: ≤ 0 means satisfied.
+
+mod floor;
+mod obstacle;
+mod orientation;
+
+use nalgebra::{Matrix3, Point3, Vector3};
+
+use crate::kinematics::{Chain, Frames};
+use crate::problem::{Keypoint, Problem};
+
+use super::ScpSettings;
+
+/// The kinematics of one trajectory point, shared by every constraint evaluated there.
+pub struct PointKinematics {
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub frames: Frames,
+    /// World positions of the base, each joint anchor and the end-effector.
+    keypoints: Vec<Vector3<f64>>,
+}
+
+impl PointKinematics {
+    pub fn new(chain: &Chain, q: &[f64], qd: &[f64]) -> Self {
+        let frames = Frames::new(chain, q);
+        let mut keypoints = Vec::with_capacity(chain.dof() + 2);
+        keypoints.push(Vector3::zeros());
+        for (i, joint) in chain.joints().iter().enumerate() {
+            // A point on joint i's axis moves with the joints before it only.
+            keypoints.push((frames.prefix[i] * Point3::from(joint.anchor_home)).coords);
+        }
+        keypoints.push(frames.ee.translation.vector);
+        PointKinematics {
+            q: q.to_vec(),
+            qd: qd.to_vec(),
+            frames,
+            keypoints,
+        }
+    }
+
+    /// World position of a keypoint and the number of joints that move it.
+    fn keypoint(&self, key: Keypoint) -> (Vector3<f64>, usize) {
+        let n = self.q.len();
+        match key {
+            Keypoint::Base => (self.keypoints[0], 0),
+            Keypoint::Joint(i) => (self.keypoints[i + 1], i),
+            Keypoint::Ee => (self.keypoints[n + 1], n),
+        }
+    }
+
+    /// End-effector rotation matrix.
+    fn ee_rotation(&self) -> Matrix3<f64> {
+        self.frames.ee.rotation.to_rotation_matrix().into_inner()
+    }
+}
+
+/// One path constraint of the problem.
+#[derive(Clone, Debug)]
+pub enum PathConstraint {
+    JointUpper { joint: usize, bound: f64 },
+    JointLower { joint: usize, bound: f64 },
+    VelocityUpper { joint: usize, bound: f64 },
+    VelocityLower { joint: usize, bound: f64 },
+    Floor(floor::Floor),
+    Orientation(orientation::OrientationWindow),
+    Obstacle(obstacle::CapsuleClearance),
+}
+
+/// Gradient of a constraint at a point: `∂g/∂q` and `∂g/∂q̇` (dense, one entry per joint).
+#[derive(Clone, Debug, Default)]
+pub struct Gradient {
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+}
+
+impl Gradient {
+    pub fn zeros(n: usize) -> Self {
+        Gradient {
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+        }
+    }
+}
+
+impl PathConstraint {
+    /// Every path constraint of `problem`, in a fixed order.
+    pub fn all(problem: &Problem, settings: &ScpSettings) -> Vec<PathConstraint> {
+        let mut out = Vec::new();
+        let limits = &problem.limits;
+        for j in 0..problem.nq() {
+            out.push(PathConstraint::JointUpper {
+                joint: j,
+                bound: limits.q_max[j],
+            });
+            out.push(PathConstraint::JointLower {
+                joint: j,
+                bound: limits.q_min[j],
+            });
+            out.push(PathConstraint::VelocityUpper {
+                joint: j,
+                bound: limits.qd_max[j],
+            });
+            out.push(PathConstraint::VelocityLower {
+                joint: j,
+                bound: -limits.qd_max[j],
+            });
+        }
+        if let Some(z) = problem.floor {
+            out.push(PathConstraint::Floor(floor::Floor {
+                z: z + settings.margin_distance,
+            }));
+        }
+        for (w, window) in problem.orientation_windows.iter().enumerate() {
+            out.push(PathConstraint::Orientation(
+                orientation::OrientationWindow::new(w, window, settings.margin_angle),
+            ));
+        }
+        for (o, obstacle) in problem.obstacles.iter().enumerate() {
+            for (c, capsule) in problem.capsules.iter().enumerate() {
+                out.push(PathConstraint::Obstacle(obstacle::CapsuleClearance::new(
+                    o,
+                    c,
+                    obstacle,
+                    capsule,
+                    settings.margin_distance,
+                )));
+            }
+        }
+        out
+    }
+
+    /// Whether the constraint applies on node interval `k` (k → k + 1).
+    pub fn applies_on(&self, problem: &Problem, k: usize) -> bool {
+        match self {
+            PathConstraint::Orientation(w) => {
+                let window = &problem.orientation_windows[w.window];
+                window.start <= k && k < window.end
+            }
+            _ => true,
+        }
+    }
+
+    /// The CTCS group: 0 for constraints over the whole horizon, 1 + w for window w.
+    pub fn ctcs_group(&self) -> usize {
+        match self {
+            PathConstraint::Orientation(w) => 1 + w.window,
+            _ => 0,
+        }
+    }
+
+    /// g at `at` (≤ 0 satisfied). Joint and velocity limits need no kinematics and are inline.
+    pub fn value(&self, at: &PointKinematics) -> f64 {
+        match self {
+            PathConstraint::JointUpper { joint, bound } => at.q[*joint] - bound,
+            PathConstraint::JointLower { joint, bound } => bound - at.q[*joint],
+            PathConstraint::VelocityUpper { joint, bound } => at.qd[*joint] - bound,
+            PathConstraint::VelocityLower { joint, bound } => bound - at.qd[*joint],
+            PathConstraint::Floor(c) => c.value(at),
+            PathConstraint::Orientation(c) => c.value(at),
+            PathConstraint::Obstacle(c) => c.value(at),
+        }
+    }
+
+    /// Overwrites `grad` with ∂g/∂q and ∂g/∂q̇ at `at`.
+    pub fn gradient(&self, at: &PointKinematics, grad: &mut Gradient) {
+        grad.q.iter_mut().for_each(|v| *v = 0.0);
+        grad.qd.iter_mut().for_each(|v| *v = 0.0);
+        match self {
+            PathConstraint::JointUpper { joint, .. } => grad.q[*joint] = 1.0,
+            PathConstraint::JointLower { joint, .. } => grad.q[*joint] = -1.0,
+            PathConstraint::VelocityUpper { joint, .. } => grad.qd[*joint] = 1.0,
+            PathConstraint::VelocityLower { joint, .. } => grad.qd[*joint] = -1.0,
+            PathConstraint::Floor(c) => c.gradient(at, &mut grad.q),
+            PathConstraint::Orientation(c) => c.gradient(at, &mut grad.q),
+            PathConstraint::Obstacle(c) => c.gradient(at, &mut grad.q),
+        }
+    }
+
+    /// Whether the gradient touches only one joint (limits), so the row stays sparse.
+    pub fn single_joint(&self) -> Option<usize> {
+        match self {
+            PathConstraint::JointUpper { joint, .. }
+            | PathConstraint::JointLower { joint, .. }
+            | PathConstraint::VelocityUpper { joint, .. }
+            | PathConstraint::VelocityLower { joint, .. } => Some(*joint),
+            _ => None,
+        }
+    }
+
+    /// Short name for messages, e.g. `obstacle 'ball' vs capsule 'link7'`.
+    pub fn describe(&self, problem: &Problem) -> String {
+        let joint_name = |j: &usize| problem.chain.joints()[*j].name.clone();
+        match self {
+            PathConstraint::JointUpper { joint, .. } => {
+                format!("upper limit of joint '{}'", joint_name(joint))
+            }
+            PathConstraint::JointLower { joint, .. } => {
+                format!("lower limit of joint '{}'", joint_name(joint))
+            }
+            PathConstraint::VelocityUpper { joint, .. }
+            | PathConstraint::VelocityLower { joint, .. } => {
+                format!("velocity limit of joint '{}'", joint_name(joint))
+            }
+            PathConstraint::Floor(_) => "floor".into(),
+            PathConstraint::Orientation(w) => {
+                format!(
+                    "orientation window '{}'",
+                    problem.orientation_windows[w.window].name
+                )
+            }
+            PathConstraint::Obstacle(c) => format!(
+                "clearance of capsule '{}' from obstacle '{}'",
+                problem.capsules[c.capsule].name, problem.obstacles[c.obstacle].name
+            ),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::test_chain;
+    use crate::problem::{LinkCapsule, OrientationWindow as Window, SphereObstacle};
+    use nalgebra::UnitQuaternion;
+
+    /// Central differences of g over q and q̇ against the analytic gradient.
+    fn check_gradient(c: &PathConstraint, chain: &Chain, q: &[f64], qd: &[f64]) {
+        let n = q.len();
+        let at = PointKinematics::new(chain, q, qd);
+        let mut grad = Gradient::zeros(n);
+        c.gradient(&at, &mut grad);
+        let eps = 1e-6;
+        for j in 0..n {
+            let (mut qp, mut qm) = (q.to_vec(), q.to_vec());
+            qp[j] += eps;
+            qm[j] -= eps;
+            let fd = (c.value(&PointKinematics::new(chain, &qp, qd))
+                - c.value(&PointKinematics::new(chain, &qm, qd)))
+                / (2.0 * eps);
+            assert!(
+                (fd - grad.q[j]).abs() < 1e-7,
+                "{c:?}: ∂/∂q{j} fd {fd} vs {}",
+                grad.q[j]
+            );
+            let (mut vp, mut vm) = (qd.to_vec(), qd.to_vec());
+            vp[j] += eps;
+            vm[j] -= eps;
+            let fd = (c.value(&PointKinematics::new(chain, q, &vp))
+                - c.value(&PointKinematics::new(chain, q, &vm)))
+                / (2.0 * eps);
+            assert!((fd - grad.qd[j]).abs() < 1e-7, "{c:?}: ∂/∂q̇{j}");
+        }
+    }
+
+    #[test]
+    fn every_constraint_gradient_matches_finite_differences() {
+        let (model, q) = test_chain::skewed_arm();
+        let chain = Chain::from_model(&model, None).expect("test chain");
+        let qd: Vec<f64> = (0..q.len()).map(|j| 0.3 - 0.1 * j as f64).collect();
+        let window = Window {
+            name: "w".into(),
+            start: 0,
+            end: 1,
+            target: UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0),
+            max_angle: 0.5,
+        };
+        let obstacle = SphereObstacle {
+            name: "o".into(),
+            center: Vector3::new(0.1, 0.2, 0.5),
+            radius: 0.05,
+        };
+        let capsules = [
+            LinkCapsule {
+                name: "a".into(),
+                from: Keypoint::Joint(1),
+                to: Keypoint::Joint(3),
+                radius: 0.04,
+            },
+            LinkCapsule {
+                name: "b".into(),
+                from: Keypoint::Joint(4),
+                to: Keypoint::Ee,
+                radius: 0.03,
+            },
+            LinkCapsule {
+                name: "c".into(),
+                from: Keypoint::Base,
+                to: Keypoint::Joint(0),
+                radius: 0.03,
+            },
+        ];
+        let mut all = vec![
+            PathConstraint::JointUpper {
+                joint: 2,
+                bound: 1.0,
+            },
+            PathConstraint::VelocityLower {
+                joint: 1,
+                bound: -1.0,
+            },
+            PathConstraint::Floor(floor::Floor { z: 0.1 }),
+            PathConstraint::Orientation(orientation::OrientationWindow::new(0, &window, 0.0)),
+        ];
+        for (c, capsule) in capsules.iter().enumerate() {
+            all.push(PathConstraint::Obstacle(obstacle::CapsuleClearance::new(
+                0, c, &obstacle, capsule, 0.0,
+            )));
+        }
+        for c in &all {
+            check_gradient(c, &chain, &q, &qd);
+        }
+    }
+}

@@ -1,0 +1,186 @@
+//! The exact flow of one node interval and its derivatives: the discretisation of the dynamics.
+//!
+//! Each joint is a double integrator `I q̈ = τ` with torque on a first-order hold between the
+//! node torques τ₀, τ₁ over the interval duration h. At σ = t/h ∈ [0, 1]:
+//!
+//! ```text
+//! q(σ) = q₀ + σh q̇₀ + h² I⁻¹ (c₀(σ) τ₀ + c₁(σ) τ₁),   c₀ = σ²/2 − σ³/6,  c₁ = σ³/6
+//! q̇(σ) = q̇₀ + h I⁻¹ (d₀(σ) τ₀ + d₁(σ) τ₁),           d₀ = σ − σ²/2,    d₁ = σ²/2
+//! ```
+//!
+//! so states between nodes are affine in (q₀, q̇₀, τ₀, τ₁) for fixed h, and polynomial in h: the
+//! derivatives below are exact, no ODE solver is needed.
+
+/// The reference values of one interval: node k's state and torque, node k+1's torque, duration.
+#[derive(Clone, Copy, Debug)]
+pub struct IntervalRef<'a> {
+    pub q0: &'a [f64],
+    pub qd0: &'a [f64],
+    pub tau0: &'a [f64],
+    pub tau1: &'a [f64],
+    pub h: f64,
+    /// Inverse diagonal inertia.
+    pub inv_inertia: &'a [f64],
+}
+
+/// The state at σ and its derivatives, per joint j:
+/// `∂q_j/∂(q₀_j, q̇₀_j, τ₀_j, τ₁_j) = (1, dq_dqd0, dq_dtau0[j], dq_dtau1[j])`, `∂q_j/∂h = dq_dh[j]`,
+/// `∂q̇_j/∂(q̇₀_j, τ₀_j, τ₁_j) = (1, dqd_dtau0[j], dqd_dtau1[j])`, `∂q̇_j/∂h = dqd_dh[j]`.
+#[derive(Clone, Debug, Default)]
+pub struct IntervalPoint {
+    pub sigma: f64,
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub tau: Vec<f64>,
+    pub dq_dqd0: f64,
+    pub dq_dtau0: Vec<f64>,
+    pub dq_dtau1: Vec<f64>,
+    pub dq_dh: Vec<f64>,
+    pub dqd_dtau0: Vec<f64>,
+    pub dqd_dtau1: Vec<f64>,
+    pub dqd_dh: Vec<f64>,
+}
+
+impl IntervalRef<'_> {
+    /// The state at σ ∈ [0, 1] with its derivatives.
+    pub fn point(&self, sigma: f64) -> IntervalPoint {
+        let mut p = IntervalPoint::default();
+        self.point_into(sigma, &mut p);
+        p
+    }
+
+    /// [`IntervalRef::point`] into an existing buffer (no allocation once sized).
+    pub fn point_into(&self, sigma: f64, p: &mut IntervalPoint) {
+        let n = self.q0.len();
+        let h = self.h;
+        let (s2, s3) = (sigma * sigma, sigma * sigma * sigma);
+        let (c0, c1) = (s2 / 2.0 - s3 / 6.0, s3 / 6.0);
+        let (d0, d1) = (sigma - s2 / 2.0, s2 / 2.0);
+        for v in [
+            &mut p.q,
+            &mut p.qd,
+            &mut p.tau,
+            &mut p.dq_dtau0,
+            &mut p.dq_dtau1,
+            &mut p.dq_dh,
+        ] {
+            v.resize(n, 0.0);
+        }
+        for v in [&mut p.dqd_dtau0, &mut p.dqd_dtau1, &mut p.dqd_dh] {
+            v.resize(n, 0.0);
+        }
+        p.sigma = sigma;
+        p.dq_dqd0 = sigma * h;
+        for j in 0..n {
+            let m = self.inv_inertia[j];
+            let push = c0 * self.tau0[j] + c1 * self.tau1[j];
+            let kick = d0 * self.tau0[j] + d1 * self.tau1[j];
+            p.q[j] = self.q0[j] + sigma * h * self.qd0[j] + h * h * m * push;
+            p.qd[j] = self.qd0[j] + h * m * kick;
+            p.tau[j] = (1.0 - sigma) * self.tau0[j] + sigma * self.tau1[j];
+            p.dq_dtau0[j] = h * h * m * c0;
+            p.dq_dtau1[j] = h * h * m * c1;
+            p.dq_dh[j] = sigma * self.qd0[j] + 2.0 * h * m * push;
+            p.dqd_dtau0[j] = h * m * d0;
+            p.dqd_dtau1[j] = h * m * d1;
+            p.dqd_dh[j] = m * kick;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn reference() -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+        (
+            vec![0.3, -1.0],
+            vec![0.5, -0.2],
+            vec![2.0, -1.0],
+            vec![-3.0, 0.5],
+            vec![10.0, 4.0],
+        )
+    }
+
+    #[test]
+    fn flow_matches_a_fine_numerical_integration() {
+        let (q0, qd0, t0, t1, minv) = reference();
+        let h = 0.37;
+        let iv = IntervalRef {
+            q0: &q0,
+            qd0: &qd0,
+            tau0: &t0,
+            tau1: &t1,
+            h,
+            inv_inertia: &minv,
+        };
+        // RK4 on x = (q, q̇), ẍ = I⁻¹ τ(t) with linear τ.
+        let steps = 10_000;
+        let dt = h / steps as f64;
+        for j in 0..2 {
+            let acc = |t: f64| minv[j] * (t0[j] + (t1[j] - t0[j]) * t / h);
+            let (mut q, mut v) = (q0[j], qd0[j]);
+            for i in 0..steps {
+                let t = i as f64 * dt;
+                let (k1q, k1v) = (v, acc(t));
+                let (k2q, k2v) = (v + 0.5 * dt * k1v, acc(t + 0.5 * dt));
+                let (k3q, k3v) = (v + 0.5 * dt * k2v, acc(t + 0.5 * dt));
+                let (k4q, k4v) = (v + dt * k3v, acc(t + dt));
+                q += dt / 6.0 * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
+                v += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+            }
+            let p = iv.point(1.0);
+            assert!((p.q[j] - q).abs() < 1e-12, "q {j}: {} vs {q}", p.q[j]);
+            assert!((p.qd[j] - v).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let (q0, qd0, t0, t1, minv) = reference();
+        let h = 0.37;
+        let sigma = 0.63;
+        let eps = 1e-6;
+        let eval = |qd0: &[f64], t0: &[f64], t1: &[f64], h: f64| {
+            IntervalRef {
+                q0: &q0,
+                qd0,
+                tau0: t0,
+                tau1: t1,
+                h,
+                inv_inertia: &minv,
+            }
+            .point(sigma)
+        };
+        let p = eval(&qd0, &t0, &t1, h);
+        let central = |f: &dyn Fn(f64) -> IntervalPoint| {
+            let (a, b) = (f(eps), f(-eps));
+            (
+                (0..2)
+                    .map(|j| (a.q[j] - b.q[j]) / (2.0 * eps))
+                    .collect::<Vec<_>>(),
+                (0..2)
+                    .map(|j| (a.qd[j] - b.qd[j]) / (2.0 * eps))
+                    .collect::<Vec<_>>(),
+            )
+        };
+        let (dq, dqd) = central(&|e| eval(&qd0, &t0, &t1, h + e));
+        for j in 0..2 {
+            assert!((dq[j] - p.dq_dh[j]).abs() < 1e-8);
+            assert!((dqd[j] - p.dqd_dh[j]).abs() < 1e-8);
+        }
+        for j in 0..2 {
+            let bump = |v: &[f64], e: f64| {
+                let mut w = v.to_vec();
+                w[j] += e;
+                w
+            };
+            let (dq, _) = central(&|e| eval(&bump(&qd0, e), &t0, &t1, h));
+            assert!((dq[j] - p.dq_dqd0).abs() < 1e-8);
+            let (dq, dqd) = central(&|e| eval(&qd0, &bump(&t0, e), &t1, h));
+            assert!((dq[j] - p.dq_dtau0[j]).abs() < 1e-8 && (dqd[j] - p.dqd_dtau0[j]).abs() < 1e-8);
+            let (dq, dqd) = central(&|e| eval(&qd0, &t0, &bump(&t1, e), h));
+            assert!((dq[j] - p.dq_dtau1[j]).abs() < 1e-8 && (dqd[j] - p.dqd_dtau1[j]).abs() < 1e-8);
+        }
+    }
+}
