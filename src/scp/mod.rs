@@ -8,3 +8,5 @@ pub use settings::ScpSettings;
 pub use status::{IterationRecord, NodeTrajectory, ScpStatus, Solution};
 mod constraints;
 mod interval;
+mod layout;
+mod quadrature;
