@@ -16,3 +16,4 @@ pub use jacobian::{angular_jacobian, point_jacobian, space_jacobian};
 
 #[cfg(test)]
 pub(crate) mod test_chain;
+pub mod ik;

@@ -1,12 +1,224 @@
 //! Successive convexification: the penalised-trust-region (PTR) loop with continuous-time
 //! constraint satisfaction (CTCS), convex subproblems solved by Clarabel.
 
-mod settings;
-mod status;
-
-pub use settings::ScpSettings;
-pub use status::{IterationRecord, NodeTrajectory, ScpStatus, Solution};
 mod constraints;
+mod discretize;
+mod init;
 mod interval;
 mod layout;
 mod quadrature;
+mod settings;
+mod sparse;
+mod status;
+mod subproblem;
+mod trust_region;
+
+use std::time::Instant;
+
+pub use settings::ScpSettings;
+pub use status::{IterationRecord, NodeTrajectory, ScpStatus, Solution};
+
+use discretize::{Discretizer, Linearization};
+use layout::Layout;
+use subproblem::{Scales, Subproblem, Weights};
+use trust_region::Verdict;
+
+use crate::problem::Problem;
+
+/// Largest factor the penalty weights may grow to, relative to their initial values.
+const PENALTY_GROWTH_LIMIT: f64 = 1e4;
+/// Scale of CTCS integrator defects (units²·s).
+const CTCS_SCALE: f64 = 1e-4;
+
+/// Solves `problem`, calling `observe` after every iteration. Never fails: how it ended is the
+/// solution's [`ScpStatus`].
+pub fn solve(problem: &Problem, settings: &ScpSettings, observe: &mut dyn FnMut(&IterationRecord)) -> Solution {
+    let clock = Instant::now();
+    let disc = Discretizer::new(problem, settings);
+    let layout = disc.layout;
+    let guess = init::initial_guess(problem, &layout);
+    let ms_initial_guess = ms(clock);
+    let scales = scales(problem, &layout);
+    let mut subproblem = Subproblem::new(&disc, settings, &guess.start);
+    let mut weights = Weights {
+        cost: settings.lam_cost,
+        virtual_control: settings.lam_vc,
+        buffer: settings.lam_vb,
+        trust: settings.trust_weight,
+    };
+    let mut z = guess.z;
+    let mut lin = disc.linearize(&z);
+    let mut merit = self::merit(&disc, &subproblem, &lin, &z, &scales, &weights);
+    let mut records = Vec::new();
+    let mut status = None;
+    for iteration in 1..=settings.max_iterations {
+        let mut record = IterationRecord { iteration, trust_weight: weights.trust, ..Default::default() };
+        let t = Instant::now();
+        subproblem.assemble(&disc, &z, &lin);
+        record.ms_assemble = ms(t);
+        let t = Instant::now();
+        let step = subproblem.solve(&z, &scales, &weights);
+        record.ms_clarabel = ms(t);
+        record.clarabel_status = step.status.clone();
+        record.clarabel_iterations = step.iterations;
+        if !step.solved {
+            observe(&record);
+            records.push(record);
+            status = Some(ScpStatus::SubproblemFailed { clarabel_status: step.status });
+            break;
+        }
+        let t = Instant::now();
+        let candidate_lin = disc.linearize(&step.z);
+        record.ms_discretize = ms(t);
+        let candidate_merit = self::merit(&disc, &subproblem, &candidate_lin, &step.z, &scales, &weights);
+        let predicted = merit - step.model_merit;
+        let actual = merit - candidate_merit;
+        record.cost = total_time(&layout, &step.z);
+        record.trust_step = step.trust_step;
+        record.virtual_control = step.virtual_control;
+        record.buffer = step.buffer;
+        record.predicted_reduction = predicted;
+        record.actual_reduction = actual;
+        // Stationary for the penalised problem: done if feasible, else weigh violations more.
+        let stationary = predicted.abs() <= settings.tol_reduction * merit.abs().max(1.0);
+        let (verdict, next_trust) = trust_region::judge(settings, predicted, actual, weights.trust);
+        record.accepted = verdict == Verdict::Accept;
+        if record.accepted {
+            z = step.z;
+            lin = candidate_lin;
+        }
+        observe(&record);
+        records.push(record);
+        let violation = violations(&disc, &subproblem, &lin, &z, settings);
+        if stationary {
+            match violation {
+                None => {
+                    status = Some(ScpStatus::Converged);
+                    break;
+                }
+                Some(_) if weights.buffer < settings.lam_vb * PENALTY_GROWTH_LIMIT => {
+                    weights.virtual_control *= 10.0;
+                    weights.buffer *= 10.0;
+                }
+                Some(violated) => {
+                    status = Some(ScpStatus::IterationLimit { violated });
+                    break;
+                }
+            }
+        } else if verdict == Verdict::Reject && weights.trust >= settings.trust_weight_bounds[1] {
+            status = Some(ScpStatus::TrustRegionCollapsed {
+                violated: violation.unwrap_or_else(|| "nothing (feasible, but not stationary)".into()),
+            });
+            break;
+        }
+        weights.trust = next_trust;
+        merit = self::merit(&disc, &subproblem, &lin, &z, &scales, &weights);
+    }
+    let status = status.unwrap_or_else(|| ScpStatus::IterationLimit {
+        violated: violations(&disc, &subproblem, &lin, &z, settings).unwrap_or_else(|| "nothing (feasible, but not stationary)".into()),
+    });
+    Solution { status, nodes: node_trajectory(&layout, &z), iterations: records, ms_initial_guess }
+}
+
+fn ms(since: Instant) -> f64 {
+    since.elapsed().as_secs_f64() * 1e3
+}
+
+fn total_time(layout: &Layout, z: &[f64]) -> f64 {
+    (0..layout.n_intervals()).map(|k| z[layout.h(k)]).sum()
+}
+
+/// Scales of the trust region and of the dynamics defects: half the joint range, the velocity
+/// and torque limits, the longest interval.
+fn scales(problem: &Problem, layout: &Layout) -> Scales {
+    let n = layout.nq;
+    let limits = &problem.limits;
+    let range = |j: usize| (0.5 * (limits.q_max[j] - limits.q_min[j])).max(1e-3);
+    let mut trajectory = vec![0.0; layout.n_trajectory()];
+    for k in 0..layout.n_nodes {
+        for j in 0..n {
+            trajectory[layout.q(k, j)] = range(j);
+            trajectory[layout.qd(k, j)] = limits.qd_max[j];
+            trajectory[layout.tau(k, j)] = limits.tau_max[j];
+        }
+    }
+    let [_, h_max] = problem.interval_bounds();
+    for k in 0..layout.n_intervals() {
+        trajectory[layout.h(k)] = h_max;
+    }
+    let mut state: Vec<f64> = (0..n).map(range).collect();
+    state.extend(limits.qd_max.iter());
+    state.extend(std::iter::repeat_n(CTCS_SCALE, layout.n_groups));
+    Scales { trajectory, state }
+}
+
+/// The exact-penalty merit Φ = λ_cost t_f + λ_vc Σ |defect|/S + λ_vb Σ max(0, g).
+fn merit(disc: &Discretizer, sub: &Subproblem, lin: &Linearization, z: &[f64], scales: &Scales, w: &Weights) -> f64 {
+    let ns = disc.layout.n_state();
+    let defects: f64 = lin.defects.iter().enumerate().map(|(i, d)| d.abs() / scales.state[i % ns]).sum();
+    let path: f64 = lin.path.iter().map(|r| r.value.max(0.0)).sum();
+    let waypoints: f64 = waypoint_excess(disc, sub, lin).iter().map(|e| e.max(0.0)).sum();
+    w.cost * total_time(&disc.layout, z) + w.virtual_control * defects + w.buffer * (path + waypoints)
+}
+
+/// Distance beyond the solver's target radius, per waypoint (≤ 0 inside).
+fn waypoint_excess(disc: &Discretizer, sub: &Subproblem, lin: &Linearization) -> Vec<f64> {
+    disc.problem
+        .waypoints
+        .iter()
+        .zip(&lin.waypoints)
+        .map(|(w, at)| (at.position - w.position).norm() - sub.waypoint_target(w.tolerance))
+        .collect()
+}
+
+/// `None` if z is feasible to tolerance, else a description of the worst violation.
+fn violations(disc: &Discretizer, sub: &Subproblem, lin: &Linearization, z: &[f64], s: &ScpSettings) -> Option<String> {
+    let layout = &disc.layout;
+    let _ = z;
+    let mut worst: Option<(f64, String)> = None;
+    let mut note = |amount: f64, what: String| {
+        if worst.as_ref().is_none_or(|(a, _)| amount > *a) {
+            worst = Some((amount, what));
+        }
+    };
+    let ns = layout.n_state();
+    for (i, d) in lin.defects.iter().enumerate() {
+        let component = i % ns;
+        if component >= 2 * layout.nq {
+            continue; // CTCS integrators: implied by the path rows below
+        }
+        let scale = if component < layout.nq {
+            0.5 * (disc.problem.limits.q_max[component] - disc.problem.limits.q_min[component])
+        } else {
+            disc.problem.limits.qd_max[component - layout.nq]
+        };
+        if d.abs() / scale > s.tol_defect {
+            note(d.abs() / scale / s.tol_defect, format!("dynamics on interval {} (defect {:.2e})", i / ns, d.abs()));
+        }
+    }
+    for row in &lin.path {
+        if row.value > s.tol_constraint {
+            let what = disc.constraints[row.constraint].describe(disc.problem);
+            note(row.value / s.tol_constraint, format!("{what} on interval {} (by {:.3e})", row.interval, row.value));
+        }
+    }
+    for (w, excess) in disc.problem.waypoints.iter().zip(waypoint_excess(disc, sub, lin)) {
+        if excess > s.tol_constraint {
+            note(excess / s.tol_constraint, format!("waypoint '{}' at node {} (missed by {:.3e} m)", w.name, w.node, excess));
+        }
+    }
+    worst.map(|(_, what)| what)
+}
+
+fn node_trajectory(layout: &Layout, z: &[f64]) -> NodeTrajectory {
+    let n = layout.nq;
+    let durations: Vec<f64> = (0..layout.n_intervals()).map(|k| z[layout.h(k)]).collect();
+    let mut time = vec![0.0];
+    for d in &durations {
+        time.push(time.last().copied().unwrap_or(0.0) + d);
+    }
+    let column = |offset: usize| -> Vec<Vec<f64>> {
+        (0..layout.n_nodes).map(|k| z[layout.node(k)][offset..offset + n].to_vec()).collect()
+    };
+    NodeTrajectory { time, durations, q: column(0), qd: column(n), tau: column(2 * n) }
+}

@@ -16,6 +16,7 @@ use crate::problem::{Keypoint, Problem};
 use super::ScpSettings;
 
 /// The kinematics of one trajectory point, shared by every constraint evaluated there.
+#[derive(Clone)]
 pub struct PointKinematics {
     pub q: Vec<f64>,
     pub qd: Vec<f64>,

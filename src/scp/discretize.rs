@@ -1,0 +1,252 @@
+//! Discretisation and linearisation at a trajectory z: everything the convex subproblem and the
+//! merit function need, computed once per candidate.
+//!
+//! - Dynamics: the exact interval flow F and its derivatives ([`super::interval`]); defects
+//!   `x_{k+1} − F(z)` (multiple shooting).
+//! - Path constraints: on each interval, each constraint is scanned at `scan_points` and its
+//!   worst point refined; the row is the constraint's linearisation there. By the envelope
+//!   theorem that is the linearisation of the interval's maximum, so a feasible step keeps the
+//!   constraint at every instant, not only at samples.
+//! - CTCS: `Δ_{g,k} = ∫ Σ max(0, g)² dt` over each interval by Gauss–Legendre quadrature, with
+//!   its gradient; the integrator y_g accumulates it.
+//! - Waypoints: the end-effector position and its Jacobian at each waypoint's node.
+
+use nalgebra::{Matrix3xX, Vector3};
+
+use super::constraints::{Gradient, PathConstraint, PointKinematics};
+use super::interval::{IntervalPoint, IntervalRef};
+use super::layout::Layout;
+use super::quadrature::gauss_legendre;
+use super::ScpSettings;
+use crate::kinematics::point_jacobian;
+use crate::problem::Problem;
+
+/// Partial derivatives of a scalar on interval k with respect to that interval's variables
+/// (node k's q, q̇, τ, node k+1's τ, and h_k).
+#[derive(Clone, Debug)]
+pub struct RowCoefficients {
+    pub q0: Vec<f64>,
+    pub qd0: Vec<f64>,
+    pub tau0: Vec<f64>,
+    pub tau1: Vec<f64>,
+    pub h: f64,
+}
+
+impl RowCoefficients {
+    fn zeros(n: usize) -> Self {
+        RowCoefficients { q0: vec![0.0; n], qd0: vec![0.0; n], tau0: vec![0.0; n], tau1: vec![0.0; n], h: 0.0 }
+    }
+
+    /// Adds `scale · ∂g/∂(interval variables)` by the chain rule through the flow at `point`.
+    fn add_chain(&mut self, point: &IntervalPoint, grad: &Gradient, scale: f64) {
+        for j in 0..self.q0.len() {
+            let (gq, gv) = (grad.q[j] * scale, grad.qd[j] * scale);
+            self.q0[j] += gq;
+            self.qd0[j] += gq * point.dq_dqd0 + gv;
+            self.tau0[j] += gq * point.dq_dtau0[j] + gv * point.dqd_dtau0[j];
+            self.tau1[j] += gq * point.dq_dtau1[j] + gv * point.dqd_dtau1[j];
+            self.h += gq * point.dq_dh[j] + gv * point.dqd_dh[j];
+        }
+    }
+
+    /// Σ coefficient × variable, reading interval k's variables from z.
+    pub fn dot(&self, layout: &Layout, k: usize, z: &[f64]) -> f64 {
+        let mut sum = self.h * z[layout.h(k)];
+        for j in 0..self.q0.len() {
+            sum += self.q0[j] * z[layout.q(k, j)]
+                + self.qd0[j] * z[layout.qd(k, j)]
+                + self.tau0[j] * z[layout.tau(k, j)]
+                + self.tau1[j] * z[layout.tau(k + 1, j)];
+        }
+        sum
+    }
+}
+
+/// One linearised path constraint: constraint `constraint` on interval `interval` at its worst
+/// point σ.
+#[derive(Clone, Debug)]
+pub struct PathRow {
+    pub interval: usize,
+    pub constraint: usize,
+    pub sigma: f64,
+    /// The interval's maximum of g (≤ 0 satisfied).
+    pub value: f64,
+    pub coefficients: RowCoefficients,
+}
+
+/// End-effector position at a waypoint's node and its Jacobian.
+#[derive(Clone, Debug)]
+pub struct WaypointPoint {
+    pub position: Vector3<f64>,
+    pub jacobian: Matrix3xX<f64>,
+}
+
+/// The linearisation at one trajectory.
+#[derive(Clone, Debug)]
+pub struct Linearization {
+    /// Interval flows at σ = 1 (end state and its derivatives), one per interval.
+    pub flows: Vec<IntervalPoint>,
+    /// `x_{k+1} − F(z)` per interval and state component (q, q̇, y).
+    pub defects: Vec<f64>,
+    /// CTCS increments Δ_{g,k} (index g·(N−1) + k) and their gradients.
+    pub ctcs: Vec<(f64, RowCoefficients)>,
+    pub path: Vec<PathRow>,
+    pub waypoints: Vec<WaypointPoint>,
+}
+
+/// Discretises and linearises trajectories of one problem.
+pub struct Discretizer<'a> {
+    pub problem: &'a Problem,
+    pub layout: Layout,
+    pub constraints: Vec<PathConstraint>,
+    /// (interval, constraint) pairs that get a path row, in row order.
+    pub instances: Vec<(usize, usize)>,
+    inv_inertia: Vec<f64>,
+    scan: usize,
+    quadrature: Vec<(f64, f64)>,
+}
+
+impl<'a> Discretizer<'a> {
+    pub fn new(problem: &'a Problem, settings: &ScpSettings) -> Self {
+        let constraints = PathConstraint::all(problem, settings);
+        let n_groups = 1 + problem.orientation_windows.len();
+        let layout = Layout { nq: problem.nq(), n_nodes: problem.n_nodes, n_groups };
+        let mut instances = Vec::new();
+        for k in 0..layout.n_intervals() {
+            for (c, constraint) in constraints.iter().enumerate() {
+                if constraint.applies_on(problem, k) {
+                    instances.push((k, c));
+                }
+            }
+        }
+        Discretizer {
+            problem,
+            layout,
+            constraints,
+            instances,
+            inv_inertia: problem.inertia.iter().map(|i| 1.0 / i).collect(),
+            scan: settings.scan_points,
+            quadrature: gauss_legendre(settings.quadrature_points),
+        }
+    }
+
+    /// The interval k of trajectory z.
+    pub fn interval<'z>(&'z self, z: &'z [f64], k: usize) -> IntervalRef<'z> {
+        let l = &self.layout;
+        let n = l.nq;
+        let node = |k: usize| &z[l.node(k)];
+        IntervalRef {
+            q0: &node(k)[..n],
+            qd0: &node(k)[n..2 * n],
+            tau0: &node(k)[2 * n..],
+            tau1: &node(k + 1)[2 * n..],
+            h: z[l.h(k)],
+            inv_inertia: &self.inv_inertia,
+        }
+    }
+
+    /// Linearises everything at z.
+    pub fn linearize(&self, z: &[f64]) -> Linearization {
+        let l = &self.layout;
+        let n = l.nq;
+        let chain = &self.problem.chain;
+        let mut flows = Vec::with_capacity(l.n_intervals());
+        let mut ctcs = vec![(0.0, RowCoefficients::zeros(n)); l.n_groups * l.n_intervals()];
+        let mut path = Vec::with_capacity(self.instances.len());
+        let mut grad = Gradient::zeros(n);
+        let mut instance = self.instances.iter().peekable();
+        for k in 0..l.n_intervals() {
+            let iv = self.interval(z, k);
+            flows.push(iv.point(1.0));
+            // Scan, then refine each constraint's worst point.
+            let samples: Vec<(IntervalPoint, PointKinematics)> = (0..=self.scan)
+                .map(|i| self.evaluate(&iv, i as f64 / self.scan as f64))
+                .collect();
+            while let Some(&&(ki, c)) = instance.peek() {
+                if ki != k {
+                    break;
+                }
+                instance.next();
+                let constraint = &self.constraints[c];
+                let (point, at, value) = self.worst_point(&iv, constraint, &samples);
+                let mut coefficients = RowCoefficients::zeros(n);
+                constraint.gradient(&at, &mut grad);
+                coefficients.add_chain(&point, &grad, 1.0);
+                path.push(PathRow { interval: k, constraint: c, sigma: point.sigma, value, coefficients });
+            }
+            // CTCS quadrature.
+            for &(sigma, weight) in &self.quadrature {
+                let (point, at) = self.evaluate(&iv, sigma);
+                for constraint in self.constraints.iter().filter(|c| c.applies_on(self.problem, k)) {
+                    let g = constraint.value(&at);
+                    if g <= 0.0 {
+                        continue;
+                    }
+                    let (delta, coefficients) = &mut ctcs[constraint.ctcs_group() * l.n_intervals() + k];
+                    // Δ = h Σ wᵢ max(0, gᵢ)²; ∂Δ/∂h gets the integrand itself.
+                    *delta += iv.h * weight * g * g;
+                    coefficients.h += weight * g * g;
+                    constraint.gradient(&at, &mut grad);
+                    coefficients.add_chain(&point, &grad, iv.h * weight * 2.0 * g);
+                }
+            }
+        }
+        let mut defects = Vec::with_capacity(l.n_intervals() * l.n_state());
+        for (k, flow) in flows.iter().enumerate() {
+            for j in 0..n {
+                defects.push(z[l.q(k + 1, j)] - flow.q[j]);
+            }
+            for j in 0..n {
+                defects.push(z[l.qd(k + 1, j)] - flow.qd[j]);
+            }
+            for g in 0..l.n_groups {
+                defects.push(z[l.y(g, k + 1)] - z[l.y(g, k)] - ctcs[g * l.n_intervals() + k].0);
+            }
+        }
+        let waypoints = self
+            .problem
+            .waypoints
+            .iter()
+            .map(|w| {
+                let q = &z[l.node(w.node)][..n];
+                let frames = crate::kinematics::Frames::new(chain, q);
+                let position = frames.ee.translation.vector;
+                WaypointPoint { position, jacobian: point_jacobian(&frames, n, &position) }
+            })
+            .collect();
+        Linearization { flows, defects, ctcs, path, waypoints }
+    }
+
+    fn evaluate(&self, iv: &IntervalRef, sigma: f64) -> (IntervalPoint, PointKinematics) {
+        let point = iv.point(sigma);
+        let at = PointKinematics::new(&self.problem.chain, &point.q, &point.qd);
+        (point, at)
+    }
+
+    /// The scan's largest value of `constraint`, refined by the vertex of the parabola through it
+    /// and its neighbours when that is larger still.
+    fn worst_point(
+        &self,
+        iv: &IntervalRef,
+        constraint: &PathConstraint,
+        samples: &[(IntervalPoint, PointKinematics)],
+    ) -> (IntervalPoint, PointKinematics, f64) {
+        let values: Vec<f64> = samples.iter().map(|(_, at)| constraint.value(at)).collect();
+        let best = (0..values.len()).max_by(|&a, &b| values[a].total_cmp(&values[b])).unwrap_or(0);
+        let (point, at) = &samples[best];
+        if best > 0 && best + 1 < values.len() {
+            let (a, b, c) = (values[best - 1], values[best], values[best + 1]);
+            let curvature = a - 2.0 * b + c;
+            if curvature < 0.0 {
+                let offset = 0.5 * (a - c) / curvature;
+                let sigma = (best as f64 + offset.clamp(-1.0, 1.0)) / self.scan as f64;
+                let (p, k) = self.evaluate(iv, sigma);
+                let v = constraint.value(&k);
+                if v > b {
+                    return (p, k, v);
+                }
+            }
+        }
+        (point.clone(), at.clone(), values[best])
+    }
+}

@@ -1,0 +1,124 @@
+//! The initial guess: sequential damped-least-squares IK through waypoints interpolated to every
+//! node, then the velocities and torques that make those nodes follow the dynamics exactly.
+
+use nalgebra::{DMatrix, DVector, Isometry3, Translation3};
+
+use super::layout::Layout;
+use crate::kinematics::ik::{self, IkSettings};
+use crate::problem::Problem;
+
+/// The initial trajectory vector and the starting configuration it fixes.
+pub struct InitialGuess {
+    pub z: Vec<f64>,
+    pub start: Vec<f64>,
+}
+
+/// Builds the guess; the start is `problem.start` or the IK solution at the first waypoint.
+pub fn initial_guess(problem: &Problem, layout: &Layout) -> InitialGuess {
+    let n = problem.nq();
+    let limits = &problem.limits;
+    let settings = IkSettings::default();
+    let mut seed = problem.ik_seed.clone();
+    let mut nodes_q = Vec::with_capacity(problem.n_nodes);
+    for k in 0..problem.n_nodes {
+        let target = node_target(problem, k);
+        let solution = ik::solve(&problem.chain, &target, &seed, &limits.q_min, &limits.q_max, &settings);
+        seed = solution.q.clone();
+        nodes_q.push(solution.q);
+    }
+    let start = match &problem.start {
+        Some(q) => q.clone(),
+        None => nodes_q[0].clone(),
+    };
+    nodes_q[0] = start.clone();
+    let [h_min, h_max] = problem.interval_bounds();
+    let segments = layout.n_intervals() as f64;
+    let h = (problem.time.horizon_guess.min(problem.time.max_duration) / segments).clamp(h_min, h_max);
+    let mut z = vec![0.0; layout.n_trajectory()];
+    for k in 0..layout.n_intervals() {
+        z[layout.h(k)] = h;
+    }
+    for j in 0..n {
+        let q: Vec<f64> = nodes_q.iter().map(|q| q[j]).collect();
+        let (qd, tau) = consistent_motion(&q, h, 1.0 / problem.inertia[j]);
+        for k in 0..problem.n_nodes {
+            z[layout.q(k, j)] = q[k];
+            z[layout.qd(k, j)] = qd[k].clamp(-limits.qd_max[j], limits.qd_max[j]);
+            z[layout.tau(k, j)] = tau[k].clamp(-limits.tau_max[j], limits.tau_max[j]);
+        }
+    }
+    InitialGuess { z, start }
+}
+
+/// The end-effector pose wanted at node k: waypoints at their nodes, linear interpolation of
+/// positions and slerp of orientations in between.
+fn node_target(problem: &Problem, k: usize) -> Isometry3<f64> {
+    let waypoints = &problem.waypoints;
+    let next = waypoints.iter().position(|w| w.node >= k).unwrap_or(waypoints.len() - 1);
+    let b = &waypoints[next];
+    if next == 0 || b.node == k {
+        return Isometry3::from_parts(Translation3::from(b.position), b.orientation);
+    }
+    let a = &waypoints[next - 1];
+    let s = (k - a.node) as f64 / (b.node - a.node) as f64;
+    let position = a.position + (b.position - a.position) * s;
+    let orientation = a.orientation.try_slerp(&b.orientation, s, 1e-9).unwrap_or(b.orientation);
+    Isometry3::from_parts(Translation3::from(position), orientation)
+}
+
+/// For one joint with node values q, equal interval durations h and inverse inertia m: the node
+/// velocities (zero at both ends) and first-order-hold torques that pass exactly through q.
+/// There are 2(N − 1) unknowns (v₁…v_{N−2}, τ₀…τ_{N−1}) and 2(N − 1) interval equations:
+/// `q_{k+1} − q_k = h v_k + h² m (τ_k/3 + τ_{k+1}/6)`, `v_{k+1} − v_k = h m (τ_k + τ_{k+1})/2`.
+/// Falls back to rest with zero torque if the system is singular.
+fn consistent_motion(q: &[f64], h: f64, m: f64) -> (Vec<f64>, Vec<f64>) {
+    let nodes = q.len();
+    let intervals = nodes - 1;
+    let size = 2 * intervals;
+    let velocity = |k: usize| if k == 0 || k == nodes - 1 { None } else { Some(k - 1) };
+    let torque = |k: usize| (nodes - 2) + k;
+    let mut a = DMatrix::zeros(size, size);
+    let mut rhs = DVector::zeros(size);
+    for k in 0..intervals {
+        let (pos, vel) = (2 * k, 2 * k + 1);
+        rhs[pos] = q[k + 1] - q[k];
+        if let Some(v) = velocity(k) {
+            a[(pos, v)] = h;
+            a[(vel, v)] -= 1.0;
+        }
+        if let Some(v) = velocity(k + 1) {
+            a[(vel, v)] += 1.0;
+        }
+        a[(pos, torque(k))] = h * h * m / 3.0;
+        a[(pos, torque(k + 1))] = h * h * m / 6.0;
+        a[(vel, torque(k))] = -h * m / 2.0;
+        a[(vel, torque(k + 1))] = -h * m / 2.0;
+    }
+    match a.lu().solve(&rhs) {
+        Some(x) if x.iter().all(|v| v.is_finite()) => {
+            let qd = (0..nodes).map(|k| velocity(k).map_or(0.0, |v| x[v])).collect();
+            let tau = (0..nodes).map(|k| x[torque(k)]).collect();
+            (qd, tau)
+        }
+        _ => (vec![0.0; nodes], vec![0.0; nodes]),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn consistent_motion_reproduces_the_nodes_through_the_exact_flow() {
+        let q = [0.0, 0.4, 0.3, -0.2, 0.1];
+        let (h, m) = (0.5, 1.0 / 0.07);
+        let (qd, tau) = consistent_motion(&q, h, m);
+        assert_eq!((qd[0], qd[4]), (0.0, 0.0));
+        for k in 0..4 {
+            let next_q = q[k] + h * qd[k] + h * h * m * (tau[k] / 3.0 + tau[k + 1] / 6.0);
+            let next_v = qd[k] + h * m * (tau[k] + tau[k + 1]) / 2.0;
+            assert!((next_q - q[k + 1]).abs() < 1e-12);
+            assert!((next_v - qd[k + 1]).abs() < 1e-12);
+        }
+    }
+}

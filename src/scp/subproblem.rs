@@ -1,0 +1,350 @@
+//! The convex subproblem at a reference trajectory z̄, as a sparse SOCP for Clarabel:
+//!
+//! ```text
+//! minimise  λ_cost Σ h_k + λ_vc Σ |ν|/S + λ_vb Σ b + w Σ ((z − z̄)/S)²
+//! subject to  x_{k+1} = F(z̄) + ∇F (z − z̄) + ν           dynamics (multiple shooting), ν = ν⁺ − ν⁻
+//!             g(z̄) + ∇g (z − z̄) ≤ b_r, b_r ≥ 0           path constraints at their worst points
+//!             y_{g,k+1} − y_{g,k} ≤ ε,  y_{g,0} = 0         CTCS integrators
+//!             ‖p(q̄) + J (q − q̄) − p_w‖ ≤ tol_w + b_w       waypoints (second-order cones)
+//!             q₀ = q_start, q̇₀ = 0, q̇_{N−1} = 0            boundary conditions
+//!             box bounds on q, q̇, τ at nodes; h_min ≤ h ≤ h_max; Σ h ≤ T_max
+//! ```
+//!
+//! Rows and columns come in the same order every iteration, so the sparsity pattern is fixed.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+
+use super::ScpSettings;
+use super::discretize::{Discretizer, Linearization, RowCoefficients};
+use super::layout::Layout;
+use super::sparse::{Pattern, Triplets};
+
+/// Penalty and trust-region weights of one iteration.
+#[derive(Clone, Copy, Debug)]
+pub struct Weights {
+    pub cost: f64,
+    pub virtual_control: f64,
+    pub buffer: f64,
+    pub trust: f64,
+}
+
+/// Scales that make the solver's quantities comparable: trust-region steps and dynamics defects
+/// are measured in units of these.
+#[derive(Clone, Debug)]
+pub struct Scales {
+    /// One per entry of the trajectory vector z (0 ⇒ not in the trust region).
+    pub trajectory: Vec<f64>,
+    /// One per state component (q, q̇, y) for the dynamics defects.
+    pub state: Vec<f64>,
+}
+
+/// What a subproblem solve returns.
+#[derive(Clone, Debug)]
+pub struct Step {
+    /// The candidate trajectory.
+    pub z: Vec<f64>,
+    /// The linearised model's merit at the candidate (cost + penalties, no trust term).
+    pub model_merit: f64,
+    pub virtual_control: f64,
+    pub buffer: f64,
+    /// ‖(z − z̄)/S‖₂.
+    pub trust_step: f64,
+    pub status: String,
+    pub solved: bool,
+    pub iterations: u32,
+}
+
+/// Builds and solves subproblems of one problem; keeps the fixed sparsity pattern.
+pub struct Subproblem {
+    layout: Layout,
+    n_vars: usize,
+    vc_base: usize,
+    buffer_base: usize,
+    waypoint_base: usize,
+    a: Triplets,
+    a_pattern: Option<Pattern>,
+    b: Vec<f64>,
+    n_zero: usize,
+    n_nonneg: usize,
+    max_iterations: u32,
+    epsilon: f64,
+    margin: f64,
+    /// The fixed starting configuration.
+    start: Vec<f64>,
+}
+
+impl Subproblem {
+    pub fn new(disc: &Discretizer, settings: &ScpSettings, start: &[f64]) -> Self {
+        let layout = disc.layout;
+        let vc_base = layout.n_trajectory();
+        let buffer_base = vc_base + 2 * layout.n_intervals() * layout.n_state();
+        let waypoint_base = buffer_base + disc.instances.len();
+        Subproblem {
+            layout,
+            n_vars: waypoint_base + disc.problem.waypoints.len(),
+            vc_base,
+            buffer_base,
+            waypoint_base,
+            a: Triplets::default(),
+            a_pattern: None,
+            b: Vec::new(),
+            n_zero: 0,
+            n_nonneg: 0,
+            max_iterations: settings.clarabel_max_iterations,
+            epsilon: settings.ctcs_epsilon,
+            margin: settings.margin_distance,
+            start: start.to_vec(),
+        }
+    }
+
+    /// Number of variables and constraint rows.
+    pub fn size(&self) -> (usize, usize) {
+        (self.n_vars, self.b.len())
+    }
+
+    /// The waypoint tolerance the solver aims for: a little inside the problem's.
+    pub fn waypoint_target(&self, tolerance: f64) -> f64 {
+        tolerance - self.margin.min(0.1 * tolerance)
+    }
+
+    /// Fills A and b for the reference z̄ and its linearisation.
+    pub fn assemble(&mut self, disc: &Discretizer, z: &[f64], lin: &Linearization) {
+        let l = self.layout;
+        let n = l.nq;
+        let problem = disc.problem;
+        self.a.clear();
+        self.b.clear();
+        // Equalities: dynamics, boundary conditions, CTCS initial values.
+        for k in 0..l.n_intervals() {
+            let flow = &lin.flows[k];
+            for j in 0..n {
+                // q_{k+1} − ∇F·z − ν = F(z̄) − ∇F·z̄
+                let cols = [
+                    (l.q(k, j), 1.0),
+                    (l.qd(k, j), flow.dq_dqd0),
+                    (l.tau(k, j), flow.dq_dtau0[j]),
+                    (l.tau(k + 1, j), flow.dq_dtau1[j]),
+                    (l.h(k), flow.dq_dh[j]),
+                ];
+                self.dynamics_row(k, j, l.q(k + 1, j), &cols, flow.q[j], z);
+            }
+            for j in 0..n {
+                let cols = [
+                    (l.qd(k, j), 1.0),
+                    (l.tau(k, j), flow.dqd_dtau0[j]),
+                    (l.tau(k + 1, j), flow.dqd_dtau1[j]),
+                    (l.h(k), flow.dqd_dh[j]),
+                ];
+                self.dynamics_row(k, n + j, l.qd(k + 1, j), &cols, flow.qd[j], z);
+            }
+            for g in 0..l.n_groups {
+                let (delta, coefficients) = &lin.ctcs[g * l.n_intervals() + k];
+                let mut cols = vec![(l.y(g, k), 1.0)];
+                push_coefficients(&mut cols, &l, k, coefficients);
+                self.dynamics_row(k, 2 * n + g, l.y(g, k + 1), &cols, z[l.y(g, k)] + delta, z);
+            }
+        }
+        for j in 0..n {
+            self.row(&[(l.q(0, j), 1.0)], self.start[j]);
+        }
+        for j in 0..n {
+            self.row(&[(l.qd(0, j), 1.0)], 0.0);
+            self.row(&[(l.qd(l.n_nodes - 1, j), 1.0)], 0.0);
+        }
+        for g in 0..l.n_groups {
+            self.row(&[(l.y(g, 0), 1.0)], 0.0);
+        }
+        self.n_zero = self.b.len();
+        // Inequalities Ax ≤ b: path rows, CTCS increments, boxes, non-negative slacks.
+        for (r, row) in lin.path.iter().enumerate() {
+            let mut cols = Vec::with_capacity(4 * n + 2);
+            match disc.constraints[row.constraint].single_joint() {
+                Some(j) => cols.extend(single_joint_coefficients(&l, row.interval, j, &row.coefficients)),
+                None => push_coefficients(&mut cols, &l, row.interval, &row.coefficients),
+            }
+            let linear_at_reference: f64 = cols.iter().map(|&(c, v)| v * z[c]).sum();
+            cols.push((self.buffer_base + r, -1.0));
+            self.row(&cols, linear_at_reference - row.value);
+        }
+        for g in 0..l.n_groups {
+            for k in 0..l.n_intervals() {
+                self.row(&[(l.y(g, k + 1), 1.0), (l.y(g, k), -1.0)], self.epsilon);
+            }
+        }
+        let limits = &problem.limits;
+        for k in 0..l.n_nodes {
+            for j in 0..n {
+                self.row(&[(l.q(k, j), 1.0)], limits.q_max[j]);
+                self.row(&[(l.q(k, j), -1.0)], -limits.q_min[j]);
+                self.row(&[(l.qd(k, j), 1.0)], limits.qd_max[j]);
+                self.row(&[(l.qd(k, j), -1.0)], limits.qd_max[j]);
+                self.row(&[(l.tau(k, j), 1.0)], limits.tau_max[j]);
+                self.row(&[(l.tau(k, j), -1.0)], limits.tau_max[j]);
+            }
+        }
+        let [h_min, h_max] = problem.interval_bounds();
+        for k in 0..l.n_intervals() {
+            self.row(&[(l.h(k), 1.0)], h_max);
+            self.row(&[(l.h(k), -1.0)], -h_min);
+        }
+        let total: Vec<(usize, f64)> = (0..l.n_intervals()).map(|k| (l.h(k), 1.0)).collect();
+        self.row(&total, problem.time.max_duration);
+        for v in self.vc_base..self.n_vars {
+            self.row(&[(v, -1.0)], 0.0);
+        }
+        self.n_nonneg = self.b.len() - self.n_zero;
+        // Waypoint cones: (tol + b_w, p̄ + J(q − q̄) − p_w) ∈ SOC.
+        for (w, (waypoint, at)) in problem.waypoints.iter().zip(&lin.waypoints).enumerate() {
+            self.row(&[(self.waypoint_base + w, -1.0)], self.waypoint_target(waypoint.tolerance));
+            for axis in 0..3 {
+                let cols: Vec<(usize, f64)> =
+                    (0..n).map(|j| (l.q(waypoint.node, j), -at.jacobian[(axis, j)])).collect();
+                let jq: f64 = (0..n).map(|j| at.jacobian[(axis, j)] * z[l.q(waypoint.node, j)]).sum();
+                self.row(&cols, at.position[axis] - jq - waypoint.position[axis]);
+            }
+        }
+    }
+
+    /// `x_next − Σ cols − ν⁺ + ν⁻ = flow − Σ cols·z̄` for state component i of interval k.
+    fn dynamics_row(&mut self, k: usize, i: usize, next: usize, cols: &[(usize, f64)], flow: f64, z: &[f64]) {
+        let linear: f64 = cols.iter().map(|&(c, v)| v * z[c]).sum();
+        let vc = self.vc_base + 2 * (k * self.layout.n_state() + i);
+        let mut entries: Vec<(usize, f64)> = cols.iter().map(|&(c, v)| (c, -v)).collect();
+        entries.push((next, 1.0));
+        entries.push((vc, -1.0));
+        entries.push((vc + 1, 1.0));
+        self.row(&entries, flow - linear);
+    }
+
+    fn row(&mut self, entries: &[(usize, f64)], rhs: f64) {
+        let r = self.b.len();
+        for &(c, v) in entries {
+            self.a.push(r, c, v);
+        }
+        self.b.push(rhs);
+    }
+
+    /// Solves the assembled subproblem around z̄.
+    pub fn solve(&mut self, z: &[f64], scales: &Scales, weights: &Weights) -> Step {
+        let l = self.layout;
+        let n_rows = self.b.len();
+        if self.a_pattern.as_ref().is_none_or(|p| !p.matches(&self.a)) {
+            self.a_pattern = Some(Pattern::new(n_rows, self.n_vars, &self.a));
+        }
+        let a = match &self.a_pattern {
+            Some(p) => p.matrix(&self.a),
+            None => CscMatrix::zeros((n_rows, self.n_vars)),
+        };
+        // Objective ½xᵀPx + cᵀx: trust region w Σ ((z − z̄)/S)² and the linear costs.
+        let mut p_diag = vec![0.0; self.n_vars];
+        let mut c = vec![0.0; self.n_vars];
+        for (i, &s) in scales.trajectory.iter().enumerate() {
+            if s > 0.0 {
+                let w = weights.trust / (s * s);
+                p_diag[i] = 2.0 * w;
+                c[i] = -2.0 * w * z[i];
+            }
+        }
+        for k in 0..l.n_intervals() {
+            c[l.h(k)] += weights.cost;
+            for i in 0..l.n_state() {
+                let vc = self.vc_base + 2 * (k * l.n_state() + i);
+                c[vc] = weights.virtual_control / scales.state[i];
+                c[vc + 1] = weights.virtual_control / scales.state[i];
+            }
+        }
+        for v in c.iter_mut().take(self.n_vars).skip(self.buffer_base) {
+            *v = weights.buffer;
+        }
+        let p = diagonal(&p_diag);
+        let n_soc = (n_rows - self.n_zero - self.n_nonneg) / 4;
+        let mut cones = vec![SupportedConeT::ZeroConeT(self.n_zero), SupportedConeT::NonnegativeConeT(self.n_nonneg)];
+        cones.extend(std::iter::repeat_n(SupportedConeT::SecondOrderConeT(4), n_soc));
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .max_iter(self.max_iterations)
+            .presolve_enable(false)
+            .build();
+        let failed = |status: &str| Step {
+            z: z.to_vec(),
+            model_merit: f64::INFINITY,
+            virtual_control: 0.0,
+            buffer: 0.0,
+            trust_step: 0.0,
+            status: status.to_string(),
+            solved: false,
+            iterations: 0,
+        };
+        let Ok(settings) = settings else { return failed("bad settings") };
+        let Ok(mut solver) = DefaultSolver::new(&p, &c, &a, &self.b, &cones, settings) else {
+            return failed("rejected data");
+        };
+        solver.solve();
+        let solution = &solver.solution;
+        let status = format!("{:?}", solution.status);
+        let solved = matches!(solution.status, SolverStatus::Solved | SolverStatus::AlmostSolved);
+        if !solved {
+            let mut step = failed(&status);
+            step.iterations = solution.iterations;
+            return step;
+        }
+        let x = &solution.x;
+        let candidate = x[..l.n_trajectory()].to_vec();
+        let mut virtual_control = 0.0;
+        for k in 0..l.n_intervals() {
+            for i in 0..l.n_state() {
+                let vc = self.vc_base + 2 * (k * l.n_state() + i);
+                virtual_control += (x[vc].max(0.0) + x[vc + 1].max(0.0)) / scales.state[i];
+            }
+        }
+        let buffer: f64 = x[self.buffer_base..].iter().map(|b| b.max(0.0)).sum();
+        let cost: f64 = (0..l.n_intervals()).map(|k| candidate[l.h(k)]).sum();
+        let trust_step = scales
+            .trajectory
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| **s > 0.0)
+            .map(|(i, s)| ((candidate[i] - z[i]) / s).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        Step {
+            model_merit: weights.cost * cost + weights.virtual_control * virtual_control + weights.buffer * buffer,
+            z: candidate,
+            virtual_control,
+            buffer,
+            trust_step,
+            status,
+            solved: true,
+            iterations: solution.iterations,
+        }
+    }
+}
+
+/// The entries of a full row on interval k's variables.
+fn push_coefficients(cols: &mut Vec<(usize, f64)>, l: &Layout, k: usize, c: &RowCoefficients) {
+    for j in 0..l.nq {
+        cols.push((l.q(k, j), c.q0[j]));
+        cols.push((l.qd(k, j), c.qd0[j]));
+        cols.push((l.tau(k, j), c.tau0[j]));
+        cols.push((l.tau(k + 1, j), c.tau1[j]));
+    }
+    cols.push((l.h(k), c.h));
+}
+
+/// The entries of a row that involves joint j only (joint and velocity limits).
+fn single_joint_coefficients(l: &Layout, k: usize, j: usize, c: &RowCoefficients) -> [(usize, f64); 5] {
+    [
+        (l.q(k, j), c.q0[j]),
+        (l.qd(k, j), c.qd0[j]),
+        (l.tau(k, j), c.tau0[j]),
+        (l.tau(k + 1, j), c.tau1[j]),
+        (l.h(k), c.h),
+    ]
+}
+
+/// An upper-triangular (diagonal) CSC matrix; zero entries are kept so the pattern is fixed.
+fn diagonal(values: &[f64]) -> CscMatrix<f64> {
+    let n = values.len();
+    CscMatrix::new(n, n, (0..=n).collect(), (0..n).collect(), values.to_vec())
+}
