@@ -591,7 +591,7 @@ fn primitive(props: &Props, kind: &str, half_length: Option<f64>) -> Result<Geom
             .with_hint("write 1 to 3 numbers, as the geom type needs"));
     }
     // `needed` guarantees the indices below.
-    let length = |i: usize| half_length.unwrap_or(size[i]);
+    let length = |i: usize| half_length.unwrap_or_else(|| size[i]);
     Ok(match kind {
         "sphere" => GeomShape::Sphere { radius: size[0] },
         "capsule" => GeomShape::Capsule {
