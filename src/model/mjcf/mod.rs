@@ -1,8 +1,8 @@
 //! MJCF (MuJoCo XML) ⇒ [`RobotModel`].
 //!
-//! Stages: [`reader`] turns the XML (with its `<include>`s) into one owned element tree that
-//! remembers file, line and column; [`defaults`] resolves `<default>` classes; [`orient`] reads
-//! MuJoCo's orientation forms; [`build`] assembles bodies, joints, geoms, sites, actuator force
+//! Stages: `reader` turns the XML (with its `<include>`s) into one owned element tree that
+//! remembers file, line and column; `defaults` resolves `<default>` classes; `orient` reads
+//! MuJoCo's orientation forms; `build` assembles bodies, joints, geoms, sites, actuator force
 //! limits and keyframes. Elements and attributes the model types have no use for are ignored.
 
 mod build;

@@ -142,6 +142,7 @@ fn form_rotation(
             let y = Vector3::new(v[3], v[4], v[5]);
             xy_rotation(x, y).ok_or_else(|| degenerate("or parallel axis"))
         }
+        // "zaxis", the last of FORMS.
         _ => {
             let z = Vector3::from(props.array::<3>(form)?.unwrap_or_default());
             z_rotation(z).ok_or_else(|| degenerate("axis"))
