@@ -208,10 +208,12 @@ impl Builder {
                 "joint" | "freejoint" | "inertial" if body == 0 => {
                     return Err(child
                         .error(format!(
-                            "<{}> inside <worldbody>: the world cannot move",
+                            "<{}> is not allowed directly in <worldbody>",
                             child.tag
                         ))
-                        .with_hint("put it inside a <body>"));
+                        .with_hint(
+                            "the world body is fixed and massless: put it inside a <body>",
+                        ));
                 }
                 "joint" | "freejoint" => {
                     let joint = self.joint(child, &frame, childclass)?;
