@@ -104,15 +104,17 @@ fn check_fixture(file: &Path) -> Result<Outcome, String> {
         return Ok(Outcome::Skipped);
     }
 
-    let model = model::load(&model_path)
-        .map_err(|e| format!("{label}: cannot load {}: {e}", fx.model))?;
+    let model =
+        model::load(&model_path).map_err(|e| format!("{label}: cannot load {}: {e}", fx.model))?;
     let chain = Chain::from_model(&model, Some(fx.ee.as_str()))
         .map_err(|e| format!("{label}: cannot build the chain to '{}': {e}", fx.ee))?;
 
     let names: Vec<&str> = chain.joints().iter().map(|j| j.name.as_str()).collect();
     let expected: Vec<&str> = fx.joints.iter().map(String::as_str).collect();
     if names != expected {
-        return Err(format!("{label}: chain joints {names:?}, expected {expected:?}"));
+        return Err(format!(
+            "{label}: chain joints {names:?}, expected {expected:?}"
+        ));
     }
 
     let mut problems = Vec::new();
@@ -157,7 +159,10 @@ fn check_fixture(file: &Path) -> Result<Outcome, String> {
     // Keyframes (MJCF <key>): the loader's qpos for the chain joints, and their FK.
     for key in &fx.keyframes {
         let Some(kf) = model.keyframes.iter().find(|k| k.name == key.name) else {
-            problems.push(format!("keyframe '{}' missing from the loaded model", key.name));
+            problems.push(format!(
+                "keyframe '{}' missing from the loaded model",
+                key.name
+            ));
             continue;
         };
         let mut q = Vec::with_capacity(fx.joints.len());
@@ -176,7 +181,10 @@ fn check_fixture(file: &Path) -> Result<Outcome, String> {
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
         if qerr.is_nan() || qerr > 1e-12 {
-            problems.push(format!("keyframe '{}' qpos {q:?}, expected {:?}", key.name, key.q));
+            problems.push(format!(
+                "keyframe '{}' qpos {q:?}, expected {:?}",
+                key.name, key.q
+            ));
             continue;
         }
         let got = kinematics::fk(&chain, &q[..]).to_homogeneous();
@@ -197,7 +205,11 @@ fn check_fixture(file: &Path) -> Result<Outcome, String> {
     if problems.is_empty() {
         Ok(Outcome::Passed(worst))
     } else {
-        Err(format!("{label} ({}):\n    {}", fx.model, problems.join("\n    ")))
+        Err(format!(
+            "{label} ({}):\n    {}",
+            fx.model,
+            problems.join("\n    ")
+        ))
     }
 }
 
@@ -276,10 +288,22 @@ fn fr3v2_matches_the_original_example() {
         [0.0, d7, 0.0, 0.0, 0.0, -1.0],
     ];
     let expected_home = Matrix4::new(
-        1.0, 0.0, 0.0, d7, //
-        0.0, -1.0, 0.0, 0.0, //
-        0.0, 0.0, -1.0, z567 - d_ee, //
-        0.0, 0.0, 0.0, 1.0,
+        1.0,
+        0.0,
+        0.0,
+        d7, //
+        0.0,
+        -1.0,
+        0.0,
+        0.0, //
+        0.0,
+        0.0,
+        -1.0,
+        z567 - d_ee, //
+        0.0,
+        0.0,
+        0.0,
+        1.0,
     );
 
     let path = manifest_dir().join("robots/fr3v2.xml");
@@ -305,7 +329,10 @@ fn fr3v2_matches_the_original_example() {
         assert!(err < 1e-12, "T_home off by {err:.3e}: got {home}");
         // q = 0 gives T_home.
         let at_zero = kinematics::fk(&chain, &[0.0; 7][..]).to_homogeneous();
-        assert!(max_abs_diff4(&at_zero, &expected_home) < 1e-12, "fk(0) = {at_zero}");
+        assert!(
+            max_abs_diff4(&at_zero, &expected_home) < 1e-12,
+            "fk(0) = {at_zero}"
+        );
     }
 
     // The home keyframe, exactly as the example's q_home (its FK is checked in the fixture test).

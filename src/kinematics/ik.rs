@@ -23,7 +23,12 @@ pub struct IkSettings {
 
 impl Default for IkSettings {
     fn default() -> Self {
-        IkSettings { damping: 1e-3, max_iterations: 200, tolerance: 1e-10, max_step: 0.5 }
+        IkSettings {
+            damping: 1e-3,
+            max_iterations: 200,
+            tolerance: 1e-10,
+            max_step: 0.5,
+        }
     }
 }
 
@@ -48,7 +53,11 @@ pub fn solve(
     settings: &IkSettings,
 ) -> IkSolution {
     let n = chain.dof();
-    let mut q: Vec<f64> = seed.iter().zip(q_min.iter().zip(q_max)).map(|(&v, (&lo, &hi))| v.clamp(lo, hi)).collect();
+    let mut q: Vec<f64> = seed
+        .iter()
+        .zip(q_min.iter().zip(q_max))
+        .map(|(&v, (&lo, &hi))| v.clamp(lo, hi))
+        .collect();
     let target_rotation = target.rotation.to_rotation_matrix().into_inner();
     let mut iterations = 0;
     loop {
@@ -59,7 +68,12 @@ pub fn solve(
         let dr = so3::log(&(target_rotation * r.transpose()));
         let e = Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z);
         if e.norm() < settings.tolerance || iterations >= settings.max_iterations {
-            return IkSolution { q, position_error: dp.norm(), orientation_error: dr.norm(), iterations };
+            return IkSolution {
+                q,
+                position_error: dp.norm(),
+                orientation_error: dr.norm(),
+                iterations,
+            };
         }
         iterations += 1;
         let jp = point_jacobian(&frames, n, &p);
@@ -69,11 +83,20 @@ pub fn solve(
         jac.fixed_rows_mut::<3>(3).copy_from(&jw);
         let damped = &jac * jac.transpose() + Matrix6::identity() * settings.damping;
         let Some(solve) = damped.cholesky() else {
-            return IkSolution { q, position_error: dp.norm(), orientation_error: dr.norm(), iterations };
+            return IkSolution {
+                q,
+                position_error: dp.norm(),
+                orientation_error: dr.norm(),
+                iterations,
+            };
         };
         let dq = jac.transpose() * solve.solve(&e);
         let largest = dq.amax();
-        let shrink = if largest > settings.max_step { settings.max_step / largest } else { 1.0 };
+        let shrink = if largest > settings.max_step {
+            settings.max_step / largest
+        } else {
+            1.0
+        };
         for j in 0..n {
             q[j] = (q[j] + shrink * dq[j]).clamp(q_min[j], q_max[j]);
         }

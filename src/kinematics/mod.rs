@@ -14,6 +14,6 @@ pub use chain::{Chain, ChainJoint, ChainLink};
 pub use fk::{Frames, fk, self_test, tree_fk, tree_fk_ee};
 pub use jacobian::{angular_jacobian, point_jacobian, space_jacobian};
 
+pub mod ik;
 #[cfg(test)]
 pub(crate) mod test_chain;
-pub mod ik;

@@ -13,11 +13,11 @@
 
 use nalgebra::{Matrix3xX, Vector3};
 
+use super::ScpSettings;
 use super::constraints::{Gradient, PathConstraint, PointKinematics};
 use super::interval::{IntervalPoint, IntervalRef};
 use super::layout::Layout;
 use super::quadrature::gauss_legendre;
-use super::ScpSettings;
 use crate::kinematics::point_jacobian;
 use crate::problem::Problem;
 
@@ -34,7 +34,13 @@ pub struct RowCoefficients {
 
 impl RowCoefficients {
     fn zeros(n: usize) -> Self {
-        RowCoefficients { q0: vec![0.0; n], qd0: vec![0.0; n], tau0: vec![0.0; n], tau1: vec![0.0; n], h: 0.0 }
+        RowCoefficients {
+            q0: vec![0.0; n],
+            qd0: vec![0.0; n],
+            tau0: vec![0.0; n],
+            tau1: vec![0.0; n],
+            h: 0.0,
+        }
     }
 
     /// Adds `scale · ∂g/∂(interval variables)` by the chain rule through the flow at `point`.
@@ -110,7 +116,11 @@ impl<'a> Discretizer<'a> {
     pub fn new(problem: &'a Problem, settings: &ScpSettings) -> Self {
         let constraints = PathConstraint::all(problem, settings);
         let n_groups = 1 + problem.orientation_windows.len();
-        let layout = Layout { nq: problem.nq(), n_nodes: problem.n_nodes, n_groups };
+        let layout = Layout {
+            nq: problem.nq(),
+            n_nodes: problem.n_nodes,
+            n_groups,
+        };
         let mut instances = Vec::new();
         for k in 0..layout.n_intervals() {
             for (c, constraint) in constraints.iter().enumerate() {
@@ -172,17 +182,28 @@ impl<'a> Discretizer<'a> {
                 let mut coefficients = RowCoefficients::zeros(n);
                 constraint.gradient(&at, &mut grad);
                 coefficients.add_chain(&point, &grad, 1.0);
-                path.push(PathRow { interval: k, constraint: c, sigma: point.sigma, value, coefficients });
+                path.push(PathRow {
+                    interval: k,
+                    constraint: c,
+                    sigma: point.sigma,
+                    value,
+                    coefficients,
+                });
             }
             // CTCS quadrature.
             for &(sigma, weight) in &self.quadrature {
                 let (point, at) = self.evaluate(&iv, sigma);
-                for constraint in self.constraints.iter().filter(|c| c.applies_on(self.problem, k)) {
+                for constraint in self
+                    .constraints
+                    .iter()
+                    .filter(|c| c.applies_on(self.problem, k))
+                {
                     let g = constraint.value(&at);
                     if g <= 0.0 {
                         continue;
                     }
-                    let (delta, coefficients) = &mut ctcs[constraint.ctcs_group() * l.n_intervals() + k];
+                    let (delta, coefficients) =
+                        &mut ctcs[constraint.ctcs_group() * l.n_intervals() + k];
                     // Δ = h Σ wᵢ max(0, gᵢ)²; ∂Δ/∂h gets the integrand itself.
                     *delta += iv.h * weight * g * g;
                     coefficients.h += weight * g * g;
@@ -211,10 +232,19 @@ impl<'a> Discretizer<'a> {
                 let q = &z[l.node(w.node)][..n];
                 let frames = crate::kinematics::Frames::new(chain, q);
                 let position = frames.ee.translation.vector;
-                WaypointPoint { position, jacobian: point_jacobian(&frames, n, &position) }
+                WaypointPoint {
+                    position,
+                    jacobian: point_jacobian(&frames, n, &position),
+                }
             })
             .collect();
-        Linearization { flows, defects, ctcs, path, waypoints }
+        Linearization {
+            flows,
+            defects,
+            ctcs,
+            path,
+            waypoints,
+        }
     }
 
     fn evaluate(&self, iv: &IntervalRef, sigma: f64) -> (IntervalPoint, PointKinematics) {
@@ -232,7 +262,9 @@ impl<'a> Discretizer<'a> {
         samples: &[(IntervalPoint, PointKinematics)],
     ) -> (IntervalPoint, PointKinematics, f64) {
         let values: Vec<f64> = samples.iter().map(|(_, at)| constraint.value(at)).collect();
-        let best = (0..values.len()).max_by(|&a, &b| values[a].total_cmp(&values[b])).unwrap_or(0);
+        let best = (0..values.len())
+            .max_by(|&a, &b| values[a].total_cmp(&values[b]))
+            .unwrap_or(0);
         let (point, at) = &samples[best];
         if best > 0 && best + 1 < values.len() {
             let (a, b, c) = (values[best - 1], values[best], values[best + 1]);

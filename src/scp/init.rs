@@ -22,7 +22,14 @@ pub fn initial_guess(problem: &Problem, layout: &Layout) -> InitialGuess {
     let mut nodes_q = Vec::with_capacity(problem.n_nodes);
     for k in 0..problem.n_nodes {
         let target = node_target(problem, k);
-        let solution = ik::solve(&problem.chain, &target, &seed, &limits.q_min, &limits.q_max, &settings);
+        let solution = ik::solve(
+            &problem.chain,
+            &target,
+            &seed,
+            &limits.q_min,
+            &limits.q_max,
+            &settings,
+        );
         seed = solution.q.clone();
         nodes_q.push(solution.q);
     }
@@ -33,7 +40,8 @@ pub fn initial_guess(problem: &Problem, layout: &Layout) -> InitialGuess {
     nodes_q[0] = start.clone();
     let [h_min, h_max] = problem.interval_bounds();
     let segments = layout.n_intervals() as f64;
-    let h = (problem.time.horizon_guess.min(problem.time.max_duration) / segments).clamp(h_min, h_max);
+    let h =
+        (problem.time.horizon_guess.min(problem.time.max_duration) / segments).clamp(h_min, h_max);
     let mut z = vec![0.0; layout.n_trajectory()];
     for k in 0..layout.n_intervals() {
         z[layout.h(k)] = h;
@@ -54,7 +62,10 @@ pub fn initial_guess(problem: &Problem, layout: &Layout) -> InitialGuess {
 /// positions and slerp of orientations in between.
 fn node_target(problem: &Problem, k: usize) -> Isometry3<f64> {
     let waypoints = &problem.waypoints;
-    let next = waypoints.iter().position(|w| w.node >= k).unwrap_or(waypoints.len() - 1);
+    let next = waypoints
+        .iter()
+        .position(|w| w.node >= k)
+        .unwrap_or(waypoints.len() - 1);
     let b = &waypoints[next];
     if next == 0 || b.node == k {
         return Isometry3::from_parts(Translation3::from(b.position), b.orientation);
@@ -62,7 +73,10 @@ fn node_target(problem: &Problem, k: usize) -> Isometry3<f64> {
     let a = &waypoints[next - 1];
     let s = (k - a.node) as f64 / (b.node - a.node) as f64;
     let position = a.position + (b.position - a.position) * s;
-    let orientation = a.orientation.try_slerp(&b.orientation, s, 1e-9).unwrap_or(b.orientation);
+    let orientation = a
+        .orientation
+        .try_slerp(&b.orientation, s, 1e-9)
+        .unwrap_or(b.orientation);
     Isometry3::from_parts(Translation3::from(position), orientation)
 }
 
@@ -75,7 +89,13 @@ fn consistent_motion(q: &[f64], h: f64, m: f64) -> (Vec<f64>, Vec<f64>) {
     let nodes = q.len();
     let intervals = nodes - 1;
     let size = 2 * intervals;
-    let velocity = |k: usize| if k == 0 || k == nodes - 1 { None } else { Some(k - 1) };
+    let velocity = |k: usize| {
+        if k == 0 || k == nodes - 1 {
+            None
+        } else {
+            Some(k - 1)
+        }
+    };
     let torque = |k: usize| (nodes - 2) + k;
     let mut a = DMatrix::zeros(size, size);
     let mut rhs = DVector::zeros(size);
@@ -96,7 +116,9 @@ fn consistent_motion(q: &[f64], h: f64, m: f64) -> (Vec<f64>, Vec<f64>) {
     }
     match a.lu().solve(&rhs) {
         Some(x) if x.iter().all(|v| v.is_finite()) => {
-            let qd = (0..nodes).map(|k| velocity(k).map_or(0.0, |v| x[v])).collect();
+            let qd = (0..nodes)
+                .map(|k| velocity(k).map_or(0.0, |v| x[v]))
+                .collect();
             let tau = (0..nodes).map(|k| x[torque(k)]).collect();
             (qd, tau)
         }

@@ -50,7 +50,11 @@ impl Layout {
 
     /// Index of state component i (0..n_state) of node k.
     pub fn state(&self, k: usize, i: usize) -> usize {
-        if i < 2 * self.nq { k * 3 * self.nq + i } else { self.y(i - 2 * self.nq, k) }
+        if i < 2 * self.nq {
+            k * 3 * self.nq + i
+        } else {
+            self.y(i - 2 * self.nq, k)
+        }
     }
 
     /// The slice range of node k's q (then q̇, τ follow).

@@ -32,7 +32,11 @@ const CTCS_SCALE: f64 = 1e-4;
 
 /// Solves `problem`, calling `observe` after every iteration. Never fails: how it ended is the
 /// solution's [`ScpStatus`].
-pub fn solve(problem: &Problem, settings: &ScpSettings, observe: &mut dyn FnMut(&IterationRecord)) -> Solution {
+pub fn solve(
+    problem: &Problem,
+    settings: &ScpSettings,
+    observe: &mut dyn FnMut(&IterationRecord),
+) -> Solution {
     let clock = Instant::now();
     let disc = Discretizer::new(problem, settings);
     let layout = disc.layout;
@@ -52,7 +56,11 @@ pub fn solve(problem: &Problem, settings: &ScpSettings, observe: &mut dyn FnMut(
     let mut records = Vec::new();
     let mut status = None;
     for iteration in 1..=settings.max_iterations {
-        let mut record = IterationRecord { iteration, trust_weight: weights.trust, ..Default::default() };
+        let mut record = IterationRecord {
+            iteration,
+            trust_weight: weights.trust,
+            ..Default::default()
+        };
         let t = Instant::now();
         subproblem.assemble(&disc, &z, &lin);
         record.ms_assemble = ms(t);
@@ -64,13 +72,22 @@ pub fn solve(problem: &Problem, settings: &ScpSettings, observe: &mut dyn FnMut(
         if !step.solved {
             observe(&record);
             records.push(record);
-            status = Some(ScpStatus::SubproblemFailed { clarabel_status: step.status });
+            status = Some(ScpStatus::SubproblemFailed {
+                clarabel_status: step.status,
+            });
             break;
         }
         let t = Instant::now();
         let candidate_lin = disc.linearize(&step.z);
         record.ms_discretize = ms(t);
-        let candidate_merit = self::merit(&disc, &subproblem, &candidate_lin, &step.z, &scales, &weights);
+        let candidate_merit = self::merit(
+            &disc,
+            &subproblem,
+            &candidate_lin,
+            &step.z,
+            &scales,
+            &weights,
+        );
         let predicted = merit - step.model_merit;
         let actual = merit - candidate_merit;
         record.cost = total_time(&layout, &step.z);
@@ -107,7 +124,8 @@ pub fn solve(problem: &Problem, settings: &ScpSettings, observe: &mut dyn FnMut(
             }
         } else if verdict == Verdict::Reject && weights.trust >= settings.trust_weight_bounds[1] {
             status = Some(ScpStatus::TrustRegionCollapsed {
-                violated: violation.unwrap_or_else(|| "nothing (feasible, but not stationary)".into()),
+                violated: violation
+                    .unwrap_or_else(|| "nothing (feasible, but not stationary)".into()),
             });
             break;
         }
@@ -115,9 +133,15 @@ pub fn solve(problem: &Problem, settings: &ScpSettings, observe: &mut dyn FnMut(
         merit = self::merit(&disc, &subproblem, &lin, &z, &scales, &weights);
     }
     let status = status.unwrap_or_else(|| ScpStatus::IterationLimit {
-        violated: violations(&disc, &subproblem, &lin, &z, settings).unwrap_or_else(|| "nothing (feasible, but not stationary)".into()),
+        violated: violations(&disc, &subproblem, &lin, &z, settings)
+            .unwrap_or_else(|| "nothing (feasible, but not stationary)".into()),
     });
-    Solution { status, nodes: node_trajectory(&layout, &z), iterations: records, ms_initial_guess }
+    Solution {
+        status,
+        nodes: node_trajectory(&layout, &z),
+        iterations: records,
+        ms_initial_guess,
+    }
 }
 
 fn ms(since: Instant) -> f64 {
@@ -153,12 +177,29 @@ fn scales(problem: &Problem, layout: &Layout) -> Scales {
 }
 
 /// The exact-penalty merit Φ = λ_cost t_f + λ_vc Σ |defect|/S + λ_vb Σ max(0, g).
-fn merit(disc: &Discretizer, sub: &Subproblem, lin: &Linearization, z: &[f64], scales: &Scales, w: &Weights) -> f64 {
+fn merit(
+    disc: &Discretizer,
+    sub: &Subproblem,
+    lin: &Linearization,
+    z: &[f64],
+    scales: &Scales,
+    w: &Weights,
+) -> f64 {
     let ns = disc.layout.n_state();
-    let defects: f64 = lin.defects.iter().enumerate().map(|(i, d)| d.abs() / scales.state[i % ns]).sum();
+    let defects: f64 = lin
+        .defects
+        .iter()
+        .enumerate()
+        .map(|(i, d)| d.abs() / scales.state[i % ns])
+        .sum();
     let path: f64 = lin.path.iter().map(|r| r.value.max(0.0)).sum();
-    let waypoints: f64 = waypoint_excess(disc, sub, lin).iter().map(|e| e.max(0.0)).sum();
-    w.cost * total_time(&disc.layout, z) + w.virtual_control * defects + w.buffer * (path + waypoints)
+    let waypoints: f64 = waypoint_excess(disc, sub, lin)
+        .iter()
+        .map(|e| e.max(0.0))
+        .sum();
+    w.cost * total_time(&disc.layout, z)
+        + w.virtual_control * defects
+        + w.buffer * (path + waypoints)
 }
 
 /// Distance beyond the solver's target radius, per waypoint (≤ 0 inside).
@@ -172,7 +213,13 @@ fn waypoint_excess(disc: &Discretizer, sub: &Subproblem, lin: &Linearization) ->
 }
 
 /// `None` if z is feasible to tolerance, else a description of the worst violation.
-fn violations(disc: &Discretizer, sub: &Subproblem, lin: &Linearization, z: &[f64], s: &ScpSettings) -> Option<String> {
+fn violations(
+    disc: &Discretizer,
+    sub: &Subproblem,
+    lin: &Linearization,
+    z: &[f64],
+    s: &ScpSettings,
+) -> Option<String> {
     let layout = &disc.layout;
     let _ = z;
     let mut worst: Option<(f64, String)> = None;
@@ -193,18 +240,35 @@ fn violations(disc: &Discretizer, sub: &Subproblem, lin: &Linearization, z: &[f6
             disc.problem.limits.qd_max[component - layout.nq]
         };
         if d.abs() / scale > s.tol_defect {
-            note(d.abs() / scale / s.tol_defect, format!("dynamics on interval {} (defect {:.2e})", i / ns, d.abs()));
+            note(
+                d.abs() / scale / s.tol_defect,
+                format!("dynamics on interval {} (defect {:.2e})", i / ns, d.abs()),
+            );
         }
     }
     for row in &lin.path {
         if row.value > s.tol_constraint {
             let what = disc.constraints[row.constraint].describe(disc.problem);
-            note(row.value / s.tol_constraint, format!("{what} on interval {} (by {:.3e})", row.interval, row.value));
+            note(
+                row.value / s.tol_constraint,
+                format!("{what} on interval {} (by {:.3e})", row.interval, row.value),
+            );
         }
     }
-    for (w, excess) in disc.problem.waypoints.iter().zip(waypoint_excess(disc, sub, lin)) {
+    for (w, excess) in disc
+        .problem
+        .waypoints
+        .iter()
+        .zip(waypoint_excess(disc, sub, lin))
+    {
         if excess > s.tol_constraint {
-            note(excess / s.tol_constraint, format!("waypoint '{}' at node {} (missed by {:.3e} m)", w.name, w.node, excess));
+            note(
+                excess / s.tol_constraint,
+                format!(
+                    "waypoint '{}' at node {} (missed by {:.3e} m)",
+                    w.name, w.node, excess
+                ),
+            );
         }
     }
     worst.map(|(_, what)| what)
@@ -218,7 +282,15 @@ fn node_trajectory(layout: &Layout, z: &[f64]) -> NodeTrajectory {
         time.push(time.last().copied().unwrap_or(0.0) + d);
     }
     let column = |offset: usize| -> Vec<Vec<f64>> {
-        (0..layout.n_nodes).map(|k| z[layout.node(k)][offset..offset + n].to_vec()).collect()
+        (0..layout.n_nodes)
+            .map(|k| z[layout.node(k)][offset..offset + n].to_vec())
+            .collect()
     };
-    NodeTrajectory { time, durations, q: column(0), qd: column(n), tau: column(2 * n) }
+    NodeTrajectory {
+        time,
+        durations,
+        q: column(0),
+        qd: column(n),
+        tau: column(2 * n),
+    }
 }

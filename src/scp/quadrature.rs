@@ -14,7 +14,13 @@ pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
                 p0 = p1;
                 p1 = p2;
             }
-            let pn = if n == 0 { 1.0 } else if n == 1 { x } else { p1 };
+            let pn = if n == 0 {
+                1.0
+            } else if n == 1 {
+                x
+            } else {
+                p1
+            };
             let pn1 = if n == 1 { 1.0 } else { p0 };
             derivative = n as f64 * (x * pn - pn1) / (x * x - 1.0);
             let step = pn / derivative;
@@ -41,7 +47,10 @@ mod tests {
             for degree in 0..2 * n {
                 let integral: f64 = rule.iter().map(|(x, w)| w * x.powi(degree as i32)).sum();
                 let exact = 1.0 / (degree as f64 + 1.0);
-                assert!((integral - exact).abs() < 1e-13, "n {n} degree {degree}: {integral}");
+                assert!(
+                    (integral - exact).abs() < 1e-13,
+                    "n {n} degree {degree}: {integral}"
+                );
             }
         }
     }

@@ -59,13 +59,24 @@ impl Pattern {
             colptr[c + 1] += colptr[c];
         }
         let coordinates = t.rows.iter().copied().zip(t.cols.iter().copied()).collect();
-        Pattern { n_rows, n_cols, colptr, rowval, slot, coordinates }
+        Pattern {
+            n_rows,
+            n_cols,
+            colptr,
+            rowval,
+            slot,
+            coordinates,
+        }
     }
 
     /// Whether `t` has exactly the coordinates this pattern was made from.
     pub fn matches(&self, t: &Triplets) -> bool {
         self.coordinates.len() == t.rows.len()
-            && self.coordinates.iter().zip(t.rows.iter().zip(&t.cols)).all(|(&(r, c), (&tr, &tc))| r == tr && c == tc)
+            && self
+                .coordinates
+                .iter()
+                .zip(t.rows.iter().zip(&t.cols))
+                .all(|(&(r, c), (&tr, &tc))| r == tr && c == tc)
     }
 
     /// The matrix with `t`'s values in this pattern (explicit zeros kept).
@@ -74,7 +85,13 @@ impl Pattern {
         for (i, &v) in t.vals.iter().enumerate() {
             nzval[self.slot[i]] += v;
         }
-        CscMatrix::new(self.n_rows, self.n_cols, self.colptr.clone(), self.rowval.clone(), nzval)
+        CscMatrix::new(
+            self.n_rows,
+            self.n_cols,
+            self.colptr.clone(),
+            self.rowval.clone(),
+            nzval,
+        )
     }
 }
 

@@ -13,7 +13,9 @@
 //! Rows and columns come in the same order every iteration, so the sparsity pattern is fixed.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
 
 use super::ScpSettings;
 use super::discretize::{Discretizer, Linearization, RowCoefficients};
@@ -160,7 +162,12 @@ impl Subproblem {
         for (r, row) in lin.path.iter().enumerate() {
             let mut cols = Vec::with_capacity(4 * n + 2);
             match disc.constraints[row.constraint].single_joint() {
-                Some(j) => cols.extend(single_joint_coefficients(&l, row.interval, j, &row.coefficients)),
+                Some(j) => cols.extend(single_joint_coefficients(
+                    &l,
+                    row.interval,
+                    j,
+                    &row.coefficients,
+                )),
                 None => push_coefficients(&mut cols, &l, row.interval, &row.coefficients),
             }
             let linear_at_reference: f64 = cols.iter().map(|&(c, v)| v * z[c]).sum();
@@ -196,18 +203,32 @@ impl Subproblem {
         self.n_nonneg = self.b.len() - self.n_zero;
         // Waypoint cones: (tol + b_w, p̄ + J(q − q̄) − p_w) ∈ SOC.
         for (w, (waypoint, at)) in problem.waypoints.iter().zip(&lin.waypoints).enumerate() {
-            self.row(&[(self.waypoint_base + w, -1.0)], self.waypoint_target(waypoint.tolerance));
+            self.row(
+                &[(self.waypoint_base + w, -1.0)],
+                self.waypoint_target(waypoint.tolerance),
+            );
             for axis in 0..3 {
-                let cols: Vec<(usize, f64)> =
-                    (0..n).map(|j| (l.q(waypoint.node, j), -at.jacobian[(axis, j)])).collect();
-                let jq: f64 = (0..n).map(|j| at.jacobian[(axis, j)] * z[l.q(waypoint.node, j)]).sum();
+                let cols: Vec<(usize, f64)> = (0..n)
+                    .map(|j| (l.q(waypoint.node, j), -at.jacobian[(axis, j)]))
+                    .collect();
+                let jq: f64 = (0..n)
+                    .map(|j| at.jacobian[(axis, j)] * z[l.q(waypoint.node, j)])
+                    .sum();
                 self.row(&cols, at.position[axis] - jq - waypoint.position[axis]);
             }
         }
     }
 
     /// `x_next − Σ cols − ν⁺ + ν⁻ = flow − Σ cols·z̄` for state component i of interval k.
-    fn dynamics_row(&mut self, k: usize, i: usize, next: usize, cols: &[(usize, f64)], flow: f64, z: &[f64]) {
+    fn dynamics_row(
+        &mut self,
+        k: usize,
+        i: usize,
+        next: usize,
+        cols: &[(usize, f64)],
+        flow: f64,
+        z: &[f64],
+    ) {
         let linear: f64 = cols.iter().map(|&(c, v)| v * z[c]).sum();
         let vc = self.vc_base + 2 * (k * self.layout.n_state() + i);
         let mut entries: Vec<(usize, f64)> = cols.iter().map(|&(c, v)| (c, -v)).collect();
@@ -259,8 +280,14 @@ impl Subproblem {
         }
         let p = diagonal(&p_diag);
         let n_soc = (n_rows - self.n_zero - self.n_nonneg) / 4;
-        let mut cones = vec![SupportedConeT::ZeroConeT(self.n_zero), SupportedConeT::NonnegativeConeT(self.n_nonneg)];
-        cones.extend(std::iter::repeat_n(SupportedConeT::SecondOrderConeT(4), n_soc));
+        let mut cones = vec![
+            SupportedConeT::ZeroConeT(self.n_zero),
+            SupportedConeT::NonnegativeConeT(self.n_nonneg),
+        ];
+        cones.extend(std::iter::repeat_n(
+            SupportedConeT::SecondOrderConeT(4),
+            n_soc,
+        ));
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
             .max_iter(self.max_iterations)
@@ -276,14 +303,19 @@ impl Subproblem {
             solved: false,
             iterations: 0,
         };
-        let Ok(settings) = settings else { return failed("bad settings") };
+        let Ok(settings) = settings else {
+            return failed("bad settings");
+        };
         let Ok(mut solver) = DefaultSolver::new(&p, &c, &a, &self.b, &cones, settings) else {
             return failed("rejected data");
         };
         solver.solve();
         let solution = &solver.solution;
         let status = format!("{:?}", solution.status);
-        let solved = matches!(solution.status, SolverStatus::Solved | SolverStatus::AlmostSolved);
+        let solved = matches!(
+            solution.status,
+            SolverStatus::Solved | SolverStatus::AlmostSolved
+        );
         if !solved {
             let mut step = failed(&status);
             step.iterations = solution.iterations;
@@ -309,7 +341,9 @@ impl Subproblem {
             .sum::<f64>()
             .sqrt();
         Step {
-            model_merit: weights.cost * cost + weights.virtual_control * virtual_control + weights.buffer * buffer,
+            model_merit: weights.cost * cost
+                + weights.virtual_control * virtual_control
+                + weights.buffer * buffer,
             z: candidate,
             virtual_control,
             buffer,
@@ -333,7 +367,12 @@ fn push_coefficients(cols: &mut Vec<(usize, f64)>, l: &Layout, k: usize, c: &Row
 }
 
 /// The entries of a row that involves joint j only (joint and velocity limits).
-fn single_joint_coefficients(l: &Layout, k: usize, j: usize, c: &RowCoefficients) -> [(usize, f64); 5] {
+fn single_joint_coefficients(
+    l: &Layout,
+    k: usize,
+    j: usize,
+    c: &RowCoefficients,
+) -> [(usize, f64); 5] {
     [
         (l.q(k, j), c.q0[j]),
         (l.qd(k, j), c.qd0[j]),

@@ -14,7 +14,12 @@ pub enum Verdict {
 }
 
 /// Decides on a candidate and returns the next trust weight.
-pub fn judge(settings: &ScpSettings, predicted: f64, actual: f64, trust_weight: f64) -> (Verdict, f64) {
+pub fn judge(
+    settings: &ScpSettings,
+    predicted: f64,
+    actual: f64,
+    trust_weight: f64,
+) -> (Verdict, f64) {
     let [lo, hi] = settings.trust_weight_bounds;
     let [reject, grow, shrink] = settings.rho;
     if !(predicted > 0.0) || !actual.is_finite() {
