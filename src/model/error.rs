@@ -34,7 +34,9 @@ impl ModelError {
     /// The file could not be read.
     pub fn io(file: &Path, err: &std::io::Error) -> Self {
         let hint = match err.kind() {
-            std::io::ErrorKind::NotFound => "check the path (relative paths start at the current directory, or at the including file for <include>)",
+            std::io::ErrorKind::NotFound => {
+                "check the path (relative paths start at the current directory, or at the including file for <include>)"
+            }
             std::io::ErrorKind::PermissionDenied => "make the file readable",
             _ => "check that the path names a readable text file",
         };

@@ -146,16 +146,31 @@ pub struct Geom {
 /// Shape of a [`Geom`]; lengths in metres.
 #[derive(Clone, Debug, PartialEq)]
 pub enum GeomShape {
-    Sphere { radius: f64 },
+    Sphere {
+        radius: f64,
+    },
     /// Along local z, between z = −half_length and z = +half_length.
-    Capsule { radius: f64, half_length: f64 },
+    Capsule {
+        radius: f64,
+        half_length: f64,
+    },
     /// Along local z, between z = −half_length and z = +half_length.
-    Cylinder { radius: f64, half_length: f64 },
-    Box { half_extents: Vector3<f64> },
-    Ellipsoid { radii: Vector3<f64> },
+    Cylinder {
+        radius: f64,
+        half_length: f64,
+    },
+    Box {
+        half_extents: Vector3<f64>,
+    },
+    Ellipsoid {
+        radii: Vector3<f64>,
+    },
     Plane,
     /// A mesh, by its file path as written (resolved relative to the model when possible).
-    Mesh { file: Option<PathBuf>, scale: Vector3<f64> },
+    Mesh {
+        file: Option<PathBuf>,
+        scale: Vector3<f64>,
+    },
 }
 
 /// A named frame fixed to a body (MJCF `<site>`).
