@@ -147,7 +147,7 @@ pub(super) fn scan(path: &Path, text: &str) -> Result<RawRobot, ModelError> {
             "a URDF file holds one <robot name=\"...\"> element with links and joints",
         ));
     }
-    let doc = Document::parse(text).map_err(|e| xml_error(path, &e))?;
+    let doc = Document::parse(text).map_err(|e| xml_error(path, text, &e))?;
     let robot = doc.root_element();
     let scanner = Scanner {
         path,
@@ -219,11 +219,13 @@ fn is_version_1_2(robot: Node) -> bool {
 }
 
 /// A roxmltree parse error as a [`ModelError`].
-fn xml_error(path: &Path, err: &roxmltree::Error) -> ModelError {
+fn xml_error(path: &Path, text: &str, err: &roxmltree::Error) -> ModelError {
     use roxmltree::Error as E;
     match err {
         E::UnexpectedEndOfStream | E::UnclosedRootNode => {
+            let (line, column) = end_position(text);
             ModelError::new(path, "the file ends inside an element")
+                .at(line, column)
                 .with_hint("the file looks truncated: close every element, ending with </robot>")
         }
         E::NoRootNode => ModelError::new(path, "the file holds no XML element")
@@ -235,6 +237,15 @@ fn xml_error(path: &Path, err: &roxmltree::Error) -> ModelError {
                 .with_hint("fix the XML syntax at this position")
         }
     }
+}
+
+/// The 1-based line and column just past the end of `text`.
+fn end_position(text: &str) -> Pos {
+    let last_line = text.rsplit('\n').next().unwrap_or_default();
+    let line = text.matches('\n').count() + 1;
+    let column = last_line.chars().count() + 1;
+    let clamp = |n: usize| u32::try_from(n).unwrap_or(u32::MAX);
+    (clamp(line), clamp(column))
 }
 
 /// `link 'name'`, `joint 'name'`, or `<tag>` for an element without a name.
@@ -360,9 +371,10 @@ impl Scanner<'_, '_> {
         if valid {
             return Ok(());
         }
-        let expected = match count {
-            1 => "a number".to_owned(),
-            n => format!("{n} numbers separated by spaces"),
+        let expected = match value {
+            Limit => "a number (or inf for no limit)".to_owned(),
+            _ if count == 1 => "a finite number".to_owned(),
+            _ => format!("{count} finite numbers separated by spaces"),
         };
         let p = self.doc.text_pos_at(attr.range().start);
         Err(ModelError::new(
