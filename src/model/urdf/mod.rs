@@ -1,7 +1,7 @@
 //! URDF ⇒ [`RobotModel`], on urdf-rs, with the checks and tree validation urdf-rs leaves out.
 //!
-//! Three passes: [`xml`] (roxmltree) checks the document and records element positions, urdf-rs
-//! reads it, [`tree`] validates the link tree and orders it. The conventions are URDF's
+//! Three passes: `xml` (roxmltree) checks the document and records element positions, urdf-rs
+//! reads it, `tree` validates the link tree and orders it. The conventions are URDF's
 //! (<http://wiki.ros.org/urdf/XML>): a link's frame is its parent joint's frame, placed by the
 //! joint `<origin>` with R = Rz(yaw)·Ry(pitch)·Rx(roll) (or URDF 1.1 `quat_xyzw`, which urdf-rs
 //! turns into rpy), so joint axes are in the child link's frame and every joint at zero gives the
@@ -43,7 +43,6 @@ pub fn parse(path: &Path, text: &str) -> Result<RobotModel, ModelError> {
         .zip(&raw.joints)
         .map(|(joint, raw_joint)| convert_joint(path, joint, raw_joint))
         .collect::<Result<Vec<_>, _>>()?;
-    check_mimics(path, &robot, &raw)?;
 
     let mut body_of_link = vec![0; robot.links.len()];
     for (body, &link) in tree.order.iter().enumerate() {
@@ -82,27 +81,6 @@ pub fn parse(path: &Path, text: &str) -> Result<RobotModel, ModelError> {
         bodies,
         keyframes: Vec::new(),
     })
-}
-
-/// Every `<mimic joint>` names a joint of the robot.
-fn check_mimics(
-    path: &Path,
-    robot: &urdf_rs::Robot,
-    raw: &xml::RawRobot,
-) -> Result<(), ModelError> {
-    for (joint, raw_joint) in robot.joints.iter().zip(&raw.joints) {
-        let Some(mimic) = &joint.mimic else { continue };
-        if !robot.joints.iter().any(|j| j.name == mimic.joint) {
-            return Err(ModelError::new(
-                path,
-                format!("mimics joint '{}', which does not exist", mimic.joint),
-            )
-            .at(raw_joint.pos.0, raw_joint.pos.1)
-            .in_element(format!("joint '{}'", joint.name))
-            .with_hint("name an existing joint in <mimic joint=\"...\">"));
-        }
-    }
-    Ok(())
 }
 
 /// A joint origin, inertial or geometry `<origin>` as a pose.

@@ -383,13 +383,6 @@ fn mimic_names_the_mimicked_joint() {
 }
 
 #[test]
-fn mimicking_an_unknown_joint_is_an_error() {
-    let e = err(&revolute(&format!(r#"{LIMIT}<mimic joint="ghost"/>"#)));
-    assert!(e.message.contains("'ghost', which does not exist"), "{e}");
-    assert_eq!(e.element.as_deref(), Some("joint 'j'"));
-}
-
-#[test]
 fn joints_inside_transmission_and_ros2_control_are_not_joints() {
     let model = ok(&format!(
         r#"{}
