@@ -80,6 +80,15 @@ pub struct PathRow {
     pub coefficients: RowCoefficients,
 }
 
+/// One linearised path constraint at a node: `value + grad · (x_k − x̄_k) ≤ 0`.
+#[derive(Clone, Debug)]
+pub struct NodeRow {
+    pub node: usize,
+    pub constraint: usize,
+    pub value: f64,
+    pub gradient: Gradient,
+}
+
 /// End-effector position at a waypoint's node and its Jacobian.
 #[derive(Clone, Debug)]
 pub struct WaypointPoint {
@@ -92,12 +101,24 @@ pub struct WaypointPoint {
 pub struct Linearization {
     /// Interval flows at σ = 1 (end state and its derivatives), one per interval.
     pub flows: Vec<IntervalPoint>,
-    /// `x_{k+1} − F(z)` per interval and state component (q, q̇, y).
+    /// `x_{k+1} − F(z)` per interval and state component (q, q̇); the CTCS integrators are
+    /// exact by construction ([`Discretizer::integrate_ctcs`]).
     pub defects: Vec<f64>,
     /// CTCS increments Δ_{g,k} (index g·(N−1) + k) and their gradients.
     pub ctcs: Vec<(f64, RowCoefficients)>,
     pub path: Vec<PathRow>,
+    /// Kinematic constraints at the nodes: an interval's worst point can only hold one place,
+    /// and constraints often bind at both ends of an interval at once.
+    pub nodes: Vec<NodeRow>,
     pub waypoints: Vec<WaypointPoint>,
+}
+
+impl Linearization {
+    /// Σ max(0, g) over every path and node row: the violation the merit penalises.
+    pub fn path_violation(&self) -> f64 {
+        self.path.iter().map(|r| r.value.max(0.0)).sum::<f64>()
+            + self.nodes.iter().map(|r| r.value.max(0.0)).sum::<f64>()
+    }
 }
 
 /// Discretises and linearises trajectories of one problem.
@@ -107,6 +128,8 @@ pub struct Discretizer<'a> {
     pub constraints: Vec<PathConstraint>,
     /// (interval, constraint) pairs that get a path row, in row order.
     pub instances: Vec<(usize, usize)>,
+    /// (node, constraint) pairs that get a node row, in row order.
+    pub node_instances: Vec<(usize, usize)>,
     inv_inertia: Vec<f64>,
     scan: usize,
     quadrature: Vec<(f64, f64)>,
@@ -129,11 +152,20 @@ impl<'a> Discretizer<'a> {
                 }
             }
         }
+        let mut node_instances = Vec::new();
+        for k in 0..layout.n_nodes {
+            for (c, constraint) in constraints.iter().enumerate() {
+                if constraint.applies_at_node(problem, k) {
+                    node_instances.push((k, c));
+                }
+            }
+        }
         Discretizer {
             problem,
             layout,
             constraints,
             instances,
+            node_instances,
             inv_inertia: problem.inertia.iter().map(|i| 1.0 / i).collect(),
             scan: settings.scan_points,
             quadrature: gauss_legendre(settings.quadrature_points),
@@ -212,7 +244,7 @@ impl<'a> Discretizer<'a> {
                 }
             }
         }
-        let mut defects = Vec::with_capacity(l.n_intervals() * l.n_state());
+        let mut defects = Vec::with_capacity(l.n_intervals() * 2 * n);
         for (k, flow) in flows.iter().enumerate() {
             for j in 0..n {
                 defects.push(z[l.q(k + 1, j)] - flow.q[j]);
@@ -220,8 +252,19 @@ impl<'a> Discretizer<'a> {
             for j in 0..n {
                 defects.push(z[l.qd(k + 1, j)] - flow.qd[j]);
             }
-            for g in 0..l.n_groups {
-                defects.push(z[l.y(g, k + 1)] - z[l.y(g, k)] - ctcs[g * l.n_intervals() + k].0);
+        }
+        let mut nodes = Vec::with_capacity(self.node_instances.len());
+        let mut cached: Option<(usize, PointKinematics)> = None;
+        for &(k, c) in &self.node_instances {
+            if cached.as_ref().is_none_or(|(node, _)| *node != k) {
+                let x = &z[l.node(k)];
+                cached = Some((k, PointKinematics::new(chain, &x[..n], &x[n..2 * n])));
+            }
+            if let Some((_, at)) = &cached {
+                let constraint = &self.constraints[c];
+                let mut gradient = Gradient::zeros(n);
+                constraint.gradient(at, &mut gradient);
+                nodes.push(NodeRow { node: k, constraint: c, value: constraint.value(at), gradient });
             }
         }
         let waypoints = self
@@ -243,7 +286,19 @@ impl<'a> Discretizer<'a> {
             defects,
             ctcs,
             path,
+            nodes,
             waypoints,
+        }
+    }
+
+    /// Sets the CTCS integrators of z to the exact running integrals of its violations.
+    pub fn integrate_ctcs(&self, lin: &Linearization, z: &mut [f64]) {
+        let l = &self.layout;
+        for g in 0..l.n_groups {
+            z[l.y(g, 0)] = 0.0;
+            for k in 0..l.n_intervals() {
+                z[l.y(g, k + 1)] = z[l.y(g, k)] + lin.ctcs[g * l.n_intervals() + k].0;
+            }
         }
     }
 

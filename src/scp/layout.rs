@@ -1,8 +1,7 @@
 //! Where each quantity lives in the solver's vectors.
 //!
 //! The trajectory vector z holds, node by node, `[q; q̇; τ]` (3·nq values), then the N − 1
-//! interval durations h, then the CTCS integrator states y (one per group and node). The node
-//! state x_k = [q_k; q̇_k; y_k] is what the dynamics propagate.
+//! interval durations h, then the CTCS integrator states y (one per group and node).
 
 /// Index arithmetic for one problem size.
 #[derive(Clone, Copy, Debug)]
@@ -14,11 +13,6 @@ pub struct Layout {
 }
 
 impl Layout {
-    /// Components of the node state x = [q; q̇; y].
-    pub fn n_state(&self) -> usize {
-        2 * self.nq + self.n_groups
-    }
-
     pub fn n_intervals(&self) -> usize {
         self.n_nodes - 1
     }
@@ -46,15 +40,6 @@ impl Layout {
 
     pub fn y(&self, g: usize, k: usize) -> usize {
         self.n_nodes * 3 * self.nq + self.n_intervals() + g * self.n_nodes + k
-    }
-
-    /// Index of state component i (0..n_state) of node k.
-    pub fn state(&self, k: usize, i: usize) -> usize {
-        if i < 2 * self.nq {
-            k * 3 * self.nq + i
-        } else {
-            self.y(i - 2 * self.nq, k)
-        }
     }
 
     /// The slice range of node k's q (then q̇, τ follow).

@@ -2,6 +2,7 @@
 //! constraint satisfaction (CTCS), convex subproblems solved by Clarabel.
 
 mod constraints;
+mod correction;
 mod discretize;
 mod init;
 mod interval;
@@ -27,8 +28,6 @@ use crate::problem::Problem;
 
 /// Largest factor the penalty weights may grow to, relative to their initial values.
 const PENALTY_GROWTH_LIMIT: f64 = 1e4;
-/// Scale of CTCS integrator defects (units²·s).
-const CTCS_SCALE: f64 = 1e-4;
 
 /// Solves `problem`, calling `observe` after every iteration. Never fails: how it ended is the
 /// solution's [`ScpStatus`].
@@ -42,8 +41,10 @@ pub fn solve(
     let layout = disc.layout;
     let guess = init::initial_guess(problem, &layout);
     let ms_initial_guess = ms(clock);
-    let scales = scales(problem, &layout);
+    let mut scales = scales(problem, &layout);
+    let inv_inertia: Vec<f64> = problem.inertia.iter().map(|i| 1.0 / i).collect();
     let mut subproblem = Subproblem::new(&disc, settings, &guess.start);
+    let start = guess.start.clone();
     let mut weights = Weights {
         cost: settings.lam_cost,
         virtual_control: settings.lam_vc,
@@ -52,6 +53,7 @@ pub fn solve(
     };
     let mut z = guess.z;
     let mut lin = disc.linearize(&z);
+    disc.integrate_ctcs(&lin, &mut z);
     let mut merit = self::merit(&disc, &subproblem, &lin, &z, &scales, &weights);
     let mut records = Vec::new();
     let mut status = None;
@@ -61,6 +63,11 @@ pub fn solve(
             trust_weight: weights.trust,
             ..Default::default()
         };
+        // The durations' trust region is relative: the time-scaling error of the linearisation
+        // grows with δh/h.
+        for k in 0..layout.n_intervals() {
+            scales.trajectory[layout.h(k)] = z[layout.h(k)];
+        }
         let t = Instant::now();
         subproblem.assemble(&disc, &z, &lin);
         record.ms_assemble = ms(t);
@@ -78,7 +85,19 @@ pub fn solve(
             break;
         }
         let t = Instant::now();
-        let candidate_lin = disc.linearize(&step.z);
+        let mut candidate = step.z.clone();
+        if settings.second_order_correction {
+            let limits = &problem.limits;
+            let bounds = correction::NodeBounds {
+                q_min: &limits.q_min,
+                q_max: &limits.q_max,
+                qd_max: &limits.qd_max,
+                tau_max: &limits.tau_max,
+            };
+            correction::project_onto_dynamics(&layout, &mut candidate, &scales.trajectory, &inv_inertia, &start, &bounds);
+        }
+        let candidate_lin = disc.linearize(&candidate);
+        disc.integrate_ctcs(&candidate_lin, &mut candidate);
         record.ms_discretize = ms(t);
         let candidate_merit = self::merit(
             &disc,
@@ -101,7 +120,7 @@ pub fn solve(
         let (verdict, next_trust) = trust_region::judge(settings, predicted, actual, weights.trust);
         record.accepted = verdict == Verdict::Accept;
         if record.accepted {
-            z = step.z;
+            z = candidate;
             lin = candidate_lin;
         }
         observe(&record);
@@ -166,13 +185,12 @@ fn scales(problem: &Problem, layout: &Layout) -> Scales {
             trajectory[layout.tau(k, j)] = limits.tau_max[j];
         }
     }
-    let [_, h_max] = problem.interval_bounds();
+    let [h_min, _] = problem.interval_bounds();
     for k in 0..layout.n_intervals() {
-        trajectory[layout.h(k)] = h_max;
+        trajectory[layout.h(k)] = h_min;
     }
     let mut state: Vec<f64> = (0..n).map(range).collect();
     state.extend(limits.qd_max.iter());
-    state.extend(std::iter::repeat_n(CTCS_SCALE, layout.n_groups));
     Scales { trajectory, state }
 }
 
@@ -185,18 +203,32 @@ fn merit(
     scales: &Scales,
     w: &Weights,
 ) -> f64 {
-    let ns = disc.layout.n_state();
+    let ns = 2 * disc.layout.nq;
     let defects: f64 = lin
         .defects
         .iter()
         .enumerate()
         .map(|(i, d)| d.abs() / scales.state[i % ns])
         .sum();
-    let path: f64 = lin.path.iter().map(|r| r.value.max(0.0)).sum();
+    let path: f64 = lin.path_violation()
+        + lin.ctcs.iter().map(|(delta, _)| (delta - sub.ctcs_epsilon()).max(0.0)).sum::<f64>();
     let waypoints: f64 = waypoint_excess(disc, sub, lin)
         .iter()
         .map(|e| e.max(0.0))
         .sum();
+    if std::env::var("TRAJOPT_DEBUG").is_ok() {
+        let nq = disc.layout.nq;
+        let (mut dq, mut dv, dy) = (0.0, 0.0, 0.0);
+        for (i, d) in lin.defects.iter().enumerate() {
+            let c = i % ns;
+            let v = d.abs() / scales.state[c];
+            if c < nq { dq += v } else { dv += v }
+        }
+        let mut worst: Vec<_> = lin.path.iter().filter(|r| r.value > 0.0).map(|r| (r.value, disc.constraints[r.constraint].describe(disc.problem), r.interval, r.sigma)).collect();
+        worst.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for w in worst.iter().take(3) { eprintln!("      {:.3e} {} k{} σ{:.3}", w.0, w.1, w.2, w.3); }
+        eprintln!("   merit: t {:.6} dq {dq:.3e} dv {dv:.3e} dy {dy:.3e} path {path:.3e} wp {waypoints:.3e}", total_time(&disc.layout, z));
+    }
     w.cost * total_time(&disc.layout, z)
         + w.virtual_control * defects
         + w.buffer * (path + waypoints)
@@ -228,12 +260,9 @@ fn violations(
             worst = Some((amount, what));
         }
     };
-    let ns = layout.n_state();
+    let ns = 2 * layout.nq;
     for (i, d) in lin.defects.iter().enumerate() {
         let component = i % ns;
-        if component >= 2 * layout.nq {
-            continue; // CTCS integrators: implied by the path rows below
-        }
         let scale = if component < layout.nq {
             0.5 * (disc.problem.limits.q_max[component] - disc.problem.limits.q_min[component])
         } else {
@@ -253,6 +282,12 @@ fn violations(
                 row.value / s.tol_constraint,
                 format!("{what} on interval {} (by {:.3e})", row.interval, row.value),
             );
+        }
+    }
+    for row in &lin.nodes {
+        if row.value > s.tol_constraint {
+            let what = disc.constraints[row.constraint].describe(disc.problem);
+            note(row.value / s.tol_constraint, format!("{what} at node {} (by {:.3e})", row.node, row.value));
         }
     }
     for (w, excess) in disc

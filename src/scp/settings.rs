@@ -39,6 +39,9 @@ pub struct ScpSettings {
     pub scan_points: usize,
     /// Gauss–Legendre points per node interval of the CTCS quadrature. Default 8.
     pub quadrature_points: usize,
+    /// Project each candidate onto the exact dynamics for its interval durations before judging
+    /// it (second-order correction). Default true.
+    pub second_order_correction: bool,
     /// Clarabel iteration limit per subproblem. Default 100.
     pub clarabel_max_iterations: u32,
 }
@@ -47,7 +50,7 @@ impl Default for ScpSettings {
     fn default() -> Self {
         ScpSettings {
             max_iterations: 60,
-            lam_cost: 1.0,
+            lam_cost: 10.0,
             lam_vc: 400.0,
             lam_vb: 100.0,
             trust_weight: 1.0,
@@ -61,6 +64,7 @@ impl Default for ScpSettings {
             margin_angle: 1e-3,
             scan_points: 16,
             quadrature_points: 8,
+            second_order_correction: true,
             clarabel_max_iterations: 100,
         }
     }

@@ -4,7 +4,8 @@
 //! minimise  λ_cost Σ h_k + λ_vc Σ |ν|/S + λ_vb Σ b + w Σ ((z − z̄)/S)²
 //! subject to  x_{k+1} = F(z̄) + ∇F (z − z̄) + ν           dynamics (multiple shooting), ν = ν⁺ − ν⁻
 //!             g(z̄) + ∇g (z − z̄) ≤ b_r, b_r ≥ 0           path constraints at their worst points
-//!             y_{g,k+1} − y_{g,k} ≤ ε,  y_{g,0} = 0         CTCS integrators
+//!             y_{g,k+1} = y_{g,k} + Δ(z̄) + ∇Δ (z − z̄)      CTCS integrators, y_{g,0} = 0
+//!             y_{g,k+1} − y_{g,k} ≤ ε + b_{g,k}, b ≥ 0      CTCS budget per interval
 //!             ‖p(q̄) + J (q − q̄) − p_w‖ ≤ tol_w + b_w       waypoints (second-order cones)
 //!             q₀ = q_start, q̇₀ = 0, q̇_{N−1} = 0            boundary conditions
 //!             box bounds on q, q̇, τ at nodes; h_min ≤ h ≤ h_max; Σ h ≤ T_max
@@ -37,7 +38,7 @@ pub struct Weights {
 pub struct Scales {
     /// One per entry of the trajectory vector z (0 ⇒ not in the trust region).
     pub trajectory: Vec<f64>,
-    /// One per state component (q, q̇, y) for the dynamics defects.
+    /// One per state component (q, q̇) for the dynamics defects.
     pub state: Vec<f64>,
 }
 
@@ -63,6 +64,7 @@ pub struct Subproblem {
     n_vars: usize,
     vc_base: usize,
     buffer_base: usize,
+    ctcs_base: usize,
     waypoint_base: usize,
     a: Triplets,
     a_pattern: Option<Pattern>,
@@ -80,13 +82,15 @@ impl Subproblem {
     pub fn new(disc: &Discretizer, settings: &ScpSettings, start: &[f64]) -> Self {
         let layout = disc.layout;
         let vc_base = layout.n_trajectory();
-        let buffer_base = vc_base + 2 * layout.n_intervals() * layout.n_state();
-        let waypoint_base = buffer_base + disc.instances.len();
+        let buffer_base = vc_base + 2 * layout.n_intervals() * 2 * layout.nq;
+        let ctcs_base = buffer_base + disc.instances.len() + disc.node_instances.len();
+        let waypoint_base = ctcs_base + layout.n_groups * layout.n_intervals();
         Subproblem {
             layout,
             n_vars: waypoint_base + disc.problem.waypoints.len(),
             vc_base,
             buffer_base,
+            ctcs_base,
             waypoint_base,
             a: Triplets::default(),
             a_pattern: None,
@@ -98,6 +102,11 @@ impl Subproblem {
             margin: settings.margin_distance,
             start: start.to_vec(),
         }
+    }
+
+    /// The CTCS budget ε per interval.
+    pub fn ctcs_epsilon(&self) -> f64 {
+        self.epsilon
     }
 
     /// Number of variables and constraint rows.
@@ -142,9 +151,16 @@ impl Subproblem {
             }
             for g in 0..l.n_groups {
                 let (delta, coefficients) = &lin.ctcs[g * l.n_intervals() + k];
-                let mut cols = vec![(l.y(g, k), 1.0)];
+                // y_{k+1} − y_k − ∇Δ·z = Δ(z̄) − ∇Δ·z̄ (exact integral: no virtual control)
+                let mut cols = Vec::with_capacity(4 * n + 3);
                 push_coefficients(&mut cols, &l, k, coefficients);
-                self.dynamics_row(k, 2 * n + g, l.y(g, k + 1), &cols, z[l.y(g, k)] + delta, z);
+                let linear: f64 = cols.iter().map(|&(c, v)| v * z[c]).sum();
+                for entry in &mut cols {
+                    entry.1 = -entry.1;
+                }
+                cols.push((l.y(g, k + 1), 1.0));
+                cols.push((l.y(g, k), -1.0));
+                self.row(&cols, delta - linear);
             }
         }
         for j in 0..n {
@@ -174,9 +190,20 @@ impl Subproblem {
             cols.push((self.buffer_base + r, -1.0));
             self.row(&cols, linear_at_reference - row.value);
         }
+        for (r, row) in lin.nodes.iter().enumerate() {
+            let mut cols = Vec::with_capacity(2 * n + 1);
+            for j in 0..n {
+                cols.push((l.q(row.node, j), row.gradient.q[j]));
+                cols.push((l.qd(row.node, j), row.gradient.qd[j]));
+            }
+            let linear_at_reference: f64 = cols.iter().map(|&(c, v)| v * z[c]).sum();
+            cols.push((self.buffer_base + lin.path.len() + r, -1.0));
+            self.row(&cols, linear_at_reference - row.value);
+        }
         for g in 0..l.n_groups {
             for k in 0..l.n_intervals() {
-                self.row(&[(l.y(g, k + 1), 1.0), (l.y(g, k), -1.0)], self.epsilon);
+                let buffer = self.ctcs_base + g * l.n_intervals() + k;
+                self.row(&[(l.y(g, k + 1), 1.0), (l.y(g, k), -1.0), (buffer, -1.0)], self.epsilon);
             }
         }
         let limits = &problem.limits;
@@ -219,7 +246,8 @@ impl Subproblem {
         }
     }
 
-    /// `x_next − Σ cols − ν⁺ + ν⁻ = flow − Σ cols·z̄` for state component i of interval k.
+    /// `x_next − Σ cols − ν⁺ + ν⁻ = flow − Σ cols·z̄` for state component i (q then q̇) of
+    /// interval k.
     fn dynamics_row(
         &mut self,
         k: usize,
@@ -230,7 +258,7 @@ impl Subproblem {
         z: &[f64],
     ) {
         let linear: f64 = cols.iter().map(|&(c, v)| v * z[c]).sum();
-        let vc = self.vc_base + 2 * (k * self.layout.n_state() + i);
+        let vc = self.vc_base + 2 * (k * 2 * self.layout.nq + i);
         let mut entries: Vec<(usize, f64)> = cols.iter().map(|&(c, v)| (c, -v)).collect();
         entries.push((next, 1.0));
         entries.push((vc, -1.0));
@@ -269,8 +297,8 @@ impl Subproblem {
         }
         for k in 0..l.n_intervals() {
             c[l.h(k)] += weights.cost;
-            for i in 0..l.n_state() {
-                let vc = self.vc_base + 2 * (k * l.n_state() + i);
+            for i in 0..2 * l.nq {
+                let vc = self.vc_base + 2 * (k * 2 * l.nq + i);
                 c[vc] = weights.virtual_control / scales.state[i];
                 c[vc + 1] = weights.virtual_control / scales.state[i];
             }
@@ -289,9 +317,11 @@ impl Subproblem {
             n_soc,
         ));
         let settings = DefaultSettingsBuilder::default()
-            .verbose(false)
+            .verbose(std::env::var("CLARABEL_VERBOSE").is_ok())
             .max_iter(self.max_iterations)
             .presolve_enable(false)
+            .iterative_refinement_enable(std::env::var("NO_REFINE").is_err())
+            .equilibrate_enable(std::env::var("NO_EQ").is_err())
             .build();
         let failed = |status: &str| Step {
             z: z.to_vec(),
@@ -306,10 +336,15 @@ impl Subproblem {
         let Ok(settings) = settings else {
             return failed("bad settings");
         };
+        let t0 = std::time::Instant::now();
         let Ok(mut solver) = DefaultSolver::new(&p, &c, &a, &self.b, &cones, settings) else {
             return failed("rejected data");
         };
         solver.solve();
+        if std::env::var("TRAJOPT_DEBUG").is_ok() {
+            eprintln!("   setup {:.2} ms solve {:.2} ms ({:?})", t0.elapsed().as_secs_f64()*1e3 - solver.solution.solve_time*1e3, solver.solution.solve_time*1e3, ());
+            eprintln!("   size: {} vars, {} rows, nnz A {}, zero {}, nn {}", self.n_vars, n_rows, a.nnz(), self.n_zero, self.n_nonneg);
+        }
         let solution = &solver.solution;
         let status = format!("{:?}", solution.status);
         let solved = matches!(
@@ -325,8 +360,8 @@ impl Subproblem {
         let candidate = x[..l.n_trajectory()].to_vec();
         let mut virtual_control = 0.0;
         for k in 0..l.n_intervals() {
-            for i in 0..l.n_state() {
-                let vc = self.vc_base + 2 * (k * l.n_state() + i);
+            for i in 0..2 * l.nq {
+                let vc = self.vc_base + 2 * (k * 2 * l.nq + i);
                 virtual_control += (x[vc].max(0.0) + x[vc + 1].max(0.0)) / scales.state[i];
             }
         }

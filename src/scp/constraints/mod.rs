@@ -145,6 +145,18 @@ impl PathConstraint {
         }
     }
 
+    /// Whether the constraint gets a row of its own at node k: every kinematic constraint at
+    /// every node it covers (limits are node boxes already).
+    pub fn applies_at_node(&self, problem: &Problem, k: usize) -> bool {
+        match self {
+            PathConstraint::Orientation(w) => {
+                let window = &problem.orientation_windows[w.window];
+                window.start <= k && k <= window.end
+            }
+            _ => self.single_joint().is_none(),
+        }
+    }
+
     /// The CTCS group: 0 for constraints over the whole horizon, 1 + w for window w.
     pub fn ctcs_group(&self) -> usize {
         match self {
