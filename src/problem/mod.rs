@@ -4,9 +4,27 @@
 //! metres, seconds), defaults applied, everything validated. The file format lives in `file.rs`
 //! and only `resolve.rs` turns one into the other.
 
+mod error;
+pub mod file;
+pub mod resolve;
+
+use std::path::Path;
+
 use nalgebra::{UnitQuaternion, Vector3};
 
 use crate::kinematics::Chain;
+use crate::scp::ScpSettings;
+
+pub use error::ProblemError;
+pub use resolve::{ParsedProblem, parse, resolve};
+
+/// Reads the problem file at `path`, loads its robot model (relative to the file) and resolves
+/// both into a [`Problem`] and its solver settings.
+pub fn load(path: &Path) -> Result<(Problem, ScpSettings), ProblemError> {
+    let parsed = resolve::read(path)?;
+    let model = resolve::load_model(&parsed)?;
+    resolve::resolve(&parsed, &model)
+}
 
 /// A resolved trajectory-optimisation problem: reach the waypoints in order, in minimum time,
 /// within every limit and path constraint.

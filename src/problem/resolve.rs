@@ -1,0 +1,1744 @@
+//! Problem file + robot model ⇒ [`Problem`] + [`ScpSettings`]: names resolved to indices, units
+//! converted, defaults applied, every value checked. The only source of [`ProblemError`]s.
+//!
+//! Positions: errors of the TOML parser and of deserialisation carry toml's byte span; errors
+//! found here carry a key path (`waypoints[2].tolerance`) that is looked up in a spanned parse of
+//! the same text ([`toml::de::DeTable`]), so every error points at the offending value, or at
+//! the table that lacks a key.
+
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use toml::de::{DeTable, DeValue};
+
+use super::error::ProblemError;
+use super::file::{FromModel, JointValues, PerJoint, ProblemFile, WaypointRef};
+use super::{
+    JointLimits, Keypoint, LinkCapsule, OrientationWindow, Problem, SphereObstacle, TimeBounds,
+    Waypoint,
+};
+use crate::kinematics::{Chain, fk};
+use crate::model::{ModelError, RobotModel};
+use crate::scp::ScpSettings;
+
+/// Default output sample period (s).
+pub const DEFAULT_SAMPLE_PERIOD: f64 = 0.01;
+/// Default time-dilation bounds, as fractions of `time.guess`.
+pub const DEFAULT_DILATION: [f64; 2] = [0.3, 3.0];
+
+/// A problem file that has been read and deserialised, with the text kept for error positions.
+#[derive(Clone, Debug)]
+pub struct ParsedProblem {
+    pub file: ProblemFile,
+    /// The problem file's path, as given.
+    pub path: PathBuf,
+    text: String,
+}
+
+impl ParsedProblem {
+    /// The robot model file: `robot.model`, relative to the problem file's directory.
+    pub fn model_path(&self) -> PathBuf {
+        let model = Path::new(&self.file.robot.model);
+        if model.is_absolute() {
+            return model.to_path_buf();
+        }
+        match self.path.parent() {
+            Some(dir) => dir.join(model),
+            None => model.to_path_buf(),
+        }
+    }
+
+    /// An error at `key` (dotted/indexed path), positioned at its value in the file or, when the
+    /// key is absent, at the closest enclosing table that is present.
+    pub fn error(&self, key: &str, message: impl Into<String>) -> ProblemError {
+        error_at(&self.path, &self.text, key, message)
+    }
+}
+
+fn error_at(path: &Path, text: &str, key: &str, message: impl Into<String>) -> ProblemError {
+    let mut err = ProblemError::new(path, message).with_key(key);
+    if let Some(span) = locate(text, key) {
+        let (line, col) = line_col(text, span.start);
+        err = err.at(line, col);
+    }
+    err
+}
+
+/// Reads and parses the problem file at `path`.
+pub fn read(path: &Path) -> Result<ParsedProblem, ProblemError> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        let hint = match e.kind() {
+            std::io::ErrorKind::NotFound => "check the path of the problem file",
+            _ => "check that the path names a readable TOML file",
+        };
+        ProblemError::new(path, format!("cannot read the problem file: {e}")).with_hint(hint)
+    })?;
+    parse(path, &text)
+}
+
+/// Parses problem-file text read from `path`: TOML syntax, then the format's keys and types,
+/// then no NaN or infinity anywhere.
+pub fn parse(path: &Path, text: &str) -> Result<ParsedProblem, ProblemError> {
+    let de = toml::Deserializer::parse(text).map_err(|e| toml_error(path, text, &e, None))?;
+    let file: ProblemFile = serde_path_to_error::deserialize(de).map_err(|e| {
+        let key = key_of(e.path());
+        toml_error(path, text, e.inner(), Some(key))
+    })?;
+    let parsed = ParsedProblem {
+        file,
+        path: path.to_path_buf(),
+        text: text.to_string(),
+    };
+    if let Some((key, literal)) = first_non_finite(text) {
+        return Err(parsed
+            .error(&key, format!("`{literal}` is not allowed: every number must be finite"))
+            .with_hint("TOML accepts nan and inf, but no limit, position or setting may be one; write a finite number"));
+    }
+    Ok(parsed)
+}
+
+/// Loads the robot model named by `robot.model`; its errors become errors at that key.
+pub fn load_model(parsed: &ParsedProblem) -> Result<RobotModel, ProblemError> {
+    let model_path = parsed.model_path();
+    crate::model::load(&model_path).map_err(|e| {
+        let mut err = parsed.error(
+            "robot.model",
+            format!("cannot use the robot model: {}", model_error_text(&e)),
+        );
+        err.hint = Some(match &e.hint {
+            Some(h) => format!("{h} (robot.model is relative to the problem file's directory)"),
+            None => "robot.model is relative to the problem file's directory".into(),
+        });
+        err
+    })
+}
+
+/// Resolves a parsed problem file against its (already loaded) robot model.
+pub fn resolve(
+    parsed: &ParsedProblem,
+    model: &RobotModel,
+) -> Result<(Problem, ScpSettings), ProblemError> {
+    let f = &parsed.file;
+    let err = |key: &str, message: String| parsed.error(key, message);
+
+    let name = match &f.name {
+        Some(n) if n.trim().is_empty() => return Err(err("name", "must not be empty".into())),
+        Some(n) => n.clone(),
+        None => parsed
+            .path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "problem".into()),
+    };
+
+    // Robot and chain.
+    let chain = Chain::from_model(model, f.robot.ee.as_deref()).map_err(|e| {
+        let key = if f.robot.ee.is_some() {
+            "robot.ee"
+        } else {
+            "robot.model"
+        };
+        let mut pe = err(key, model_error_text(&e));
+        pe.hint = e.hint.clone();
+        pe
+    })?;
+    let nq = chain.dof();
+    if nq == 0 {
+        return Err(err(
+            "robot.ee",
+            format!(
+                "the chain to end-effector '{}' has no movable joints",
+                chain.ee_name()
+            ),
+        )
+        .with_hint("choose an end-effector further from the root"));
+    }
+    let joint_names: Vec<&str> = chain.joints().iter().map(|j| j.name.as_str()).collect();
+    let per_joint = |key: &str, values: &[f64]| -> Result<(), ProblemError> {
+        if values.len() == nq {
+            Ok(())
+        } else {
+            Err(err(
+                key,
+                format!(
+                    "has {} values but the chain has {nq} joints ({})",
+                    values.len(),
+                    joint_names.join(", ")
+                ),
+            )
+            .with_hint(format!(
+                "give one value per joint, in chain order ({nq} values)"
+            )))
+        }
+    };
+
+    // Limits.
+    let lim = &f.limits;
+    let q_min = position_bounds(parsed, &chain, lim.q_min.as_deref(), "q_min", 0, &per_joint)?;
+    let q_max = position_bounds(parsed, &chain, lim.q_max.as_deref(), "q_max", 1, &per_joint)?;
+    for i in 0..nq {
+        if q_min[i] >= q_max[i] {
+            let key = if lim.q_min.is_some() {
+                format!("limits.q_min[{i}]")
+            } else {
+                format!("limits.q_max[{i}]")
+            };
+            return Err(err(
+                &key,
+                format!(
+                    "joint {}: q_min = {} is not below q_max = {}",
+                    joint_names[i], q_min[i], q_max[i]
+                ),
+            )
+            .with_hint("every joint needs q_min < q_max"));
+        }
+    }
+    let qd_max = match &lim.qd_max {
+        Some(v) => per_joint_positive(parsed, "limits.qd_max", v, nq, &per_joint)?,
+        None => {
+            let mut out = Vec::with_capacity(nq);
+            for j in chain.joints() {
+                match j.velocity {
+                    Some(v) if v > 0.0 && v.is_finite() => out.push(v),
+                    _ => {
+                        return Err(err(
+                            "limits.qd_max",
+                            format!(
+                                "missing, and the model gives no velocity limit for joint {}",
+                                j.name
+                            ),
+                        )
+                        .with_hint(
+                            "add qd_max = 2.5 (rad/s or m/s for every joint) or an array with one value per joint",
+                        ));
+                    }
+                }
+            }
+            out
+        }
+    };
+    let tau_max = match &lim.tau_max {
+        Some(FromModel::All(v)) => {
+            per_joint_positive(parsed, "limits.tau_max", &PerJoint::All(*v), nq, &per_joint)?
+        }
+        Some(FromModel::Each(v)) => per_joint_positive(
+            parsed,
+            "limits.tau_max",
+            &PerJoint::Each(v.clone()),
+            nq,
+            &per_joint,
+        )?,
+        None | Some(FromModel::Model) => {
+            let mut out = Vec::with_capacity(nq);
+            for j in chain.joints() {
+                match j.effort {
+                    Some(v) if v > 0.0 && v.is_finite() => out.push(v),
+                    other => {
+                        let what = match other {
+                            Some(v) => format!("an unusable effort limit ({v})"),
+                            None => "no effort limit".into(),
+                        };
+                        return Err(err(
+                            "limits.tau_max",
+                            format!("\"model\", but the model gives {what} for joint {}", j.name),
+                        )
+                        .with_hint("give tau_max as a number (N·m or N, every joint) or an array with one value per joint"));
+                    }
+                }
+            }
+            out
+        }
+    };
+    let inertia = per_joint_positive(
+        parsed,
+        "limits.inertia",
+        &PerJoint::Each(lim.inertia.clone()),
+        nq,
+        &per_joint,
+    )?;
+
+    // Waypoints and the grid.
+    let n_wp = f.waypoints.len();
+    if n_wp < 2 {
+        return Err(err(
+            "waypoints",
+            format!("needs at least 2 waypoints (got {n_wp})"),
+        )
+        .with_hint(
+            "add [[waypoints]] tables: the first is reached at the start, the last at the end",
+        ));
+    }
+    let segments = n_wp - 1;
+    let nodes_per_segment = grid(parsed, segments)?;
+    let n_nodes = nodes_per_segment * segments + 1;
+    let mut waypoints = Vec::with_capacity(n_wp);
+    for (i, w) in f.waypoints.iter().enumerate() {
+        let key = format!("waypoints[{i}]");
+        if not_positive(w.tolerance) {
+            return Err(err(
+                &format!("{key}.tolerance"),
+                format!("must be > 0 (got {})", w.tolerance),
+            )
+            .with_hint("the allowed distance from the position, in metres, e.g. 0.01"));
+        }
+        let orientation = unit_quaternion(
+            parsed,
+            &format!("{key}.orientation_wxyz"),
+            w.orientation_wxyz,
+        )?;
+        waypoints.push(Waypoint {
+            name: w.name.clone().unwrap_or_else(|| format!("waypoint{i}")),
+            node: i * nodes_per_segment,
+            position: Vector3::from(w.position),
+            tolerance: w.tolerance,
+            orientation,
+        });
+    }
+
+    // Orientation windows.
+    let mut orientation_windows = Vec::new();
+    for (k, w) in f.orientation_windows.iter().enumerate() {
+        let key = format!("orientation_windows[{k}]");
+        let from = waypoint_index(parsed, &format!("{key}.from"), &w.from, &waypoints)?;
+        let to = waypoint_index(parsed, &format!("{key}.to"), &w.to, &waypoints)?;
+        if from >= to {
+            return Err(err(
+                &format!("{key}.to"),
+                format!("must come after from (from = waypoint {from}, to = waypoint {to})"),
+            )
+            .with_hint("a window spans from an earlier waypoint to a later one"));
+        }
+        if !(w.max_angle_deg > 0.0 && w.max_angle_deg <= 180.0) {
+            return Err(err(
+                &format!("{key}.max_angle_deg"),
+                format!("must be in (0, 180] degrees (got {})", w.max_angle_deg),
+            ));
+        }
+        let target = match w.target_wxyz {
+            Some(q) => unit_quaternion(parsed, &format!("{key}.target_wxyz"), q)?,
+            None => waypoints[from].orientation,
+        };
+        orientation_windows.push(OrientationWindow {
+            name: w.name.clone().unwrap_or_else(|| format!("window{k}")),
+            start: waypoints[from].node,
+            end: waypoints[to].node,
+            target,
+            max_angle: w.max_angle_deg.to_radians(),
+        });
+    }
+
+    // Geometry.
+    let floor = f.floor.as_ref().map(|fl| fl.z);
+    let mut obstacles = Vec::with_capacity(f.obstacles.len());
+    for (i, o) in f.obstacles.iter().enumerate() {
+        if not_positive(o.radius) {
+            return Err(err(
+                &format!("obstacles[{i}].radius"),
+                format!("must be > 0 (got {})", o.radius),
+            )
+            .with_hint("the sphere's radius in metres"));
+        }
+        obstacles.push(SphereObstacle {
+            name: o.name.clone().unwrap_or_else(|| format!("obstacle{i}")),
+            center: Vector3::from(o.center),
+            radius: o.radius,
+        });
+    }
+    let mut capsules = Vec::with_capacity(f.capsules.len());
+    for (i, c) in f.capsules.iter().enumerate() {
+        let key = format!("capsules[{i}]");
+        let from = keypoint(parsed, &format!("{key}.from"), &c.from, &joint_names)?;
+        let to = keypoint(parsed, &format!("{key}.to"), &c.to, &joint_names)?;
+        if c.radius.is_nan() || c.radius < 0.0 {
+            return Err(err(
+                &format!("{key}.radius"),
+                format!("must be ≥ 0 (got {})", c.radius),
+            )
+            .with_hint("the capsule's radius in metres (0 for a bare segment)"));
+        }
+        capsules.push(LinkCapsule {
+            name: c
+                .name
+                .clone()
+                .unwrap_or_else(|| format!("{}-{}", c.from, c.to)),
+            from,
+            to,
+            radius: c.radius,
+        });
+    }
+
+    // Start and IK seed.
+    let start = match &f.robot.start {
+        None => None,
+        Some(q) => {
+            per_joint("robot.start", q)?;
+            for i in 0..nq {
+                if !(q[i] >= q_min[i] && q[i] <= q_max[i]) {
+                    return Err(err(
+                        &format!("robot.start[{i}]"),
+                        format!(
+                            "joint {}: {} is outside the limits [{}, {}]",
+                            joint_names[i], q[i], q_min[i], q_max[i]
+                        ),
+                    )
+                    .with_hint("the start configuration must satisfy limits.q_min/q_max"));
+                }
+            }
+            let p = fk(&chain, q).translation.vector;
+            let w0 = &waypoints[0];
+            let d = (p - w0.position).norm();
+            if d > w0.tolerance {
+                return Err(err(
+                    "robot.start",
+                    format!(
+                        "puts the end-effector at ({:.4}, {:.4}, {:.4}), {d:.4} m from the first waypoint '{}' (tolerance {} m)",
+                        p.x, p.y, p.z, w0.name, w0.tolerance
+                    ),
+                )
+                .with_hint("the first waypoint is reached at node 0, where the arm is at the start: move the waypoint, or drop robot.start to solve for it by IK"));
+            }
+            Some(q.clone())
+        }
+    };
+    let seed = match &f.robot.ik_seed {
+        None => vec![0.0; nq],
+        Some(JointValues::Values(v)) => {
+            per_joint("robot.ik_seed", v)?;
+            v.clone()
+        }
+        Some(JointValues::Keyframe(k)) => keyframe(parsed, model, k, &joint_names)?,
+    };
+    let ik_seed = (0..nq).map(|i| seed[i].clamp(q_min[i], q_max[i])).collect();
+
+    // Time.
+    let t = &f.time;
+    if not_positive(t.max) {
+        return Err(err("time.max", format!("must be > 0 (got {})", t.max))
+            .with_hint("the longest allowed duration, in seconds"));
+    }
+    let guess = t.guess.unwrap_or(t.max);
+    if not_positive(guess) {
+        return Err(err("time.guess", format!("must be > 0 (got {guess})")));
+    }
+    if guess > t.max {
+        return Err(err(
+            "time.guess",
+            format!("{guess} s exceeds time.max = {} s", t.max),
+        )
+        .with_hint("the initial guess of the duration must be within time.max"));
+    }
+    let dilation = t
+        .dilation
+        .unwrap_or([DEFAULT_DILATION[0] * guess, DEFAULT_DILATION[1] * guess]);
+    let [lo, hi] = dilation;
+    if !(lo > 0.0 && lo < hi) {
+        return Err(err(
+            "time.dilation",
+            format!("[{lo}, {hi}]: need 0 < lower < upper"),
+        )
+        .with_hint(
+            "bounds on the total duration the dilation allows, in seconds, e.g. [1.5, 15.0]",
+        ));
+    }
+    let intervals = (n_nodes - 1) as f64;
+    if lo > t.max {
+        return Err(err(
+            "time.dilation",
+            format!(
+                "impossible limits: every one of the {} node intervals lasts at least dilation[0]/(N − 1) = {} s, so the trajectory takes at least {lo} s, more than time.max = {} s",
+                n_nodes - 1,
+                lo / intervals,
+                t.max
+            ),
+        )
+        .with_hint(format!(
+            "lower time.dilation[0] to at most {} or raise time.max to at least {lo}",
+            t.max
+        )));
+    }
+    if guess < lo || guess > hi {
+        return Err(err(
+            "time.guess",
+            format!("{guess} s is outside the dilation bounds [{lo}, {hi}] s"),
+        )
+        .with_hint("the guessed duration must be one the dilation bounds allow"));
+    }
+    let time = TimeBounds {
+        horizon_guess: guess,
+        max_duration: t.max,
+        dilation,
+    };
+
+    // Output.
+    let output_period = f
+        .output
+        .as_ref()
+        .and_then(|o| o.sample_period)
+        .unwrap_or(DEFAULT_SAMPLE_PERIOD);
+    if not_positive(output_period) {
+        return Err(err(
+            "output.sample_period",
+            format!("must be > 0 (got {output_period})"),
+        )
+        .with_hint("the period of the dense output trajectory, in seconds, e.g. 0.01"));
+    }
+
+    let scp = scp_settings(parsed)?;
+
+    let problem = Problem {
+        name,
+        chain,
+        limits: JointLimits {
+            q_min,
+            q_max,
+            qd_max,
+            tau_max,
+        },
+        inertia,
+        n_nodes,
+        waypoints,
+        start,
+        ik_seed,
+        orientation_windows,
+        floor,
+        capsules,
+        obstacles,
+        time,
+        output_period,
+    };
+    Ok((problem, scp))
+}
+
+/// Checks that a per-joint array has one value per chain joint.
+type PerJointCheck<'a> = &'a dyn Fn(&str, &[f64]) -> Result<(), ProblemError>;
+
+/// `v ≤ 0` or NaN.
+fn not_positive(v: f64) -> bool {
+    v.is_nan() || v <= 0.0
+}
+
+/// `limits.q_min` (side 0) or `limits.q_max` (side 1): the file's values, checked against the
+/// model's ranges, or the model's ranges.
+fn position_bounds(
+    parsed: &ParsedProblem,
+    chain: &Chain,
+    given: Option<&[f64]>,
+    name: &str,
+    side: usize,
+    per_joint: PerJointCheck,
+) -> Result<Vec<f64>, ProblemError> {
+    let key = format!("limits.{name}");
+    match given {
+        Some(values) => {
+            per_joint(&key, values)?;
+            for (i, (j, &v)) in chain.joints().iter().zip(values).enumerate() {
+                if let Some(range) = j.limits {
+                    let outside = if side == 0 {
+                        v < range[0] - 1e-9
+                    } else {
+                        v > range[1] + 1e-9
+                    };
+                    if outside {
+                        let word = if side == 0 { "below" } else { "above" };
+                        return Err(parsed
+                            .error(
+                                &format!("{key}[{i}]"),
+                                format!(
+                                    "joint {}: {v} is {word} the model's range [{}, {}]",
+                                    j.name, range[0], range[1]
+                                ),
+                            )
+                            .with_hint("limits may only tighten the model's joint range"));
+                    }
+                }
+            }
+            Ok(values.to_vec())
+        }
+        None => chain
+            .joints()
+            .iter()
+            .map(|j| {
+                j.limits.map(|r| r[side]).ok_or_else(|| {
+                    parsed
+                        .error(
+                            &key,
+                            format!("missing, and the model gives no range for joint {}", j.name),
+                        )
+                        .with_hint(
+                            "give limits.q_min and limits.q_max (rad or m, one value per joint)",
+                        )
+                })
+            })
+            .collect(),
+    }
+}
+
+fn per_joint_positive(
+    parsed: &ParsedProblem,
+    key: &str,
+    value: &PerJoint,
+    nq: usize,
+    per_joint: PerJointCheck,
+) -> Result<Vec<f64>, ProblemError> {
+    match value {
+        PerJoint::All(v) => {
+            if not_positive(*v) {
+                return Err(parsed.error(key, format!("must be > 0 (got {v})")));
+            }
+            Ok(vec![*v; nq])
+        }
+        PerJoint::Each(values) => {
+            per_joint(key, values)?;
+            for (i, v) in values.iter().enumerate() {
+                if not_positive(*v) {
+                    return Err(
+                        parsed.error(&format!("{key}[{i}]"), format!("must be > 0 (got {v})"))
+                    );
+                }
+            }
+            Ok(values.clone())
+        }
+    }
+}
+
+/// Nodes per segment from `[grid]`.
+fn grid(parsed: &ParsedProblem, segments: usize) -> Result<usize, ProblemError> {
+    let g = &parsed.file.grid;
+    let n_wp = segments + 1;
+    let mismatch = |n: usize| {
+        let below = ((n.saturating_sub(1)) / segments).max(1);
+        let above = below + 1;
+        parsed
+            .error(
+                "grid.nodes",
+                format!(
+                    "waypoint count vs nodes mismatch: {n_wp} waypoints make {segments} segments, so nodes − 1 must be a multiple of {segments} (got nodes = {n})"
+                ),
+            )
+            .with_hint(format!(
+                "use nodes = {} or {}, or give nodes_per_segment instead (nodes = nodes_per_segment·{segments} + 1)",
+                below * segments + 1,
+                above * segments + 1
+            ))
+    };
+    match (g.nodes_per_segment, g.nodes) {
+        (Some(0), _) => Err(parsed
+            .error("grid.nodes_per_segment", "must be ≥ 1 (got 0)")
+            .with_hint("waypoint i sits at node i·nodes_per_segment")),
+        (Some(k), None) => Ok(k),
+        (Some(k), Some(n)) => {
+            if n == k * segments + 1 {
+                Ok(k)
+            } else {
+                Err(parsed
+                    .error(
+                        "grid.nodes",
+                        format!(
+                            "waypoint count vs nodes mismatch: nodes = {n}, but nodes_per_segment = {k} with {n_wp} waypoints gives {k}·{segments} + 1 = {}",
+                            k * segments + 1
+                        ),
+                    )
+                    .with_hint(format!(
+                        "give only one of the two keys, or set nodes = {}",
+                        k * segments + 1
+                    )))
+            }
+        }
+        (None, Some(n)) => {
+            if n >= 2 && (n - 1) % segments == 0 {
+                Ok((n - 1) / segments)
+            } else {
+                Err(mismatch(n))
+            }
+        }
+        (None, None) => Err(parsed
+            .error("grid", "needs nodes_per_segment or nodes")
+            .with_hint("e.g. nodes_per_segment = 2: waypoint i sits at node 2i")),
+    }
+}
+
+fn unit_quaternion(
+    parsed: &ParsedProblem,
+    key: &str,
+    [w, x, y, z]: [f64; 4],
+) -> Result<UnitQuaternion<f64>, ProblemError> {
+    let q = Quaternion::new(w, x, y, z);
+    if q.norm().is_nan() || q.norm() <= 1e-9 {
+        return Err(parsed.error(key, "quaternion of zero norm").with_hint(
+            "give w, x, y, z of a rotation, e.g. [1.0, 0.0, 0.0, 0.0] for none (it is normalised)",
+        ));
+    }
+    Ok(UnitQuaternion::from_quaternion(q))
+}
+
+fn waypoint_index(
+    parsed: &ParsedProblem,
+    key: &str,
+    r: &WaypointRef,
+    waypoints: &[Waypoint],
+) -> Result<usize, ProblemError> {
+    let n = waypoints.len();
+    match r {
+        WaypointRef::Index(i) if *i < n => Ok(*i),
+        WaypointRef::Index(i) => Err(parsed
+            .error(
+                key,
+                format!(
+                    "waypoint {i} out of range: there are {n} waypoints (0 to {})",
+                    n - 1
+                ),
+            )
+            .with_hint("waypoints are numbered from 0 in file order")),
+        WaypointRef::Name(name) => {
+            let hits: Vec<usize> = (0..n).filter(|&i| waypoints[i].name == *name).collect();
+            match hits.as_slice() {
+                [i] => Ok(*i),
+                [] => Err(parsed
+                    .error(key, format!("no waypoint named '{name}'"))
+                    .with_hint(format!(
+                        "the waypoints are: {}",
+                        waypoints
+                            .iter()
+                            .enumerate()
+                            .map(|(i, w)| format!("{i} '{}'", w.name))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ))),
+                many => Err(parsed
+                    .error(
+                        key,
+                        format!(
+                            "'{name}' is ambiguous: it names waypoints {}",
+                            many.iter()
+                                .map(|i| i.to_string())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    )
+                    .with_hint("use the waypoint's 0-based index instead")),
+            }
+        }
+    }
+}
+
+fn keypoint(
+    parsed: &ParsedProblem,
+    key: &str,
+    s: &str,
+    joint_names: &[&str],
+) -> Result<Keypoint, ProblemError> {
+    match s {
+        "base" => return Ok(Keypoint::Base),
+        "ee" => return Ok(Keypoint::Ee),
+        _ => {}
+    }
+    let by_name = joint_names.iter().position(|n| *n == s);
+    let by_number = s
+        .strip_prefix("joint")
+        .and_then(|d| d.parse::<usize>().ok())
+        .filter(|&i| i >= 1 && i <= joint_names.len())
+        .map(|i| i - 1);
+    match (by_name, by_number) {
+        (Some(a), Some(b)) if a != b => Err(parsed
+            .error(
+                key,
+                format!(
+                    "'{s}' is ambiguous: chain joint {} is named '{s}', but '{s}' also means chain joint {}",
+                    a + 1,
+                    b + 1
+                ),
+            )
+            .with_hint(format!("write 'joint{}' for the joint named '{s}'", a + 1))),
+        (Some(j), _) | (None, Some(j)) => Ok(Keypoint::Joint(j)),
+        (None, None) => Err(parsed
+            .error(key, format!("unknown keypoint '{s}'"))
+            .with_hint(format!(
+                "use \"base\", \"joint1\" … \"joint{}\" (1-based, root to tip), \"ee\", or a chain joint name: {}",
+                joint_names.len(),
+                joint_names.join(", ")
+            ))),
+    }
+}
+
+fn keyframe(
+    parsed: &ParsedProblem,
+    model: &RobotModel,
+    name: &str,
+    joint_names: &[&str],
+) -> Result<Vec<f64>, ProblemError> {
+    let Some(key) = model.keyframes.iter().find(|k| k.name == name) else {
+        let hint = if model.keyframes.is_empty() {
+            "the model has no keyframes: give ik_seed as joint values".to_string()
+        } else {
+            format!(
+                "the model's keyframes: {}",
+                model
+                    .keyframes
+                    .iter()
+                    .map(|k| k.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        };
+        return Err(parsed
+            .error(
+                "robot.ik_seed",
+                format!("no keyframe named '{name}' in the model"),
+            )
+            .with_hint(hint));
+    };
+    joint_names
+        .iter()
+        .map(|j| {
+            key.qpos
+                .iter()
+                .find(|(n, _)| n == j)
+                .map(|(_, v)| *v)
+                .ok_or_else(|| {
+                    parsed
+                        .error(
+                            "robot.ik_seed",
+                            format!("keyframe '{name}' has no value for joint {j}"),
+                        )
+                        .with_hint("give ik_seed as joint values instead")
+                })
+        })
+        .collect()
+}
+
+fn scp_settings(parsed: &ParsedProblem) -> Result<ScpSettings, ProblemError> {
+    let mut s = ScpSettings::default();
+    if let Some(c) = &parsed.file.scp {
+        macro_rules! take {
+            ($($field:ident),*) => { $( if let Some(v) = c.$field { s.$field = v; } )* };
+        }
+        take!(
+            max_iterations,
+            lam_cost,
+            lam_vc,
+            lam_vb,
+            trust_weight,
+            trust_weight_bounds,
+            rho,
+            tol_reduction,
+            tol_defect,
+            tol_constraint,
+            ctcs_epsilon,
+            margin_distance,
+            margin_angle,
+            scan_points,
+            quadrature_points,
+            clarabel_max_iterations
+        );
+    }
+    s.validate().map_err(|message| {
+        // The message starts with `scp.<field>`; make that the key.
+        let key: String = message
+            .split(|c: char| c.is_whitespace())
+            .next()
+            .filter(|k| k.starts_with("scp."))
+            .unwrap_or("scp")
+            .to_string();
+        let text = match message.split_once(": ") {
+            Some((head, tail)) => format!("{tail} ({head})"),
+            None => message.clone(),
+        };
+        parsed.error(&key, text)
+    })?;
+    Ok(s)
+}
+
+/// A [`ModelError`]'s text without its hint.
+fn model_error_text(e: &ModelError) -> String {
+    let mut e = e.clone();
+    e.hint = None;
+    e.to_string()
+}
+
+// ---------------------------------------------------------------------------------------------
+// Positions.
+
+/// One step of a key path.
+#[derive(Clone, Debug, PartialEq)]
+enum Segment {
+    Key(String),
+    Index(usize),
+}
+
+/// `waypoints[2].tolerance` ⇒ [Key(waypoints), Index(2), Key(tolerance)].
+fn segments(key: &str) -> Vec<Segment> {
+    let mut out = Vec::new();
+    for part in key.split('.') {
+        let (name, mut rest) = match part.find('[') {
+            Some(i) => (&part[..i], &part[i..]),
+            None => (part, ""),
+        };
+        if !name.is_empty() {
+            out.push(Segment::Key(name.to_string()));
+        }
+        while let Some(stripped) = rest.strip_prefix('[') {
+            let Some(end) = stripped.find(']') else { break };
+            if let Ok(i) = stripped[..end].parse() {
+                out.push(Segment::Index(i));
+            }
+            rest = &stripped[end + 1..];
+        }
+    }
+    out
+}
+
+/// Byte span of the value at `key`, or of the deepest enclosing value present.
+fn locate(text: &str, key: &str) -> Option<Range<usize>> {
+    let root = DeTable::parse(text).ok()?;
+    let mut best: Option<Range<usize>> = None;
+    let mut table: Option<&DeTable> = Some(root.get_ref());
+    let mut value: Option<&DeValue> = None;
+    for seg in segments(key) {
+        let next = match (&seg, table, value) {
+            (Segment::Key(k), Some(t), _) => t.get(k.as_str()),
+            (Segment::Index(i), _, Some(DeValue::Array(a))) => a.get(*i),
+            _ => None,
+        };
+        let Some(next) = next else { break };
+        best = Some(next.span());
+        value = Some(next.get_ref());
+        table = match next.get_ref() {
+            DeValue::Table(t) => Some(t),
+            _ => None,
+        };
+    }
+    best
+}
+
+/// 1-based line and column (in characters) of byte `offset`.
+fn line_col(text: &str, offset: usize) -> (u32, u32) {
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let col = before[line_start..].chars().count() + 1;
+    (line as u32, col as u32)
+}
+
+/// The first (in file order) float that is NaN or infinite: its key path and literal.
+fn first_non_finite(text: &str) -> Option<(String, String)> {
+    fn walk(v: &DeValue, span: Range<usize>, path: &str, out: &mut Vec<(usize, String, String)>) {
+        match v {
+            DeValue::Float(f) => {
+                let raw = f.as_str();
+                let lower = raw.to_ascii_lowercase();
+                let finite = !lower.contains("nan")
+                    && !lower.contains("inf")
+                    && raw
+                        .replace('_', "")
+                        .parse::<f64>()
+                        .is_ok_and(f64::is_finite);
+                if !finite {
+                    out.push((span.start, path.to_string(), raw.to_string()));
+                }
+            }
+            DeValue::Array(a) => {
+                for (i, item) in a.iter().enumerate() {
+                    walk(item.get_ref(), item.span(), &format!("{path}[{i}]"), out);
+                }
+            }
+            DeValue::Table(t) => {
+                for (k, item) in t.iter() {
+                    let p = if path.is_empty() {
+                        k.get_ref().to_string()
+                    } else {
+                        format!("{path}.{}", k.get_ref())
+                    };
+                    walk(item.get_ref(), item.span(), &p, out);
+                }
+            }
+            _ => {}
+        }
+    }
+    let root = DeTable::parse(text).ok()?;
+    let mut found = Vec::new();
+    for (k, item) in root.get_ref().iter() {
+        walk(item.get_ref(), item.span(), k.get_ref(), &mut found);
+    }
+    found
+        .into_iter()
+        .min_by_key(|(start, _, _)| *start)
+        .map(|(_, path, raw)| (path, raw))
+}
+
+/// serde_path_to_error's path as `a.b[2].c`.
+fn key_of(path: &serde_path_to_error::Path) -> String {
+    let mut out = String::new();
+    for seg in path.iter() {
+        match seg {
+            serde_path_to_error::Segment::Seq { index } => out.push_str(&format!("[{index}]")),
+            serde_path_to_error::Segment::Map { key } => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(key);
+            }
+            serde_path_to_error::Segment::Enum { variant } => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(variant);
+            }
+            serde_path_to_error::Segment::Unknown => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push('?');
+            }
+        }
+    }
+    out
+}
+
+/// A TOML syntax or deserialisation error as a [`ProblemError`].
+fn toml_error(path: &Path, text: &str, e: &toml::de::Error, key: Option<String>) -> ProblemError {
+    let raw = e.message().trim().to_string();
+    let mut key = key.filter(|k| !k.is_empty() && k != "?");
+    let mut hint = None;
+    let message = if let Some(rest) = raw.strip_prefix("unknown field `") {
+        // serde: "unknown field `x`, expected one of `a`, `b`" / "expected `a`" / "there are no fields"
+        let (field, tail) = rest.split_once('`').unwrap_or((rest, ""));
+        let valid: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
+        if key.as_deref().is_none_or(|k| !k.ends_with(field)) {
+            key = Some(match key {
+                Some(k) => format!("{k}.{field}"),
+                None => field.to_string(),
+            });
+        }
+        let near = valid
+            .iter()
+            .filter(|v| edit_distance(v, field) <= 2)
+            .min_by_key(|v| edit_distance(v, field));
+        hint = Some(match near {
+            Some(n) => format!("did you mean `{n}`? valid keys here: {}", valid.join(", ")),
+            None if valid.is_empty() => "this table takes no keys".into(),
+            None => format!("valid keys here: {}", valid.join(", ")),
+        });
+        format!("unknown key `{field}`")
+    } else if let Some(rest) = raw.strip_prefix("missing field `") {
+        let field = rest.split('`').next().unwrap_or(rest);
+        key = Some(match key {
+            Some(k) => format!("{k}.{field}"),
+            None => field.to_string(),
+        });
+        hint = Some("see docs/problem-format.md for the keys each table needs".into());
+        "missing required key".to_string()
+    } else if key.is_none() {
+        // A syntax error: toml's message may span lines; keep it compact.
+        let one_line = raw.lines().map(str::trim).collect::<Vec<_>>().join("; ");
+        format!("invalid TOML: {one_line}")
+    } else {
+        raw
+    };
+    let mut err = ProblemError::new(path, message);
+    if let Some(k) = &key {
+        err = err.with_key(k.clone());
+    }
+    if let Some(h) = hint {
+        err = err.with_hint(h);
+    }
+    let span = e
+        .span()
+        .or_else(|| key.as_deref().and_then(|k| locate(text, k)));
+    if let Some(span) = span {
+        let (line, col) = line_col(text, span.start);
+        err = err.at(line, col);
+    }
+    err
+}
+
+/// Levenshtein distance, for "did you mean" hints.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+
+    use nalgebra::{Isometry3, Translation3, Unit};
+
+    use super::*;
+    use crate::model::{Body, Joint, JointKind, Keyframe, ModelFormat};
+
+    const REFERENCE: &str = include_str!("../../problems/fr3v2_pick_place.toml");
+    const PATH: &str = "problems/test.toml";
+
+    /// The FR3 v2 kinematic tree of robots/fr3v2.xml, by hand.
+    fn fr3() -> RobotModel {
+        let body = |name: &str, parent: usize, xyz: [f64; 3], rx: f64, joint: Option<Joint>| Body {
+            name: name.into(),
+            parent: Some(parent),
+            parent_from_body: Isometry3::from_parts(
+                Translation3::new(xyz[0], xyz[1], xyz[2]),
+                UnitQuaternion::from_euler_angles(rx, 0.0, 0.0),
+            ),
+            joints: joint.into_iter().collect(),
+            inertial: None,
+            geoms: vec![],
+            sites: vec![],
+            line: None,
+        };
+        let joint = |i: usize, range: [f64; 2], effort: f64| {
+            Some(Joint {
+                name: format!("fr3v2_joint{i}"),
+                kind: JointKind::Revolute,
+                axis: Unit::new_normalize(Vector3::z()),
+                anchor: Vector3::zeros(),
+                reference: 0.0,
+                limits: Some(range),
+                effort: Some(effort),
+                velocity: None,
+                damping: 0.0,
+                armature: 0.0,
+                mimic: None,
+                line: None,
+            })
+        };
+        let mut world = body("world", 0, [0.0; 3], 0.0, None);
+        world.parent = None;
+        let bodies = vec![
+            world,
+            body("base", 0, [0.0; 3], 0.0, None),
+            body("fr3v2_link0", 1, [0.0; 3], 0.0, None),
+            body(
+                "fr3v2_link1",
+                2,
+                [0.0, 0.0, 0.333],
+                0.0,
+                joint(1, [-2.9007, 2.9007], 87.0),
+            ),
+            body(
+                "fr3v2_link2",
+                3,
+                [0.0; 3],
+                -FRAC_PI_2,
+                joint(2, [-1.8361, 1.8361], 87.0),
+            ),
+            body(
+                "fr3v2_link3",
+                4,
+                [0.0, -0.316, 0.0],
+                FRAC_PI_2,
+                joint(3, [-2.9007, 2.9007], 87.0),
+            ),
+            body(
+                "fr3v2_link4",
+                5,
+                [0.0825, 0.0, 0.0],
+                FRAC_PI_2,
+                joint(4, [-3.0770, -0.1169], 87.0),
+            ),
+            body(
+                "fr3v2_link5",
+                6,
+                [-0.0825, 0.384, 0.0],
+                -FRAC_PI_2,
+                joint(5, [-2.8763, 2.8763], 12.0),
+            ),
+            body(
+                "fr3v2_link6",
+                7,
+                [0.0; 3],
+                FRAC_PI_2,
+                joint(6, [0.4398, 4.6216], 12.0),
+            ),
+            body(
+                "fr3v2_link7",
+                8,
+                [0.088, 0.0, 0.0],
+                FRAC_PI_2,
+                joint(7, [-3.0508, 3.0508], 12.0),
+            ),
+            body("fr3v2_link8", 9, [0.0, 0.0, 0.107], 0.0, None),
+        ];
+        let home = [0.0, 0.0, 0.0, -FRAC_PI_2, 0.0, FRAC_PI_2, -FRAC_PI_4];
+        RobotModel {
+            name: "fr3v2".into(),
+            format: ModelFormat::Mjcf,
+            source: "robots/fr3v2.xml".into(),
+            bodies,
+            keyframes: vec![Keyframe {
+                name: "home".into(),
+                qpos: (1..=7)
+                    .map(|i| (format!("fr3v2_joint{i}"), home[i - 1]))
+                    .collect(),
+            }],
+        }
+    }
+
+    fn run(text: &str) -> Result<(Problem, ScpSettings), ProblemError> {
+        let parsed = parse(Path::new(PATH), text)?;
+        resolve(&parsed, &fr3())
+    }
+
+    /// Replaces the `nth` (0-based) occurrence of `from` in the reference file.
+    fn edit(nth: usize, from: &str, to: &str) -> String {
+        let (i, _) = REFERENCE
+            .match_indices(from)
+            .nth(nth)
+            .expect("text to edit");
+        format!("{}{}{}", &REFERENCE[..i], to, &REFERENCE[i + from.len()..])
+    }
+
+    /// 1-based line of the first occurrence of `needle` in `text`.
+    fn line_of(text: &str, needle: &str) -> u32 {
+        let i = text.find(needle).expect("needle");
+        text[..i].matches('\n').count() as u32 + 1
+    }
+
+    fn fails(text: &str, key: &str, message: &str, line: u32) -> ProblemError {
+        let e = run(text).expect_err("the file should be rejected");
+        let shown = e.to_string();
+        assert!(shown.starts_with(PATH), "{shown}");
+        assert_eq!(e.key.as_deref(), Some(key), "{shown}");
+        assert!(shown.contains(message), "{shown}\n  lacks: {message}");
+        assert_eq!(e.position.map(|p| p.0), Some(line), "{shown}");
+        assert!(shown.contains(&format!("{PATH}:{line}:")), "{shown}");
+        e
+    }
+
+    #[test]
+    fn reference_problem_resolves_to_the_example() {
+        let (p, scp) = run(REFERENCE).unwrap();
+        assert_eq!(p.name, "fr3v2_pick_place");
+        assert_eq!(p.nq(), 7);
+        assert_eq!(p.chain.ee_name(), "fr3v2_link8");
+        assert_eq!(p.n_nodes, 11);
+        let nodes: Vec<usize> = p.waypoints.iter().map(|w| w.node).collect();
+        assert_eq!(nodes, [0, 2, 4, 6, 8, 10]);
+        let names: Vec<&str> = p.waypoints.iter().map(|w| w.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "home",
+                "pre_grasp",
+                "grasp",
+                "pre_grasp",
+                "pre_place",
+                "place"
+            ]
+        );
+        let positions = [
+            [0.45, 0.0, 0.55],
+            [0.45, -0.25, 0.21],
+            [0.45, -0.25, 0.06],
+            [0.45, -0.25, 0.21],
+            [0.45, 0.25, 0.21],
+            [0.45, 0.25, 0.06],
+        ];
+        let down = UnitQuaternion::from_quaternion(Quaternion::new(0.0, 1.0, 0.0, 0.0));
+        for (w, pos) in p.waypoints.iter().zip(positions) {
+            assert_eq!(w.position, Vector3::from(pos));
+            assert_eq!(w.tolerance, 0.01);
+            assert!(w.orientation.angle_to(&down) < 1e-12);
+        }
+        let windows: Vec<(usize, usize, f64)> = p
+            .orientation_windows
+            .iter()
+            .map(|w| (w.start, w.end, w.max_angle))
+            .collect();
+        assert_eq!(
+            windows,
+            [
+                (2, 10, 60f64.to_radians()),
+                (2, 6, 5f64.to_radians()),
+                (8, 10, 5f64.to_radians())
+            ]
+        );
+        assert!((p.orientation_windows[0].max_angle - std::f64::consts::FRAC_PI_3).abs() < 1e-15);
+        for w in &p.orientation_windows {
+            assert!(w.target.angle_to(&down) < 1e-12);
+        }
+        let l = &p.limits;
+        assert_eq!(
+            l.q_min,
+            [-2.7437, -1.7837, -2.9007, -3.0421, -2.8065, 0.5445, -3.0159]
+        );
+        assert_eq!(
+            l.q_max,
+            [2.7437, 1.7837, 2.9007, -0.1518, 2.8065, 4.5169, 3.0159]
+        );
+        assert_eq!(l.qd_max, [2.5; 7]);
+        assert_eq!(l.tau_max, [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0]);
+        assert_eq!(p.inertia, [0.10, 0.08, 0.07, 0.06, 0.03, 0.02, 0.01]);
+        assert!(p.start.is_none());
+        let home = [0.0, 0.0, 0.0, -FRAC_PI_2, 0.0, FRAC_PI_2, -FRAC_PI_4];
+        assert_eq!(p.ik_seed, home);
+        assert_eq!(p.floor, Some(0.0));
+        assert_eq!(p.obstacles.len(), 1);
+        assert_eq!(p.obstacles[0].center, Vector3::new(0.45, 0.0, 0.28));
+        assert_eq!(p.obstacles[0].radius, 0.055);
+        let capsules: Vec<(Keypoint, Keypoint, f64)> = p
+            .capsules
+            .iter()
+            .map(|c| (c.from, c.to, c.radius))
+            .collect();
+        use Keypoint::{Base, Ee, Joint as J};
+        assert_eq!(
+            capsules,
+            [
+                (Base, J(0), 0.065),
+                (J(0), J(1), 0.055),
+                (J(1), J(2), 0.052),
+                (J(2), J(3), 0.048),
+                (J(3), J(4), 0.042),
+                (J(4), J(5), 0.038),
+                (J(5), J(6), 0.035),
+                (J(6), Ee, 0.032),
+            ]
+        );
+        assert_eq!(p.time.max_duration, 5.0);
+        assert_eq!(p.time.horizon_guess, 5.0);
+        assert_eq!(p.time.dilation, [1.5, 15.0]);
+        let [lo, hi] = p.interval_bounds();
+        assert!((lo - 0.15).abs() < 1e-15 && (hi - 1.5).abs() < 1e-15);
+        assert_eq!(p.output_period, 0.01);
+        assert_eq!(scp, ScpSettings::default());
+    }
+
+    #[test]
+    fn defaults_apply() {
+        let text = REFERENCE
+            .replace("name = \"fr3v2_pick_place\"\n", "")
+            .replace("ik_seed = \"home\"", "")
+            .replace("tau_max = \"model\"", "")
+            .replace("dilation = [1.5, 15.0]", "")
+            .replace("guess = 5.0", "");
+        let text = &text[..text.find("[output]").unwrap()];
+        let (p, scp) = run(text).unwrap();
+        assert_eq!(p.name, "test");
+        assert_eq!(p.time.horizon_guess, 5.0);
+        assert_eq!(p.time.dilation, [1.5, 15.0]);
+        assert_eq!(p.limits.tau_max, [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0]);
+        assert_eq!(p.output_period, DEFAULT_SAMPLE_PERIOD);
+        assert_eq!(scp, ScpSettings::default());
+        // Zeros clipped into the limits: joints 4 and 6 exclude 0.
+        assert_eq!(p.ik_seed, [0.0, 0.0, 0.0, -0.1518, 0.0, 0.5445, 0.0]);
+    }
+
+    #[test]
+    fn model_ranges_are_the_default_limits_and_windows_take_names() {
+        let text = REFERENCE
+            .replace("q_min = [", "# q_min = [")
+            .replace("q_max = [", "# q_max = [")
+            .replace("from = 4 ", "from = \"pre_place\" ")
+            .replace("to = 5 ", "to = \"place\" ");
+        let (p, _) = run(&text).unwrap();
+        assert_eq!(p.limits.q_min[1], -1.8361);
+        assert_eq!(p.limits.q_max[5], 4.6216);
+        assert_eq!(p.orientation_windows[2].start, 8);
+        assert_eq!(p.orientation_windows[0].end, 10);
+    }
+
+    #[test]
+    fn nodes_may_be_given_as_a_total() {
+        let (p, _) = run(&edit(0, "nodes_per_segment = 2", "nodes = 16")).unwrap();
+        assert_eq!(p.n_nodes, 16);
+        assert_eq!(p.waypoints[5].node, 15);
+        let both = edit(
+            0,
+            "nodes_per_segment = 2",
+            "nodes_per_segment = 2\nnodes = 11",
+        );
+        assert_eq!(run(&both).unwrap().0.n_nodes, 11);
+    }
+
+    #[test]
+    fn start_must_be_within_limits_and_at_the_first_waypoint() {
+        let text = edit(
+            0,
+            "ik_seed = \"home\"",
+            "start = [0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0]",
+        );
+        let e = run(&text).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("robot.start"), "{e}");
+        assert!(e.message.contains("from the first waypoint 'home'"), "{e}");
+        let text = edit(
+            0,
+            "ik_seed = \"home\"",
+            "start = [0.0, 0.0, 0.0, 0.0, 0.0, 1.5, 0.0]",
+        );
+        let line = line_of(&text, "start =");
+        fails(
+            &text,
+            "robot.start[3]",
+            "fr3v2_joint4: 0 is outside the limits",
+            line,
+        );
+    }
+
+    #[test]
+    fn unknown_key_names_the_path_and_the_valid_keys() {
+        let text = edit(2, "tolerance = 0.01", "toleranse = 0.01");
+        let line = line_of(&text, "toleranse");
+        let e = fails(
+            &text,
+            "waypoints[2].toleranse",
+            "unknown key `toleranse`",
+            line,
+        );
+        let hint = e.hint.unwrap();
+        assert!(hint.contains("did you mean `tolerance`?"), "{hint}");
+        assert!(hint.contains("orientation_wxyz"), "{hint}");
+        let text = edit(0, "[floor]", "[flor]");
+        fails(
+            &text,
+            "flor",
+            "unknown key `flor`",
+            line_of(&text, "[flor]"),
+        );
+    }
+
+    #[test]
+    fn wrong_type_and_missing_key() {
+        let text = edit(0, "radius = 0.055", "radius = \"big\"");
+        fails(
+            &text,
+            "obstacles[0].radius",
+            "invalid type",
+            line_of(&text, "\"big\""),
+        );
+        let text = edit(1, "tolerance = 0.01\n", "");
+        let e = fails(
+            &text,
+            "waypoints[1].tolerance",
+            "missing required key",
+            line_of(&text, "-0.25, 0.21") - 2,
+        );
+        assert!(e.position.is_some());
+        let text = edit(0, "qd_max = 2.5 ", "qd_max = \"fast\" ");
+        fails(
+            &text,
+            "limits.qd_max",
+            "a number or an array",
+            line_of(&text, "\"fast\""),
+        );
+    }
+
+    #[test]
+    fn syntax_error_has_a_position() {
+        let text = edit(0, "[grid]", "[grid");
+        let e = run(&text).unwrap_err();
+        assert!(e.message.starts_with("invalid TOML"), "{e}");
+        assert_eq!(e.position.map(|p| p.0), Some(line_of(&text, "[grid")));
+    }
+
+    #[test]
+    fn negative_tolerance() {
+        let text = edit(2, "tolerance = 0.01", "tolerance = -0.01");
+        let line = line_of(&text, "-0.01");
+        fails(
+            &text,
+            "waypoints[2].tolerance",
+            "must be > 0 (got -0.01)",
+            line,
+        );
+    }
+
+    #[test]
+    fn nan_and_inf_are_rejected_where_written() {
+        let text = edit(0, "radius = 0.055", "radius = nan");
+        fails(
+            &text,
+            "obstacles[0].radius",
+            "`nan` is not allowed",
+            line_of(&text, "= nan"),
+        );
+        let text = edit(0, "0.45, 0.25, 0.06", "0.45, -inf, 0.06");
+        fails(
+            &text,
+            "waypoints[5].position[1]",
+            "`-inf` is not allowed",
+            line_of(&text, "-inf"),
+        );
+        let text = edit(0, "lam_vc = 400.0", "lam_vc = inf");
+        fails(&text, "scp.lam_vc", "`inf`", line_of(&text, "= inf"));
+    }
+
+    #[test]
+    fn waypoint_count_vs_nodes_mismatch() {
+        let text = edit(0, "nodes_per_segment = 2", "nodes = 12");
+        let e = fails(
+            &text,
+            "grid.nodes",
+            "waypoint count vs nodes mismatch",
+            line_of(&text, "nodes = 12"),
+        );
+        assert!(e.hint.unwrap().contains("nodes = 11 or 16"));
+        let text = edit(
+            0,
+            "nodes_per_segment = 2",
+            "nodes_per_segment = 2\nnodes = 12",
+        );
+        fails(
+            &text,
+            "grid.nodes",
+            "waypoint count vs nodes mismatch",
+            line_of(&text, "nodes = 12"),
+        );
+    }
+
+    #[test]
+    fn window_out_of_range_or_reversed() {
+        let text = edit(0, "to = 5 ", "to = 6 ");
+        let line = line_of(&text, "to = 6");
+        fails(
+            &text,
+            "orientation_windows[0].to",
+            "waypoint 6 out of range: there are 6 waypoints",
+            line,
+        );
+        let text = edit(0, "to = 3 ", "to = 1 ");
+        fails(
+            &text,
+            "orientation_windows[1].to",
+            "must come after from",
+            line_of(&text, "to = 1 "),
+        );
+        let text = edit(0, "from = 1 ", "from = \"pre_grasp\" ");
+        fails(
+            &text,
+            "orientation_windows[0].from",
+            "ambiguous",
+            line_of(&text, "from = \"pre"),
+        );
+        let text = edit(0, "from = 1 ", "from = -1 ");
+        fails(
+            &text,
+            "orientation_windows[0].from",
+            "invalid value",
+            line_of(&text, "from = -1"),
+        );
+    }
+
+    #[test]
+    fn impossible_time_limits() {
+        let text = edit(0, "dilation = [1.5, 15.0]", "dilation = [6.0, 15.0]");
+        let line = line_of(&text, "dilation = [6.0");
+        let e = fails(&text, "time.dilation", "impossible limits", line);
+        assert!(e.message.contains("at least 6 s"), "{e}");
+        let text = edit(0, "max = 5.0", "max = 0.0");
+        fails(
+            &text,
+            "time.max",
+            "must be > 0",
+            line_of(&text, "max = 0.0"),
+        );
+        let text = edit(0, "guess = 5.0", "guess = 6.0");
+        fails(
+            &text,
+            "time.guess",
+            "exceeds time.max",
+            line_of(&text, "guess = 6.0"),
+        );
+        let text = edit(0, "dilation = [1.5, 15.0]", "dilation = [15.0, 1.5]");
+        fails(
+            &text,
+            "time.dilation",
+            "need 0 < lower < upper",
+            line_of(&text, "dilation = [15"),
+        );
+    }
+
+    #[test]
+    fn limits_checks() {
+        let text = edit(0, "-1.7837", "-1.9");
+        fails(
+            &text,
+            "limits.q_min[1]",
+            "fr3v2_joint2: -1.9 is below the model's range",
+            line_of(&text, "q_min"),
+        );
+        let text = edit(0, "0.5445", "4.6");
+        fails(
+            &text,
+            "limits.q_min[5]",
+            "is not below q_max",
+            line_of(&text, "q_min"),
+        );
+        let text = edit(0, "0.01]", "0.01, 0.01]");
+        fails(
+            &text,
+            "limits.inertia",
+            "has 8 values but the chain has 7 joints",
+            line_of(&text, "inertia ="),
+        );
+        let text = edit(0, "0.02, 0.01]", "0.0, 0.01]");
+        fails(
+            &text,
+            "limits.inertia[5]",
+            "must be > 0 (got 0)",
+            line_of(&text, "inertia ="),
+        );
+        let text = edit(0, "qd_max = 2.5 ", "");
+        let e = fails(
+            &text,
+            "limits.qd_max",
+            "no velocity limit for joint fr3v2_joint1",
+            line_of(&text, "[limits]"),
+        );
+        assert!(e.hint.unwrap().contains("qd_max = 2.5"));
+        let text = edit(0, "tau_max = \"model\"", "tau_max = \"modle\"");
+        fails(
+            &text,
+            "limits.tau_max",
+            "invalid value",
+            line_of(&text, "\"modle\""),
+        );
+    }
+
+    #[test]
+    fn names_that_do_not_exist() {
+        let text = edit(0, "ik_seed = \"home\"", "ik_seed = \"ready\"");
+        let e = fails(
+            &text,
+            "robot.ik_seed",
+            "no keyframe named 'ready'",
+            line_of(&text, "\"ready\""),
+        );
+        assert!(e.hint.unwrap().contains("home"));
+        let text = edit(0, "ee = \"fr3v2_link8\"", "ee = \"flange\"");
+        let e = fails(
+            &text,
+            "robot.ee",
+            "no body or site named 'flange'",
+            line_of(&text, "\"flange\""),
+        );
+        assert!(e.hint.unwrap().contains("fr3v2_link8"));
+        let text = edit(0, "to = \"joint1\"", "to = \"joint9\"");
+        fails(
+            &text,
+            "capsules[0].to",
+            "unknown keypoint 'joint9'",
+            line_of(&text, "\"joint9\""),
+        );
+        let (p, _) = run(&edit(0, "to = \"joint1\"", "to = \"fr3v2_joint1\"")).unwrap();
+        assert_eq!(p.capsules[0].to, Keypoint::Joint(0));
+    }
+
+    #[test]
+    fn geometry_and_output_checks() {
+        let text = edit(0, "radius = 0.055", "radius = 0.0");
+        fails(
+            &text,
+            "obstacles[0].radius",
+            "must be > 0",
+            line_of(&text, "radius = 0.0"),
+        );
+        let text = edit(0, "radius = 0.032", "radius = -0.032");
+        fails(
+            &text,
+            "capsules[7].radius",
+            "must be ≥ 0",
+            line_of(&text, "-0.032"),
+        );
+        let text = edit(0, "sample_period = 0.01", "sample_period = 0");
+        fails(
+            &text,
+            "output.sample_period",
+            "must be > 0",
+            line_of(&text, "sample_period = 0"),
+        );
+        let text = edit(
+            0,
+            "orientation_wxyz = [0.0, 1.0, 0.0, 0.0]",
+            "orientation_wxyz = [0, 0, 0, 0]",
+        );
+        fails(
+            &text,
+            "waypoints[0].orientation_wxyz",
+            "zero norm",
+            line_of(&text, "[0, 0, 0, 0]"),
+        );
+        let text = edit(0, "max_angle_deg = 60.0", "max_angle_deg = 0.0");
+        fails(
+            &text,
+            "orientation_windows[0].max_angle_deg",
+            "(0, 180]",
+            line_of(&text, "max_angle_deg = 0.0"),
+        );
+        // Non-unit quaternions are normalised.
+        let text = edit(0, "[0.0, 1.0, 0.0, 0.0]", "[0.0, 2.0, 0.0, 0.0]");
+        let (p, _) = run(&text).unwrap();
+        assert!((p.waypoints[0].orientation.quaternion().norm() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn too_few_waypoints() {
+        let first = REFERENCE.find("[[waypoints]]").unwrap();
+        let second = REFERENCE[first + 1..].find("[[waypoints]]").unwrap() + first + 1;
+        let windows = REFERENCE.find("# Loose during transit").unwrap();
+        let text = format!("{}{}", &REFERENCE[..second], &REFERENCE[windows..]);
+        let e = run(&text).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("waypoints"), "{e}");
+        assert!(e.message.contains("at least 2 waypoints (got 1)"), "{e}");
+        assert_eq!(
+            e.position.map(|p| p.0),
+            Some(line_of(&text, "[[waypoints]]"))
+        );
+    }
+
+    #[test]
+    fn invalid_scp_settings() {
+        let text = edit(0, "rho = [0.0, 0.25, 0.7]", "rho = [0.0, 0.8, 0.7]");
+        fails(
+            &text,
+            "scp.rho",
+            "need 0 ≤ reject ≤ grow ≤ shrink < 1",
+            line_of(&text, "rho ="),
+        );
+        let text = edit(0, "lam_cost = 1.0", "lam_cost = -1.0");
+        fails(
+            &text,
+            "scp.lam_cost",
+            "must be a finite number > 0",
+            line_of(&text, "lam_cost ="),
+        );
+        let text = edit(0, "scan_points = 16", "scan_ponts = 16");
+        let e = fails(
+            &text,
+            "scp.scan_ponts",
+            "unknown key",
+            line_of(&text, "scan_ponts"),
+        );
+        assert!(e.hint.unwrap().contains("did you mean `scan_points`?"));
+    }
+
+    #[test]
+    fn key_paths_and_positions() {
+        use Segment::{Index, Key};
+        assert_eq!(
+            segments("waypoints[2].position[1]"),
+            [
+                Key("waypoints".into()),
+                Index(2),
+                Key("position".into()),
+                Index(1)
+            ]
+        );
+        assert_eq!(line_col("a = 1\nbé = 2\n", 10), (2, 4));
+        assert_eq!(edit_distance("toleranse", "tolerance"), 1);
+        assert_eq!(edit_distance("", "abc"), 3);
+    }
+}
