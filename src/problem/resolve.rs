@@ -106,9 +106,20 @@ pub fn load_model(parsed: &ParsedProblem) -> Result<RobotModel, ProblemError> {
             "robot.model",
             format!("cannot use the robot model: {}", model_error_text(&e)),
         );
+        let dir = parsed.path.parent().unwrap_or(Path::new(""));
+        let relative = format!(
+            "robot.model is relative to the problem file's directory ({})",
+            if dir.as_os_str().is_empty() {
+                ".".into()
+            } else {
+                dir.display().to_string()
+            }
+        );
         err.hint = Some(match &e.hint {
-            Some(h) => format!("{h} (robot.model is relative to the problem file's directory)"),
-            None => "robot.model is relative to the problem file's directory".into(),
+            // The model file itself cannot be read: the loader's hint is about include paths.
+            _ if e.file == model_path && e.message.starts_with("cannot read") => relative,
+            Some(h) => h.clone(),
+            None => relative,
         });
         err
     })
