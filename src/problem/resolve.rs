@@ -1041,14 +1041,19 @@ fn toml_error(path: &Path, text: &str, e: &toml::de::Error, key: Option<String>)
             Some(k) => format!("{k}.{field}"),
             None => field.to_string(),
         });
-        hint = Some("see docs/problem-format.md for the keys each table needs".into());
+        hint = Some(format!(
+            "add `{field} = …` here (docs/problem-format.md lists every key)"
+        ));
         "missing required key".to_string()
     } else if key.is_none() {
         // A syntax error: toml's message may span lines; keep it compact.
         let one_line = raw.lines().map(str::trim).collect::<Vec<_>>().join("; ");
         format!("invalid TOML: {one_line}")
     } else {
-        raw
+        // serde names Rust types; say what the file should contain.
+        raw.replace("expected f64", "expected a number")
+            .replace("expected usize", "expected a whole number ≥ 0")
+            .replace("expected u32", "expected a whole number ≥ 0")
     };
     let mut err = ProblemError::new(path, message);
     if let Some(k) = &key {
