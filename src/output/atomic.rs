@@ -1,0 +1,190 @@
+//! The only file writer: every output file is written under a temporary name in its target
+//! directory, flushed to disk, then renamed into place, so a reader never sees a half-written
+//! file and a failure while writing leaves no partial output file behind.
+
+use std::fs::{self, File};
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Distinguishes the temporary files of concurrent writers in one process.
+static COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// An I/O error that names the path it happened on.
+fn at(path: &Path, what: &str, e: io::Error) -> io::Error {
+    io::Error::new(e.kind(), format!("{what} {}: {e}", path.display()))
+}
+
+/// The temporary name of `name` in `dir`: hidden, unique to this process and call.
+fn temp_path(dir: &Path, name: &str) -> PathBuf {
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    dir.join(format!(".{name}.tmp-{}-{n}", std::process::id()))
+}
+
+/// A plain file name: no directory part, not `.`/`..`, not empty.
+fn check_name(dir: &Path, name: &str) -> io::Result<()> {
+    let plain = !name.is_empty()
+        && name != "."
+        && name != ".."
+        && !name.contains(['/', '\\'])
+        && Path::new(name).file_name().is_some_and(|f| f == name);
+    if plain {
+        Ok(())
+    } else {
+        Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            format!(
+                "output file name '{name}' (in {}) must be a plain file name",
+                dir.display()
+            ),
+        ))
+    }
+}
+
+fn write_temp(path: &Path, contents: &[u8]) -> io::Result<()> {
+    let mut file = File::create(path).map_err(|e| at(path, "cannot create", e))?;
+    file.write_all(contents)
+        .map_err(|e| at(path, "cannot write", e))?;
+    file.sync_all().map_err(|e| at(path, "cannot flush", e))
+}
+
+/// Writes `files` (name, contents) into `dir`, creating it if needed: first every file under a
+/// temporary name, then renames them all into place. If any temporary write fails, the
+/// temporaries already written are removed and no output file is touched; a rename can only fail
+/// after the others succeeded on a broken file system (names and directories in the way are
+/// refused up front), and then every file in place is complete. Errors name the path.
+pub fn write_outputs<C: AsRef<[u8]>>(dir: &Path, files: &[(&str, C)]) -> io::Result<()> {
+    write_outputs_with(dir, files, write_temp)
+}
+
+/// [`write_outputs`] with the temporary-file writer as a parameter (tests inject failures).
+fn write_outputs_with<C: AsRef<[u8]>>(
+    dir: &Path,
+    files: &[(&str, C)],
+    write: impl Fn(&Path, &[u8]) -> io::Result<()>,
+) -> io::Result<()> {
+    for (name, _) in files {
+        check_name(dir, name)?;
+    }
+    fs::create_dir_all(dir).map_err(|e| at(dir, "cannot create directory", e))?;
+    // A directory in the way would make its rename fail after others succeeded: refuse first.
+    for (name, _) in files {
+        let target = dir.join(name);
+        if target.is_dir() {
+            return Err(io::Error::new(
+                io::ErrorKind::AlreadyExists,
+                format!(
+                    "cannot write {}: a directory is in the way",
+                    target.display()
+                ),
+            ));
+        }
+    }
+    let mut temps: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(files.len());
+    for (name, contents) in files {
+        let temp = temp_path(dir, name);
+        let result = write(&temp, contents.as_ref());
+        // Record it before checking, so a partly written temporary is cleaned up too.
+        temps.push((temp, dir.join(name)));
+        if let Err(e) = result {
+            remove_all(&temps);
+            return Err(e);
+        }
+    }
+    for (i, (temp, target)) in temps.iter().enumerate() {
+        if let Err(e) = fs::rename(temp, target) {
+            remove_all(&temps[i..]);
+            return Err(at(target, "cannot move into place", e));
+        }
+    }
+    Ok(())
+}
+
+fn remove_all(temps: &[(PathBuf, PathBuf)]) {
+    for (temp, _) in temps {
+        // Best effort: the original error is the one to report.
+        let _ = fs::remove_file(temp);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn listing(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    #[test]
+    fn writes_every_file_and_leaves_no_temporaries() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("out/nested");
+        write_outputs(
+            &dir,
+            &[
+                ("a.csv", "x\n1\n".to_string()),
+                ("b.json", "{}".to_string()),
+            ],
+        )
+        .unwrap();
+        assert_eq!(listing(&dir), ["a.csv", "b.json"]);
+        assert_eq!(fs::read_to_string(dir.join("a.csv")).unwrap(), "x\n1\n");
+        // Overwrites in place; bytes work too.
+        write_outputs(&dir, &[("a.csv", b"y\n".to_vec())]).unwrap();
+        assert_eq!(fs::read_to_string(dir.join("a.csv")).unwrap(), "y\n");
+        assert_eq!(listing(&dir), ["a.csv", "b.json"]);
+    }
+
+    #[test]
+    fn a_failed_write_leaves_neither_temporaries_nor_outputs() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
+        // A directory with the second output's name: the rename would fail, so nothing at all
+        // is written, not even the first file.
+        fs::create_dir(dir.join("b.csv")).unwrap();
+        let err = write_outputs(dir, &[("a.csv", "1"), ("b.csv", "2")]).unwrap_err();
+        assert!(err.to_string().contains("b.csv"), "{err}");
+        assert_eq!(listing(dir), ["b.csv"]);
+    }
+
+    #[test]
+    fn a_failing_temporary_write_cleans_up_and_touches_no_output() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
+        fs::write(dir.join("a.csv"), "old").unwrap();
+        let calls = std::cell::Cell::new(0);
+        let flaky = |path: &Path, contents: &[u8]| {
+            calls.set(calls.get() + 1);
+            if calls.get() == 3 {
+                // Half-written, then the disk fills up.
+                fs::write(path, &contents[..1])?;
+                return Err(at(path, "cannot write", io::Error::other("disk full")));
+            }
+            write_temp(path, contents)
+        };
+        let files = [("a.csv", "new a"), ("b.csv", "new b"), ("c.json", "{}")];
+        let err = write_outputs_with(dir, &files, flaky).unwrap_err();
+        assert!(err.to_string().contains(".c.json.tmp-"), "{err}");
+        assert_eq!(listing(dir), ["a.csv"]);
+        assert_eq!(fs::read_to_string(dir.join("a.csv")).unwrap(), "old");
+    }
+
+    #[test]
+    fn bad_names_and_unwritable_directories_are_errors_naming_the_path() {
+        let tmp = tempfile::tempdir().unwrap();
+        let err = write_outputs(tmp.path(), &[("../x.csv", "1")]).unwrap_err();
+        assert_eq!(err.kind(), io::ErrorKind::InvalidInput);
+        assert!(err.to_string().contains("../x.csv"));
+        assert!(listing(tmp.path()).is_empty());
+
+        let file = tmp.path().join("plain_file");
+        fs::write(&file, "x").unwrap();
+        let err = write_outputs(&file.join("sub"), &[("a.csv", "1")]).unwrap_err();
+        assert!(err.to_string().contains("plain_file"), "{err}");
+    }
+}

@@ -1,0 +1,278 @@
+//! `summary.json`: what was solved, how it ended, whether the result verified, and the worst
+//! violation of every constraint.
+//!
+//! Shape (pretty-printed, keys in this order):
+//!
+//! ```text
+//! {
+//!   "problem": name, "problem_file": path,
+//!   "robot": { "model": path, "ee": name },
+//!   "trajopt_version": "x.y.z",
+//!   "status": code, "status_message": sentence, "converged": bool,
+//!   "verified": bool,                       // every check and waypoint passed
+//!   "iterations": count, "final_time": s,
+//!   "timings_ms": { "parse", "ik", "solve", "output", "total" },
+//!   "waypoints": [ { "name", "node", "time", "position_error", "tolerance",
+//!                    "orientation_error_deg", "passed" } ],
+//!   "checks": { name: { "value", "limit", "passed" } },   // object keyed by check name
+//!   "violations": { name: worst violation ≥ 0 }          // checks, then "waypoint:<name>"
+//! }
+//! ```
+//!
+//! `checks` is an object keyed by the check name (`s["checks"]["torque"]["passed"]`), in the
+//! order the checks were made; `value`/`limit` follow the convention of [`crate::verify`]
+//! (value = worst signed excess over the bound, passed = value ≤ limit). Every non-finite number
+//! (NaN, ±∞) is written as `null`.
+
+use serde::Serialize;
+use serde::ser::{SerializeMap, Serializer};
+
+use super::Report;
+
+/// Milliseconds spent in each stage, measured by the caller.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    pub parse: f64,
+    pub ik: f64,
+    pub solve: f64,
+    pub output: f64,
+    pub total: f64,
+}
+
+/// A JSON number, or `None` (written `null`) when not finite; −0.0 becomes 0.
+pub fn finite(x: f64) -> Option<f64> {
+    if x.is_finite() {
+        Some(if x == 0.0 { 0.0 } else { x })
+    } else {
+        None
+    }
+}
+
+/// A JSON object that keeps its entries in the given order (serde_json's own map sorts keys).
+struct Ordered<T>(Vec<(String, T)>);
+
+impl<T: Serialize> Serialize for Ordered<T> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            map.serialize_entry(k, v)?;
+        }
+        map.end()
+    }
+}
+
+#[derive(Serialize)]
+struct Robot {
+    model: String,
+    ee: String,
+}
+
+#[derive(Serialize)]
+struct TimingsJson {
+    parse: Option<f64>,
+    ik: Option<f64>,
+    solve: Option<f64>,
+    output: Option<f64>,
+    total: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct WaypointJson {
+    name: String,
+    node: usize,
+    time: Option<f64>,
+    position_error: Option<f64>,
+    tolerance: Option<f64>,
+    orientation_error_deg: Option<f64>,
+    passed: bool,
+}
+
+#[derive(Serialize)]
+struct CheckJson {
+    value: Option<f64>,
+    limit: Option<f64>,
+    passed: bool,
+}
+
+#[derive(Serialize)]
+struct Summary {
+    problem: String,
+    problem_file: String,
+    robot: Robot,
+    trajopt_version: &'static str,
+    status: &'static str,
+    status_message: String,
+    converged: bool,
+    verified: bool,
+    iterations: usize,
+    final_time: Option<f64>,
+    timings_ms: TimingsJson,
+    waypoints: Vec<WaypointJson>,
+    checks: Ordered<CheckJson>,
+    violations: Ordered<Option<f64>>,
+}
+
+fn summary(report: &Report) -> Summary {
+    let v = report.verification;
+    let t = &report.timings;
+    Summary {
+        problem: report.problem.name.clone(),
+        problem_file: report.problem_file.display().to_string(),
+        robot: Robot {
+            model: report.robot_model.display().to_string(),
+            ee: report.problem.chain.ee_name().to_string(),
+        },
+        trajopt_version: env!("CARGO_PKG_VERSION"),
+        status: report.solution.status.code(),
+        status_message: report.solution.status.message(),
+        converged: report.solution.converged(),
+        verified: v.passed,
+        iterations: report.solution.iterations.len(),
+        final_time: finite(v.final_time),
+        timings_ms: TimingsJson {
+            parse: finite(t.parse),
+            ik: finite(t.ik),
+            solve: finite(t.solve),
+            output: finite(t.output),
+            total: finite(t.total),
+        },
+        waypoints: v
+            .waypoints
+            .iter()
+            .map(|w| WaypointJson {
+                name: w.name.clone(),
+                node: w.node,
+                time: finite(w.time),
+                position_error: finite(w.position_error),
+                tolerance: finite(w.tolerance),
+                orientation_error_deg: finite(w.orientation_error_deg),
+                passed: w.passed,
+            })
+            .collect(),
+        checks: Ordered(
+            v.checks
+                .iter()
+                .map(|c| {
+                    (
+                        c.name.clone(),
+                        CheckJson {
+                            value: finite(c.value),
+                            limit: finite(c.limit),
+                            passed: c.passed,
+                        },
+                    )
+                })
+                .collect(),
+        ),
+        violations: Ordered(
+            v.violations()
+                .into_iter()
+                .map(|(k, x)| (k, finite(x)))
+                .collect(),
+        ),
+    }
+}
+
+/// `summary.json`, pretty-printed, with a final newline.
+pub fn summary_json(report: &Report) -> String {
+    let mut s = serde_json::to_string_pretty(&summary(report))
+        .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    s.push('\n');
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scp::{IterationRecord, ScpStatus, Solution};
+    use crate::verify::{rollout, test_problem, verify};
+    use serde_json::Value;
+    use std::path::Path;
+
+    #[test]
+    fn summary_parses_and_has_every_key() {
+        let (problem, nodes) = test_problem::passing_case();
+        let dense = rollout(&problem, &nodes);
+        let mut verification = verify(&problem, &nodes, &dense);
+        // A non-finite value must come out as null.
+        verification.checks[0].value = f64::NAN;
+        verification.checks[0].passed = false;
+        verification.passed = false;
+        let solution = Solution {
+            status: ScpStatus::IterationLimit {
+                violated: "torque".into(),
+            },
+            nodes: nodes.clone(),
+            iterations: vec![IterationRecord::default(); 3],
+            ms_initial_guess: 1.0,
+        };
+        let report = Report {
+            problem: &problem,
+            problem_file: Path::new("problems/planar.toml"),
+            robot_model: Path::new("robots/planar.xml"),
+            solution: &solution,
+            dense: &dense,
+            verification: &verification,
+            timings: Timings {
+                parse: 1.0,
+                ik: 2.0,
+                solve: f64::INFINITY,
+                output: 0.5,
+                total: 10.0,
+            },
+        };
+        let text = summary_json(&report);
+        assert!(!text.contains("NaN") && !text.contains("inf"));
+        let s: Value = serde_json::from_str(&text).expect("valid JSON");
+        let keys: Vec<&str> = s.as_object().unwrap().keys().map(String::as_str).collect();
+        for k in [
+            "problem",
+            "problem_file",
+            "robot",
+            "trajopt_version",
+            "status",
+            "status_message",
+            "converged",
+            "verified",
+            "iterations",
+            "final_time",
+            "timings_ms",
+            "waypoints",
+            "checks",
+            "violations",
+        ] {
+            assert!(keys.contains(&k), "missing {k}");
+        }
+        assert_eq!(s["problem"], "planar_test");
+        assert_eq!(s["problem_file"], "problems/planar.toml");
+        assert_eq!(s["robot"]["model"], "robots/planar.xml");
+        assert_eq!(s["robot"]["ee"], "tip");
+        assert_eq!(s["trajopt_version"], env!("CARGO_PKG_VERSION"));
+        assert_eq!(s["status"], "iteration_limit");
+        assert!(s["status_message"].as_str().unwrap().contains("torque"));
+        assert_eq!(s["converged"], false);
+        assert_eq!(s["verified"], false);
+        assert_eq!(s["iterations"], 3);
+        assert!((s["final_time"].as_f64().unwrap() - 1.2).abs() < 1e-12);
+        assert_eq!(s["timings_ms"]["ik"], 2.0);
+        assert!(s["timings_ms"]["solve"].is_null());
+        assert_eq!(s["waypoints"].as_array().unwrap().len(), 2);
+        assert_eq!(s["waypoints"][1]["name"], "goal");
+        assert_eq!(s["waypoints"][1]["passed"], true);
+        assert!(s["checks"]["joint_limit"]["value"].is_null());
+        assert_eq!(s["checks"]["joint_limit"]["passed"], false);
+        assert_eq!(s["checks"]["torque"]["passed"], true);
+        assert_eq!(s["checks"]["obstacle:far"]["limit"], 0.0);
+        assert_eq!(s["violations"]["torque"], 0.0);
+        assert!(s["violations"]["joint_limit"].is_null());
+        assert_eq!(s["violations"]["waypoint:goal"], 0.0);
+        assert_eq!(
+            s["checks"].as_object().unwrap().len(),
+            verification.checks.len()
+        );
+        // Top-level keys and checks appear in their documented order in the text.
+        let at = |k: &str| text.find(&format!("\"{k}\"")).unwrap();
+        assert!(at("problem") < at("robot") && at("checks") < at("violations"));
+        assert!(at("joint_limit") < at("torque") && at("torque") < at("dynamics_consistency"));
+    }
+}
