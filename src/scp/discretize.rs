@@ -309,7 +309,8 @@ impl<'a> Discretizer<'a> {
     }
 
     /// The scan's largest value of `constraint`, refined by the vertex of the parabola through it
-    /// and its neighbours when that is larger still.
+    /// and its neighbours when that is larger still. Constraints with node rows are searched
+    /// between the nodes only, so that the interval's row holds a third place.
     fn worst_point(
         &self,
         iv: &IntervalRef,
@@ -317,9 +318,8 @@ impl<'a> Discretizer<'a> {
         samples: &[(IntervalPoint, PointKinematics)],
     ) -> (IntervalPoint, PointKinematics, f64) {
         let values: Vec<f64> = samples.iter().map(|(_, at)| constraint.value(at)).collect();
-        let best = (0..values.len())
-            .max_by(|&a, &b| values[a].total_cmp(&values[b]))
-            .unwrap_or(0);
+        let range = if constraint.single_joint().is_some() { 0..values.len() } else { 1..values.len() - 1 };
+        let best = range.max_by(|&a, &b| values[a].total_cmp(&values[b])).unwrap_or(0);
         let (point, at) = &samples[best];
         if best > 0 && best + 1 < values.len() {
             let (a, b, c) = (values[best - 1], values[best], values[best + 1]);

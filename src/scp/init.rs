@@ -38,17 +38,14 @@ pub fn initial_guess(problem: &Problem, layout: &Layout) -> InitialGuess {
         None => nodes_q[0].clone(),
     };
     nodes_q[0] = start.clone();
-    let [h_min, h_max] = problem.interval_bounds();
-    let segments = layout.n_intervals() as f64;
-    let h =
-        (problem.time.horizon_guess.min(problem.time.max_duration) / segments).clamp(h_min, h_max);
+    let durations = interval_durations(problem, &nodes_q);
     let mut z = vec![0.0; layout.n_trajectory()];
-    for k in 0..layout.n_intervals() {
+    for (k, &h) in durations.iter().enumerate() {
         z[layout.h(k)] = h;
     }
     for j in 0..n {
         let q: Vec<f64> = nodes_q.iter().map(|q| q[j]).collect();
-        let (qd, tau) = consistent_motion(&q, h, 1.0 / problem.inertia[j]);
+        let (qd, tau) = consistent_motion(&q, &durations, 1.0 / problem.inertia[j]);
         for k in 0..problem.n_nodes {
             z[layout.q(k, j)] = q[k];
             z[layout.qd(k, j)] = qd[k].clamp(-limits.qd_max[j], limits.qd_max[j]);
@@ -56,6 +53,46 @@ pub fn initial_guess(problem: &Problem, layout: &Layout) -> InitialGuess {
         }
     }
     InitialGuess { z, start }
+}
+
+/// Interval durations for the guess: each segment between waypoints gets time in proportion to
+/// its largest joint travel over the velocity limit, then all are scaled together until the
+/// consistent motion keeps every node velocity and torque within its limit (time scaling by α
+/// divides velocities by α and torques by α²), within the problem's duration bounds.
+fn interval_durations(problem: &Problem, nodes_q: &[Vec<f64>]) -> Vec<f64> {
+    let limits = &problem.limits;
+    let [h_min, h_max] = problem.interval_bounds();
+    let intervals = problem.n_nodes - 1;
+    let travel = |k: usize| -> f64 {
+        (0..problem.nq())
+            .map(|j| (nodes_q[k + 1][j] - nodes_q[k][j]).abs() / limits.qd_max[j])
+            .fold(0.0, f64::max)
+    };
+    // Half the travel time at full speed per interval is a scale-free start; α fixes the scale.
+    let mut durations: Vec<f64> = (0..intervals).map(|k| travel(k).max(1e-3)).collect();
+    for _ in 0..3 {
+        let mut alpha: f64 = 0.0;
+        for j in 0..problem.nq() {
+            let q: Vec<f64> = nodes_q.iter().map(|q| q[j]).collect();
+            let (qd, tau) = consistent_motion(&q, &durations, 1.0 / problem.inertia[j]);
+            let v = qd.iter().fold(0.0, |a: f64, v| a.max(v.abs())) / limits.qd_max[j];
+            let t = tau.iter().fold(0.0, |a: f64, t| a.max(t.abs())) / limits.tau_max[j];
+            alpha = alpha.max(v).max(t.sqrt());
+        }
+        // A margin of 20 % keeps the guess's interior velocities inside their limits too.
+        let alpha = 1.2 * alpha.max(1e-6);
+        for d in &mut durations {
+            *d = (*d * alpha).clamp(h_min, h_max);
+        }
+    }
+    let total: f64 = durations.iter().sum();
+    if total > problem.time.max_duration {
+        let shrink = problem.time.max_duration / total;
+        for d in &mut durations {
+            *d = (*d * shrink).max(h_min);
+        }
+    }
+    durations
 }
 
 /// The end-effector pose wanted at node k: waypoints at their nodes, linear interpolation of
@@ -80,12 +117,12 @@ fn node_target(problem: &Problem, k: usize) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(position), orientation)
 }
 
-/// For one joint with node values q, equal interval durations h and inverse inertia m: the node
+/// For one joint with node values q, interval durations h and inverse inertia m: the node
 /// velocities (zero at both ends) and first-order-hold torques that pass exactly through q.
 /// There are 2(N − 1) unknowns (v₁…v_{N−2}, τ₀…τ_{N−1}) and 2(N − 1) interval equations:
-/// `q_{k+1} − q_k = h v_k + h² m (τ_k/3 + τ_{k+1}/6)`, `v_{k+1} − v_k = h m (τ_k + τ_{k+1})/2`.
+/// `q_{k+1} − q_k = h_k v_k + h_k² m (τ_k/3 + τ_{k+1}/6)`, `v_{k+1} − v_k = h_k m (τ_k + τ_{k+1})/2`.
 /// Falls back to rest with zero torque if the system is singular.
-fn consistent_motion(q: &[f64], h: f64, m: f64) -> (Vec<f64>, Vec<f64>) {
+fn consistent_motion(q: &[f64], durations: &[f64], m: f64) -> (Vec<f64>, Vec<f64>) {
     let nodes = q.len();
     let intervals = nodes - 1;
     let size = 2 * intervals;
@@ -100,6 +137,7 @@ fn consistent_motion(q: &[f64], h: f64, m: f64) -> (Vec<f64>, Vec<f64>) {
     let mut a = DMatrix::zeros(size, size);
     let mut rhs = DVector::zeros(size);
     for k in 0..intervals {
+        let h = durations[k];
         let (pos, vel) = (2 * k, 2 * k + 1);
         rhs[pos] = q[k + 1] - q[k];
         if let Some(v) = velocity(k) {
@@ -133,10 +171,11 @@ mod tests {
     #[test]
     fn consistent_motion_reproduces_the_nodes_through_the_exact_flow() {
         let q = [0.0, 0.4, 0.3, -0.2, 0.1];
-        let (h, m) = (0.5, 1.0 / 0.07);
-        let (qd, tau) = consistent_motion(&q, h, m);
+        let m = 1.0 / 0.07;
+        let durations = [0.5, 0.3, 0.7, 0.2];
+        let (qd, tau) = consistent_motion(&q, &durations, m);
         assert_eq!((qd[0], qd[4]), (0.0, 0.0));
-        for k in 0..4 {
+        for (k, &h) in durations.iter().enumerate() {
             let next_q = q[k] + h * qd[k] + h * h * m * (tau[k] / 3.0 + tau[k + 1] / 6.0);
             let next_v = qd[k] + h * m * (tau[k] + tau[k + 1]) / 2.0;
             assert!((next_q - q[k + 1]).abs() < 1e-12);

@@ -53,9 +53,9 @@ impl Default for ScpSettings {
             lam_cost: 10.0,
             lam_vc: 400.0,
             lam_vb: 100.0,
-            trust_weight: 1.0,
+            trust_weight: 30.0,
             trust_weight_bounds: [1e-3, 1e6],
-            rho: [0.0, 0.25, 0.7],
+            rho: [0.0, 0.1, 0.5],
             tol_reduction: 1e-6,
             tol_defect: 1e-7,
             tol_constraint: 1e-6,
@@ -64,7 +64,7 @@ impl Default for ScpSettings {
             margin_angle: 1e-3,
             scan_points: 16,
             quadrature_points: 8,
-            second_order_correction: true,
+            second_order_correction: std::env::var("NO_CORR").is_err(),
             clarabel_max_iterations: 100,
         }
     }

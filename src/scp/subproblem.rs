@@ -19,6 +19,7 @@ use clarabel::solver::{
 };
 
 use super::ScpSettings;
+use super::constraints::PathConstraint;
 use super::discretize::{Discretizer, Linearization, RowCoefficients};
 use super::layout::Layout;
 use super::sparse::{Pattern, Triplets};
@@ -66,6 +67,11 @@ pub struct Subproblem {
     buffer_base: usize,
     ctcs_base: usize,
     waypoint_base: usize,
+    /// First of the SOS multipliers t ≥ 0, one per velocity row.
+    sos_base: usize,
+    /// Velocity rows: (path row index, interval, joint, limit, side +1 upper / −1 lower).
+    velocity_rows: Vec<(usize, usize, usize, f64, f64)>,
+    inv_inertia: Vec<f64>,
     a: Triplets,
     a_pattern: Option<Pattern>,
     b: Vec<f64>,
@@ -85,9 +91,23 @@ impl Subproblem {
         let buffer_base = vc_base + 2 * layout.n_intervals() * 2 * layout.nq;
         let ctcs_base = buffer_base + disc.instances.len() + disc.node_instances.len();
         let waypoint_base = ctcs_base + layout.n_groups * layout.n_intervals();
+        let sos_base = waypoint_base + disc.problem.waypoints.len();
+        // Velocity limits get an exact cone instead of a worst-point row (see `velocity_cone`).
+        let velocity_rows: Vec<(usize, usize, usize, f64, f64)> = disc
+            .instances
+            .iter()
+            .enumerate()
+            .filter_map(|(r, &(k, c))| match disc.constraints[c] {
+                PathConstraint::VelocityUpper { joint, bound } => Some((r, k, joint, bound, 1.0)),
+                PathConstraint::VelocityLower { joint, bound } => Some((r, k, joint, -bound, -1.0)),
+                _ => None,
+            })
+            .collect();
         Subproblem {
             layout,
-            n_vars: waypoint_base + disc.problem.waypoints.len(),
+            n_vars: sos_base + velocity_rows.len(),
+            sos_base,
+            velocity_rows,
             vc_base,
             buffer_base,
             ctcs_base,
@@ -101,7 +121,12 @@ impl Subproblem {
             epsilon: settings.ctcs_epsilon,
             margin: settings.margin_distance,
             start: start.to_vec(),
+            inv_inertia: disc.problem.inertia.iter().map(|i| 1.0 / i).collect(),
         }
+    }
+
+    fn layout_waypoints(&self) -> usize {
+        self.sos_base - self.waypoint_base
     }
 
     /// The CTCS budget ε per interval.
@@ -176,6 +201,12 @@ impl Subproblem {
         self.n_zero = self.b.len();
         // Inequalities Ax ≤ b: path rows, CTCS increments, boxes, non-negative slacks.
         for (r, row) in lin.path.iter().enumerate() {
+            if matches!(
+                disc.constraints[row.constraint],
+                PathConstraint::VelocityUpper { .. } | PathConstraint::VelocityLower { .. }
+            ) {
+                continue;
+            }
             let mut cols = Vec::with_capacity(4 * n + 2);
             match disc.constraints[row.constraint].single_joint() {
                 Some(j) => cols.extend(single_joint_coefficients(
@@ -244,6 +275,50 @@ impl Subproblem {
                 self.row(&cols, at.position[axis] - jq - waypoint.position[axis]);
             }
         }
+        for i in 0..self.velocity_rows.len() {
+            self.velocity_cone(i, z);
+        }
+    }
+
+    /// Velocity limit over a whole interval, exactly. With first-order-hold torque, q̇(σ) is a
+    /// quadratic, so `p(σ) = v_max − s·q̇(σ) = a + bσ + cσ²` (s = ±1 the side) must be ≥ 0 on
+    /// [0, 1]. By Lukács' theorem that holds iff `p = [1 σ] X [1 σ]ᵀ + t σ(1 − σ)` with X ⪰ 0 and
+    /// t ≥ 0, i.e. X₁₁ = a, 2X₁₂ = b − t, X₂₂ = c + t: one 3-dimensional second-order cone
+    /// `‖(2X₁₂, X₁₁ − X₂₂)‖ ≤ X₁₁ + X₂₂`. The buffer β relaxes a, so at the reference it equals
+    /// the interval's worst violation. The products h·τ are linearised at the reference.
+    fn velocity_cone(&mut self, i: usize, z: &[f64]) {
+        let l = self.layout;
+        let (r, k, j, limit, side) = self.velocity_rows[i];
+        let m = self.inv_inertia[j];
+        let (v0, t0, t1, h) = (l.qd(k, j), l.tau(k, j), l.tau(k + 1, j), l.h(k));
+        let (h_ref, t0_ref, t1_ref) = (z[h], z[t0], z[t1]);
+        let (beta, t) = (self.buffer_base + r, self.sos_base + i);
+        // Each cone entry as (constant, [(variable, coefficient)]).
+        let a = (limit, vec![(v0, -side), (beta, 1.0)]);
+        // b = −s m (h̄ τ₀ + τ̄₀ (h − h̄))
+        let b = (side * m * t0_ref * h_ref, vec![(t0, -side * m * h_ref), (h, -side * m * t0_ref)]);
+        // c = −s m/2 (h̄ (τ₁ − τ₀) + (τ̄₁ − τ̄₀)(h − h̄))
+        let dt = t1_ref - t0_ref;
+        let c = (
+            side * 0.5 * m * dt * h_ref,
+            vec![(t1, -side * 0.5 * m * h_ref), (t0, side * 0.5 * m * h_ref), (h, -side * 0.5 * m * dt)],
+        );
+        // s₀ = a + c + t, s₁ = b − t, s₂ = a − c − t; Clarabel wants s = rhs − A x.
+        let combine = |parts: &[(&(f64, Vec<(usize, f64)>), f64)], t_coef: f64| {
+            let constant: f64 = parts.iter().map(|(p, w)| p.0 * w).sum();
+            let mut cols: Vec<(usize, f64)> = vec![(t, -t_coef)];
+            for (p, w) in parts {
+                cols.extend(p.1.iter().map(|&(v, coef)| (v, -coef * w)));
+            }
+            (cols, constant)
+        };
+        for (cols, constant) in [
+            combine(&[(&a, 1.0), (&c, 1.0)], 1.0),
+            combine(&[(&b, 1.0)], -1.0),
+            combine(&[(&a, 1.0), (&c, -1.0)], -1.0),
+        ] {
+            self.row(&cols, constant);
+        }
     }
 
     /// `x_next − Σ cols − ν⁺ + ν⁻ = flow − Σ cols·z̄` for state component i (q then q̇) of
@@ -303,19 +378,20 @@ impl Subproblem {
                 c[vc + 1] = weights.virtual_control / scales.state[i];
             }
         }
-        for v in c.iter_mut().take(self.n_vars).skip(self.buffer_base) {
+        for v in c.iter_mut().take(self.sos_base).skip(self.buffer_base) {
             *v = weights.buffer;
         }
         let p = diagonal(&p_diag);
-        let n_soc = (n_rows - self.n_zero - self.n_nonneg) / 4;
         let mut cones = vec![
             SupportedConeT::ZeroConeT(self.n_zero),
             SupportedConeT::NonnegativeConeT(self.n_nonneg),
         ];
+        let n_soc = self.layout_waypoints();
         cones.extend(std::iter::repeat_n(
             SupportedConeT::SecondOrderConeT(4),
             n_soc,
         ));
+        cones.extend(std::iter::repeat_n(SupportedConeT::SecondOrderConeT(3), self.velocity_rows.len()));
         let settings = DefaultSettingsBuilder::default()
             .verbose(std::env::var("CLARABEL_VERBOSE").is_ok())
             .max_iter(self.max_iterations)
@@ -365,7 +441,7 @@ impl Subproblem {
                 virtual_control += (x[vc].max(0.0) + x[vc + 1].max(0.0)) / scales.state[i];
             }
         }
-        let buffer: f64 = x[self.buffer_base..].iter().map(|b| b.max(0.0)).sum();
+        let buffer: f64 = x[self.buffer_base..self.sos_base].iter().map(|b| b.max(0.0)).sum();
         let cost: f64 = (0..l.n_intervals()).map(|k| candidate[l.h(k)]).sum();
         let trust_step = scales
             .trajectory
