@@ -1,94 +1,94 @@
-//! Second-order correction: with the interval durations held at the candidate's, the dynamics
-//! are linear and decouple per joint, so the nearest trajectory (in the trust-region norm) that
-//! follows them exactly — with the boundary conditions — is one small least-squares projection
-//! per joint. It removes the defects that the linearisation in h leaves, which would otherwise
-//! force tiny steps (the "creep" of free-final-time SCP).
+//! Second-order correction: with the node configurations and the time fractions r held at the
+//! candidate's, the (scaled) dynamics are linear, decouple per joint, and fix the node velocities
+//! and torques uniquely. Replacing the candidate's w and a by those makes it follow the dynamics
+//! exactly without moving any node configuration (so waypoints and node constraints keep what
+//! the subproblem gave them). It removes the defects that linearising in r leaves, which would
+//! otherwise force tiny steps.
 
 use nalgebra::{DMatrix, DVector};
 
 use super::layout::Layout;
 
-/// Projects the joint states and torques of z onto the exact dynamics for z's durations, with
-/// `q₀ = start`, `q̇₀ = 0`, `q̇_{N−1} = 0`, minimising Σ ((z − z_in)/scale)². Then clips to the
-/// node boxes. Leaves z unchanged if a projection is singular.
-pub fn project_onto_dynamics(
-    layout: &Layout,
-    z: &mut [f64],
-    scales: &[f64],
-    inv_inertia: &[f64],
-    start: &[f64],
-    bounds: &NodeBounds,
-) {
-    let nodes = layout.n_nodes;
-    let intervals = layout.n_intervals();
-    let vars = 3 * nodes;
-    let rows = 2 * intervals + 3;
+/// Replaces w and a of z by the consistent motion through z's node configurations for z's time
+/// fractions, clipped to the node boxes |w| ≤ T q̇_max, |a| ≤ T² τ_max. A joint whose system is
+/// singular keeps its values.
+pub fn make_consistent(layout: &Layout, z: &mut [f64], inv_inertia: &[f64], qd_max: &[f64], tau_max: &[f64]) {
+    let t_final = z[layout.t_final()];
+    let fractions: Vec<f64> = (0..layout.n_intervals()).map(|k| z[layout.r(k)]).collect();
     for j in 0..layout.nq {
-        // Per-joint variables [q_0..q_{N-1}, v_0..v_{N-1}, τ_0..τ_{N-1}].
-        let index = |block: usize, k: usize| match block {
-            0 => layout.q(k, j),
-            1 => layout.qd(k, j),
-            _ => layout.tau(k, j),
-        };
-        let local = |block: usize, k: usize| block * nodes + k;
-        let m = inv_inertia[j];
-        let mut e = DMatrix::zeros(rows, vars);
-        let mut rhs = DVector::zeros(rows);
-        for k in 0..intervals {
-            let h = z[layout.h(k)];
-            let (rq, rv) = (2 * k, 2 * k + 1);
-            e[(rq, local(0, k + 1))] = 1.0;
-            e[(rq, local(0, k))] = -1.0;
-            e[(rq, local(1, k))] = -h;
-            e[(rq, local(2, k))] = -h * h * m / 3.0;
-            e[(rq, local(2, k + 1))] = -h * h * m / 6.0;
-            e[(rv, local(1, k + 1))] = 1.0;
-            e[(rv, local(1, k))] = -1.0;
-            e[(rv, local(2, k))] = -h * m / 2.0;
-            e[(rv, local(2, k + 1))] = -h * m / 2.0;
-        }
-        e[(2 * intervals, local(0, 0))] = 1.0;
-        rhs[2 * intervals] = start[j];
-        e[(2 * intervals + 1, local(1, 0))] = 1.0;
-        e[(2 * intervals + 2, local(1, nodes - 1))] = 1.0;
-        let mut x = DVector::zeros(vars);
-        let mut w_inv = DVector::zeros(vars);
-        for block in 0..3 {
-            for k in 0..nodes {
-                let i = index(block, k);
-                x[local(block, k)] = z[i];
-                w_inv[local(block, k)] = scales[i] * scales[i];
-            }
-        }
-        // x − W⁻¹Eᵀ (E W⁻¹ Eᵀ)⁻¹ (E x − e)
-        let ew = &e * DMatrix::from_diagonal(&w_inv);
-        let gram = &ew * e.transpose();
-        let residual = &e * &x - rhs;
-        let Some(lambda) = gram.cholesky().map(|c| c.solve(&residual)) else { continue };
-        let corrected = x - ew.transpose() * lambda;
-        for block in 0..3 {
-            for k in 0..nodes {
-                let (lo, hi) = bounds.range(block, j);
-                z[index(block, k)] = corrected[local(block, k)].clamp(lo, hi);
-            }
+        let q: Vec<f64> = (0..layout.n_nodes).map(|k| z[layout.q(k, j)]).collect();
+        let Some((w, a)) = consistent_motion(&q, &fractions, inv_inertia[j]) else { continue };
+        let (w_max, a_max) = (qd_max[j] * t_final, tau_max[j] * t_final * t_final);
+        for k in 0..layout.n_nodes {
+            z[layout.w(k, j)] = w[k].clamp(-w_max, w_max);
+            z[layout.a(k, j)] = a[k].clamp(-a_max, a_max);
         }
     }
 }
 
-/// The node boxes of q, q̇ and τ.
-pub struct NodeBounds<'a> {
-    pub q_min: &'a [f64],
-    pub q_max: &'a [f64],
-    pub qd_max: &'a [f64],
-    pub tau_max: &'a [f64],
+/// For one joint with node values q, interval durations h and inverse inertia m: the node
+/// velocities (zero at both ends) and first-order-hold torques that pass exactly through q.
+/// There are 2(N − 1) unknowns (v₁…v_{N−2}, τ₀…τ_{N−1}) and 2(N − 1) interval equations:
+/// `q_{k+1} − q_k = h_k v_k + h_k² m (τ_k/3 + τ_{k+1}/6)`, `v_{k+1} − v_k = h_k m (τ_k + τ_{k+1})/2`.
+/// `None` if the system is singular.
+pub fn consistent_motion(q: &[f64], durations: &[f64], m: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    let nodes = q.len();
+    let intervals = nodes - 1;
+    let size = 2 * intervals;
+    let velocity = |k: usize| {
+        if k == 0 || k == nodes - 1 {
+            None
+        } else {
+            Some(k - 1)
+        }
+    };
+    let torque = |k: usize| (nodes - 2) + k;
+    let mut a = DMatrix::zeros(size, size);
+    let mut rhs = DVector::zeros(size);
+    for k in 0..intervals {
+        let h = durations[k];
+        let (pos, vel) = (2 * k, 2 * k + 1);
+        rhs[pos] = q[k + 1] - q[k];
+        if let Some(v) = velocity(k) {
+            a[(pos, v)] = h;
+            a[(vel, v)] -= 1.0;
+        }
+        if let Some(v) = velocity(k + 1) {
+            a[(vel, v)] += 1.0;
+        }
+        a[(pos, torque(k))] = h * h * m / 3.0;
+        a[(pos, torque(k + 1))] = h * h * m / 6.0;
+        a[(vel, torque(k))] = -h * m / 2.0;
+        a[(vel, torque(k + 1))] = -h * m / 2.0;
+    }
+    match a.lu().solve(&rhs) {
+        Some(x) if x.iter().all(|v| v.is_finite()) => {
+            let qd = (0..nodes)
+                .map(|k| velocity(k).map_or(0.0, |v| x[v]))
+                .collect();
+            let tau = (0..nodes).map(|k| x[torque(k)]).collect();
+            Some((qd, tau))
+        }
+        _ => None,
+    }
 }
 
-impl NodeBounds<'_> {
-    fn range(&self, block: usize, j: usize) -> (f64, f64) {
-        match block {
-            0 => (self.q_min[j], self.q_max[j]),
-            1 => (-self.qd_max[j], self.qd_max[j]),
-            _ => (-self.tau_max[j], self.tau_max[j]),
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn consistent_motion_reproduces_the_nodes_through_the_exact_flow() {
+        let q = [0.0, 0.4, 0.3, -0.2, 0.1];
+        let m = 1.0 / 0.07;
+        let durations = [0.5, 0.3, 0.7, 0.2];
+        let (qd, tau) = consistent_motion(&q, &durations, m).expect("regular system");
+        assert_eq!((qd[0], qd[4]), (0.0, 0.0));
+        for (k, &h) in durations.iter().enumerate() {
+            let next_q = q[k] + h * qd[k] + h * h * m * (tau[k] / 3.0 + tau[k + 1] / 6.0);
+            let next_v = qd[k] + h * m * (tau[k] + tau[k + 1]) / 2.0;
+            assert!((next_q - q[k + 1]).abs() < 1e-12);
+            assert!((next_v - qd[k + 1]).abs() < 1e-12);
         }
     }
 }

@@ -22,49 +22,34 @@ use crate::kinematics::point_jacobian;
 use crate::problem::Problem;
 
 /// Partial derivatives of a scalar on interval k with respect to that interval's variables
-/// (node k's q, q̇, τ, node k+1's τ, and h_k).
+/// (node k's q, w, a, node k+1's a, the fraction r_k) and the final time T.
 #[derive(Clone, Debug)]
 pub struct RowCoefficients {
     pub q0: Vec<f64>,
-    pub qd0: Vec<f64>,
-    pub tau0: Vec<f64>,
-    pub tau1: Vec<f64>,
-    pub h: f64,
+    pub w0: Vec<f64>,
+    pub a0: Vec<f64>,
+    pub a1: Vec<f64>,
+    pub r: f64,
+    pub t: f64,
 }
 
 impl RowCoefficients {
     fn zeros(n: usize) -> Self {
-        RowCoefficients {
-            q0: vec![0.0; n],
-            qd0: vec![0.0; n],
-            tau0: vec![0.0; n],
-            tau1: vec![0.0; n],
-            h: 0.0,
-        }
+        RowCoefficients { q0: vec![0.0; n], w0: vec![0.0; n], a0: vec![0.0; n], a1: vec![0.0; n], r: 0.0, t: 0.0 }
     }
 
-    /// Adds `scale · ∂g/∂(interval variables)` by the chain rule through the flow at `point`.
-    fn add_chain(&mut self, point: &IntervalPoint, grad: &Gradient, scale: f64) {
+    /// Adds `scale · ∂g/∂(interval variables)` by the chain rule through the scaled flow at
+    /// `point` (whose `qd` is w(σ)) and the physical velocity q̇ = w / T.
+    fn add_chain(&mut self, point: &IntervalPoint, grad: &Gradient, scale: f64, t_final: f64) {
         for j in 0..self.q0.len() {
-            let (gq, gv) = (grad.q[j] * scale, grad.qd[j] * scale);
+            let (gq, gw) = (grad.q[j] * scale, grad.qd[j] * scale / t_final);
             self.q0[j] += gq;
-            self.qd0[j] += gq * point.dq_dqd0 + gv;
-            self.tau0[j] += gq * point.dq_dtau0[j] + gv * point.dqd_dtau0[j];
-            self.tau1[j] += gq * point.dq_dtau1[j] + gv * point.dqd_dtau1[j];
-            self.h += gq * point.dq_dh[j] + gv * point.dqd_dh[j];
+            self.w0[j] += gq * point.dq_dqd0 + gw;
+            self.a0[j] += gq * point.dq_dtau0[j] + gw * point.dqd_dtau0[j];
+            self.a1[j] += gq * point.dq_dtau1[j] + gw * point.dqd_dtau1[j];
+            self.r += gq * point.dq_dh[j] + gw * point.dqd_dh[j];
+            self.t -= gw * point.qd[j] / t_final;
         }
-    }
-
-    /// Σ coefficient × variable, reading interval k's variables from z.
-    pub fn dot(&self, layout: &Layout, k: usize, z: &[f64]) -> f64 {
-        let mut sum = self.h * z[layout.h(k)];
-        for j in 0..self.q0.len() {
-            sum += self.q0[j] * z[layout.q(k, j)]
-                + self.qd0[j] * z[layout.qd(k, j)]
-                + self.tau0[j] * z[layout.tau(k, j)]
-                + self.tau1[j] * z[layout.tau(k + 1, j)];
-        }
-        sum
     }
 }
 
@@ -80,13 +65,15 @@ pub struct PathRow {
     pub coefficients: RowCoefficients,
 }
 
-/// One linearised path constraint at a node: `value + grad · (x_k − x̄_k) ≤ 0`.
+/// One linearised path constraint at a node: `value + ∂g/∂q δq_k + ∂g/∂w δw_k + ∂g/∂T δT ≤ 0`.
 #[derive(Clone, Debug)]
 pub struct NodeRow {
     pub node: usize,
     pub constraint: usize,
     pub value: f64,
-    pub gradient: Gradient,
+    pub grad_q: Vec<f64>,
+    pub grad_w: Vec<f64>,
+    pub grad_t: f64,
 }
 
 /// End-effector position at a waypoint's node and its Jacobian.
@@ -126,8 +113,9 @@ pub struct Discretizer<'a> {
     pub problem: &'a Problem,
     pub layout: Layout,
     pub constraints: Vec<PathConstraint>,
-    /// (interval, constraint) pairs that get a path row, in row order.
-    pub instances: Vec<(usize, usize)>,
+    /// (interval, constraint, scan sample) of each path row, in row order: the sample is
+    /// `None` for the interval's worst point, or a fixed interior scan index.
+    pub instances: Vec<(usize, usize, Option<usize>)>,
     /// (node, constraint) pairs that get a node row, in row order.
     pub node_instances: Vec<(usize, usize)>,
     inv_inertia: Vec<f64>,
@@ -144,11 +132,21 @@ impl<'a> Discretizer<'a> {
             n_nodes: problem.n_nodes,
             n_groups,
         };
+        // Kinematic constraints are often active along whole stretches (an orientation window
+        // held at its bound), which one worst point per interval cannot hold: they also get rows
+        // at fixed interior samples.
+        let fixed: Vec<usize> = (1..=settings.interior_samples)
+            .map(|i| i * settings.scan_points / (settings.interior_samples + 1))
+            .filter(|&i| i > 0 && i < settings.scan_points)
+            .collect();
         let mut instances = Vec::new();
         for k in 0..layout.n_intervals() {
             for (c, constraint) in constraints.iter().enumerate() {
                 if constraint.applies_on(problem, k) {
-                    instances.push((k, c));
+                    instances.push((k, c, None));
+                    if constraint.single_joint().is_none() {
+                        instances.extend(fixed.iter().map(|&i| (k, c, Some(i))));
+                    }
                 }
             }
         }
@@ -172,7 +170,8 @@ impl<'a> Discretizer<'a> {
         }
     }
 
-    /// The interval k of trajectory z.
+    /// The interval k of trajectory z, in scaled variables: the flow of (q, w) under a with
+    /// duration r (see [`super::layout`]).
     pub fn interval<'z>(&'z self, z: &'z [f64], k: usize) -> IntervalRef<'z> {
         let l = &self.layout;
         let n = l.nq;
@@ -182,7 +181,7 @@ impl<'a> Discretizer<'a> {
             qd0: &node(k)[n..2 * n],
             tau0: &node(k)[2 * n..],
             tau1: &node(k + 1)[2 * n..],
-            h: z[l.h(k)],
+            h: z[l.r(k)],
             inv_inertia: &self.inv_inertia,
         }
     }
@@ -197,23 +196,30 @@ impl<'a> Discretizer<'a> {
         let mut path = Vec::with_capacity(self.instances.len());
         let mut grad = Gradient::zeros(n);
         let mut instance = self.instances.iter().peekable();
+        let t_final = z[l.t_final()];
         for k in 0..l.n_intervals() {
             let iv = self.interval(z, k);
             flows.push(iv.point(1.0));
             // Scan, then refine each constraint's worst point.
             let samples: Vec<(IntervalPoint, PointKinematics)> = (0..=self.scan)
-                .map(|i| self.evaluate(&iv, i as f64 / self.scan as f64))
+                .map(|i| self.evaluate(&iv, i as f64 / self.scan as f64, t_final))
                 .collect();
-            while let Some(&&(ki, c)) = instance.peek() {
+            while let Some(&&(ki, c, sample)) = instance.peek() {
                 if ki != k {
                     break;
                 }
                 instance.next();
                 let constraint = &self.constraints[c];
-                let (point, at, value) = self.worst_point(&iv, constraint, &samples);
+                let (point, at, value) = match sample {
+                    None => self.worst_point(&iv, constraint, &samples, t_final),
+                    Some(i) => {
+                        let (point, at) = &samples[i];
+                        (point.clone(), at.clone(), constraint.value(at))
+                    }
+                };
                 let mut coefficients = RowCoefficients::zeros(n);
                 constraint.gradient(&at, &mut grad);
-                coefficients.add_chain(&point, &grad, 1.0);
+                coefficients.add_chain(&point, &grad, 1.0, t_final);
                 path.push(PathRow {
                     interval: k,
                     constraint: c,
@@ -224,7 +230,7 @@ impl<'a> Discretizer<'a> {
             }
             // CTCS quadrature.
             for &(sigma, weight) in &self.quadrature {
-                let (point, at) = self.evaluate(&iv, sigma);
+                let (point, at) = self.evaluate(&iv, sigma, t_final);
                 for constraint in self
                     .constraints
                     .iter()
@@ -236,11 +242,13 @@ impl<'a> Discretizer<'a> {
                     }
                     let (delta, coefficients) =
                         &mut ctcs[constraint.ctcs_group() * l.n_intervals() + k];
-                    // Δ = h Σ wᵢ max(0, gᵢ)²; ∂Δ/∂h gets the integrand itself.
-                    *delta += iv.h * weight * g * g;
-                    coefficients.h += weight * g * g;
+                    // Δ = T r Σ wᵢ max(0, gᵢ)² (dt = T r dσ).
+                    let r = iv.h;
+                    *delta += t_final * r * weight * g * g;
+                    coefficients.r += t_final * weight * g * g;
+                    coefficients.t += r * weight * g * g;
                     constraint.gradient(&at, &mut grad);
-                    coefficients.add_chain(&point, &grad, iv.h * weight * 2.0 * g);
+                    coefficients.add_chain(&point, &grad, t_final * r * weight * 2.0 * g, t_final);
                 }
             }
         }
@@ -250,7 +258,7 @@ impl<'a> Discretizer<'a> {
                 defects.push(z[l.q(k + 1, j)] - flow.q[j]);
             }
             for j in 0..n {
-                defects.push(z[l.qd(k + 1, j)] - flow.qd[j]);
+                defects.push(z[l.w(k + 1, j)] - flow.qd[j]);
             }
         }
         let mut nodes = Vec::with_capacity(self.node_instances.len());
@@ -258,13 +266,20 @@ impl<'a> Discretizer<'a> {
         for &(k, c) in &self.node_instances {
             if cached.as_ref().is_none_or(|(node, _)| *node != k) {
                 let x = &z[l.node(k)];
-                cached = Some((k, PointKinematics::new(chain, &x[..n], &x[n..2 * n])));
+                let velocity: Vec<f64> = x[n..2 * n].iter().map(|w| w / t_final).collect();
+                cached = Some((k, PointKinematics::new(chain, &x[..n], &velocity)));
             }
             if let Some((_, at)) = &cached {
                 let constraint = &self.constraints[c];
-                let mut gradient = Gradient::zeros(n);
-                constraint.gradient(at, &mut gradient);
-                nodes.push(NodeRow { node: k, constraint: c, value: constraint.value(at), gradient });
+                constraint.gradient(at, &mut grad);
+                nodes.push(NodeRow {
+                    node: k,
+                    constraint: c,
+                    value: constraint.value(at),
+                    grad_q: grad.q.clone(),
+                    grad_w: grad.qd.iter().map(|g| g / t_final).collect(),
+                    grad_t: -grad.qd.iter().zip(&at.qd).map(|(g, v)| g * v).sum::<f64>() / t_final,
+                });
             }
         }
         let waypoints = self
@@ -302,9 +317,11 @@ impl<'a> Discretizer<'a> {
         }
     }
 
-    fn evaluate(&self, iv: &IntervalRef, sigma: f64) -> (IntervalPoint, PointKinematics) {
+    /// The scaled interval point at σ and the kinematics of its physical state.
+    fn evaluate(&self, iv: &IntervalRef, sigma: f64, t_final: f64) -> (IntervalPoint, PointKinematics) {
         let point = iv.point(sigma);
-        let at = PointKinematics::new(&self.problem.chain, &point.q, &point.qd);
+        let velocity: Vec<f64> = point.qd.iter().map(|w| w / t_final).collect();
+        let at = PointKinematics::new(&self.problem.chain, &point.q, &velocity);
         (point, at)
     }
 
@@ -316,6 +333,7 @@ impl<'a> Discretizer<'a> {
         iv: &IntervalRef,
         constraint: &PathConstraint,
         samples: &[(IntervalPoint, PointKinematics)],
+        t_final: f64,
     ) -> (IntervalPoint, PointKinematics, f64) {
         let values: Vec<f64> = samples.iter().map(|(_, at)| constraint.value(at)).collect();
         let range = if constraint.single_joint().is_some() { 0..values.len() } else { 1..values.len() - 1 };
@@ -327,7 +345,7 @@ impl<'a> Discretizer<'a> {
             if curvature < 0.0 {
                 let offset = 0.5 * (a - c) / curvature;
                 let sigma = (best as f64 + offset.clamp(-1.0, 1.0)) / self.scan as f64;
-                let (p, k) = self.evaluate(iv, sigma);
+                let (p, k) = self.evaluate(iv, sigma, t_final);
                 let v = constraint.value(&k);
                 if v > b {
                     return (p, k, v);

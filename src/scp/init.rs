@@ -1,7 +1,9 @@
 //! The initial guess: sequential damped-least-squares IK through waypoints interpolated to every
 //! node, then the velocities and torques that make those nodes follow the dynamics exactly.
 
-use nalgebra::{DMatrix, DVector, Isometry3, Translation3};
+use nalgebra::{Isometry3, Translation3};
+
+use super::correction::consistent_motion;
 
 use super::layout::Layout;
 use crate::kinematics::ik::{self, IkSettings};
@@ -39,17 +41,20 @@ pub fn initial_guess(problem: &Problem, layout: &Layout) -> InitialGuess {
     };
     nodes_q[0] = start.clone();
     let durations = interval_durations(problem, &nodes_q);
+    let t_final: f64 = durations.iter().sum();
     let mut z = vec![0.0; layout.n_trajectory()];
+    z[layout.t_final()] = t_final;
     for (k, &h) in durations.iter().enumerate() {
-        z[layout.h(k)] = h;
+        z[layout.r(k)] = h / t_final;
     }
     for j in 0..n {
         let q: Vec<f64> = nodes_q.iter().map(|q| q[j]).collect();
-        let (qd, tau) = consistent_motion(&q, &durations, 1.0 / problem.inertia[j]);
+        let (qd, tau) = consistent_motion(&q, &durations, 1.0 / problem.inertia[j])
+            .unwrap_or_else(|| (vec![0.0; problem.n_nodes], vec![0.0; problem.n_nodes]));
         for k in 0..problem.n_nodes {
             z[layout.q(k, j)] = q[k];
-            z[layout.qd(k, j)] = qd[k].clamp(-limits.qd_max[j], limits.qd_max[j]);
-            z[layout.tau(k, j)] = tau[k].clamp(-limits.tau_max[j], limits.tau_max[j]);
+            z[layout.w(k, j)] = t_final * qd[k].clamp(-limits.qd_max[j], limits.qd_max[j]);
+            z[layout.a(k, j)] = t_final * t_final * tau[k].clamp(-limits.tau_max[j], limits.tau_max[j]);
         }
     }
     InitialGuess { z, start }
@@ -74,7 +79,9 @@ fn interval_durations(problem: &Problem, nodes_q: &[Vec<f64>]) -> Vec<f64> {
         let mut alpha: f64 = 0.0;
         for j in 0..problem.nq() {
             let q: Vec<f64> = nodes_q.iter().map(|q| q[j]).collect();
-            let (qd, tau) = consistent_motion(&q, &durations, 1.0 / problem.inertia[j]);
+            let Some((qd, tau)) = consistent_motion(&q, &durations, 1.0 / problem.inertia[j]) else {
+                continue;
+            };
             let v = qd.iter().fold(0.0, |a: f64, v| a.max(v.abs())) / limits.qd_max[j];
             let t = tau.iter().fold(0.0, |a: f64, t| a.max(t.abs())) / limits.tau_max[j];
             alpha = alpha.max(v).max(t.sqrt());
@@ -115,71 +122,4 @@ fn node_target(problem: &Problem, k: usize) -> Isometry3<f64> {
         .try_slerp(&b.orientation, s, 1e-9)
         .unwrap_or(b.orientation);
     Isometry3::from_parts(Translation3::from(position), orientation)
-}
-
-/// For one joint with node values q, interval durations h and inverse inertia m: the node
-/// velocities (zero at both ends) and first-order-hold torques that pass exactly through q.
-/// There are 2(N − 1) unknowns (v₁…v_{N−2}, τ₀…τ_{N−1}) and 2(N − 1) interval equations:
-/// `q_{k+1} − q_k = h_k v_k + h_k² m (τ_k/3 + τ_{k+1}/6)`, `v_{k+1} − v_k = h_k m (τ_k + τ_{k+1})/2`.
-/// Falls back to rest with zero torque if the system is singular.
-fn consistent_motion(q: &[f64], durations: &[f64], m: f64) -> (Vec<f64>, Vec<f64>) {
-    let nodes = q.len();
-    let intervals = nodes - 1;
-    let size = 2 * intervals;
-    let velocity = |k: usize| {
-        if k == 0 || k == nodes - 1 {
-            None
-        } else {
-            Some(k - 1)
-        }
-    };
-    let torque = |k: usize| (nodes - 2) + k;
-    let mut a = DMatrix::zeros(size, size);
-    let mut rhs = DVector::zeros(size);
-    for k in 0..intervals {
-        let h = durations[k];
-        let (pos, vel) = (2 * k, 2 * k + 1);
-        rhs[pos] = q[k + 1] - q[k];
-        if let Some(v) = velocity(k) {
-            a[(pos, v)] = h;
-            a[(vel, v)] -= 1.0;
-        }
-        if let Some(v) = velocity(k + 1) {
-            a[(vel, v)] += 1.0;
-        }
-        a[(pos, torque(k))] = h * h * m / 3.0;
-        a[(pos, torque(k + 1))] = h * h * m / 6.0;
-        a[(vel, torque(k))] = -h * m / 2.0;
-        a[(vel, torque(k + 1))] = -h * m / 2.0;
-    }
-    match a.lu().solve(&rhs) {
-        Some(x) if x.iter().all(|v| v.is_finite()) => {
-            let qd = (0..nodes)
-                .map(|k| velocity(k).map_or(0.0, |v| x[v]))
-                .collect();
-            let tau = (0..nodes).map(|k| x[torque(k)]).collect();
-            (qd, tau)
-        }
-        _ => (vec![0.0; nodes], vec![0.0; nodes]),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn consistent_motion_reproduces_the_nodes_through_the_exact_flow() {
-        let q = [0.0, 0.4, 0.3, -0.2, 0.1];
-        let m = 1.0 / 0.07;
-        let durations = [0.5, 0.3, 0.7, 0.2];
-        let (qd, tau) = consistent_motion(&q, &durations, m);
-        assert_eq!((qd[0], qd[4]), (0.0, 0.0));
-        for (k, &h) in durations.iter().enumerate() {
-            let next_q = q[k] + h * qd[k] + h * h * m * (tau[k] / 3.0 + tau[k + 1] / 6.0);
-            let next_v = qd[k] + h * m * (tau[k] + tau[k + 1]) / 2.0;
-            assert!((next_q - q[k + 1]).abs() < 1e-12);
-            assert!((next_v - qd[k + 1]).abs() < 1e-12);
-        }
-    }
 }

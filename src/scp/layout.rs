@@ -1,7 +1,19 @@
-//! Where each quantity lives in the solver's vectors.
+//! Where each quantity lives in the solver's vectors, and the time-scaled variables.
 //!
-//! The trajectory vector z holds, node by node, `[q; q̇; τ]` (3·nq values), then the N − 1
-//! interval durations h, then the CTCS integrator states y (one per group and node).
+//! The solver does not work in physical velocities, torques and interval durations. With T the
+//! final time and r_k = h_k / T the fraction of it spent on interval k, it uses
+//!
+//! ```text
+//! w = T q̇,   a = T² τ,   r_k = h_k / T      (so s_k = (N − 1) T r_k is the time dilation)
+//! ```
+//!
+//! in which the dynamics `q_{k+1} = q_k + r_k w_k + r_k² I⁻¹ (a_k/3 + a_{k+1}/6)`,
+//! `w_{k+1} = w_k + r_k I⁻¹ (a_k + a_{k+1})/2` do not involve T at all: scaling the whole
+//! trajectory in time is exact and linear (only the bounds |w| ≤ T q̇_max, |a| ≤ T² τ_max see T),
+//! so the time-optimal descent is not throttled by the linearisation error of h·q̇ products.
+//!
+//! z holds, node by node, `[q; w; a]` (3·nq values), then the N − 1 fractions r, then T, then
+//! the CTCS integrator states y (one per group and node).
 
 /// Index arithmetic for one problem size.
 #[derive(Clone, Copy, Debug)]
@@ -19,30 +31,38 @@ impl Layout {
 
     /// Length of the trajectory vector z.
     pub fn n_trajectory(&self) -> usize {
-        self.n_nodes * 3 * self.nq + self.n_intervals() + self.n_groups * self.n_nodes
+        self.n_nodes * 3 * self.nq + self.n_intervals() + 1 + self.n_groups * self.n_nodes
     }
 
     pub fn q(&self, k: usize, j: usize) -> usize {
         k * 3 * self.nq + j
     }
 
-    pub fn qd(&self, k: usize, j: usize) -> usize {
+    /// Scaled velocity w = T q̇.
+    pub fn w(&self, k: usize, j: usize) -> usize {
         k * 3 * self.nq + self.nq + j
     }
 
-    pub fn tau(&self, k: usize, j: usize) -> usize {
+    /// Scaled torque a = T² τ.
+    pub fn a(&self, k: usize, j: usize) -> usize {
         k * 3 * self.nq + 2 * self.nq + j
     }
 
-    pub fn h(&self, k: usize) -> usize {
+    /// Fraction r_k of the final time spent on interval k.
+    pub fn r(&self, k: usize) -> usize {
         self.n_nodes * 3 * self.nq + k
     }
 
-    pub fn y(&self, g: usize, k: usize) -> usize {
-        self.n_nodes * 3 * self.nq + self.n_intervals() + g * self.n_nodes + k
+    /// The final time T.
+    pub fn t_final(&self) -> usize {
+        self.n_nodes * 3 * self.nq + self.n_intervals()
     }
 
-    /// The slice range of node k's q (then q̇, τ follow).
+    pub fn y(&self, g: usize, k: usize) -> usize {
+        self.t_final() + 1 + g * self.n_nodes + k
+    }
+
+    /// The slice range of node k's q (then w, a follow).
     pub fn node(&self, k: usize) -> std::ops::Range<usize> {
         k * 3 * self.nq..(k + 1) * 3 * self.nq
     }

@@ -41,10 +41,8 @@ pub fn solve(
     let layout = disc.layout;
     let guess = init::initial_guess(problem, &layout);
     let ms_initial_guess = ms(clock);
-    let mut scales = scales(problem, &layout);
     let inv_inertia: Vec<f64> = problem.inertia.iter().map(|i| 1.0 / i).collect();
     let mut subproblem = Subproblem::new(&disc, settings, &guess.start);
-    let start = guess.start.clone();
     let mut weights = Weights {
         cost: settings.lam_cost,
         virtual_control: settings.lam_vc,
@@ -54,7 +52,6 @@ pub fn solve(
     let mut z = guess.z;
     let mut lin = disc.linearize(&z);
     disc.integrate_ctcs(&lin, &mut z);
-    let mut merit = self::merit(&disc, &subproblem, &lin, &z, &scales, &weights);
     let mut records = Vec::new();
     let mut status = None;
     for iteration in 1..=settings.max_iterations {
@@ -63,11 +60,8 @@ pub fn solve(
             trust_weight: weights.trust,
             ..Default::default()
         };
-        // The durations' trust region is relative: the time-scaling error of the linearisation
-        // grows with δh/h.
-        for k in 0..layout.n_intervals() {
-            scales.trajectory[layout.h(k)] = z[layout.h(k)];
-        }
+        let scales = scales(problem, &layout, &z);
+        let merit = self::merit(&disc, &subproblem, &lin, &z, &scales, &weights);
         let t = Instant::now();
         subproblem.assemble(&disc, &z, &lin);
         record.ms_assemble = ms(t);
@@ -88,13 +82,7 @@ pub fn solve(
         let mut candidate = step.z.clone();
         if settings.second_order_correction {
             let limits = &problem.limits;
-            let bounds = correction::NodeBounds {
-                q_min: &limits.q_min,
-                q_max: &limits.q_max,
-                qd_max: &limits.qd_max,
-                tau_max: &limits.tau_max,
-            };
-            correction::project_onto_dynamics(&layout, &mut candidate, &scales.trajectory, &inv_inertia, &start, &bounds);
+            correction::make_consistent(&layout, &mut candidate, &inv_inertia, &limits.qd_max, &limits.tau_max);
         }
         let candidate_lin = disc.linearize(&candidate);
         disc.integrate_ctcs(&candidate_lin, &mut candidate);
@@ -149,7 +137,6 @@ pub fn solve(
             break;
         }
         weights.trust = next_trust;
-        merit = self::merit(&disc, &subproblem, &lin, &z, &scales, &weights);
     }
     let status = status.unwrap_or_else(|| ScpStatus::IterationLimit {
         violated: violations(&disc, &subproblem, &lin, &z, settings)
@@ -168,29 +155,32 @@ fn ms(since: Instant) -> f64 {
 }
 
 fn total_time(layout: &Layout, z: &[f64]) -> f64 {
-    (0..layout.n_intervals()).map(|k| z[layout.h(k)]).sum()
+    z[layout.t_final()]
 }
 
-/// Scales of the trust region and of the dynamics defects: half the joint range, the velocity
-/// and torque limits, the longest interval.
-fn scales(problem: &Problem, layout: &Layout) -> Scales {
+/// Scales of the trust region and of the dynamics defects at the reference z: half the joint
+/// range, the velocity and torque limits in scaled units (T̄ q̇_max, T̄² τ_max), and the
+/// reference's own time fractions and final time (relative trust region: the linearisation
+/// error in r grows with δr/r).
+fn scales(problem: &Problem, layout: &Layout, z: &[f64]) -> Scales {
     let n = layout.nq;
     let limits = &problem.limits;
+    let t_final = z[layout.t_final()];
     let range = |j: usize| (0.5 * (limits.q_max[j] - limits.q_min[j])).max(1e-3);
     let mut trajectory = vec![0.0; layout.n_trajectory()];
     for k in 0..layout.n_nodes {
         for j in 0..n {
             trajectory[layout.q(k, j)] = range(j);
-            trajectory[layout.qd(k, j)] = limits.qd_max[j];
-            trajectory[layout.tau(k, j)] = limits.tau_max[j];
+            trajectory[layout.w(k, j)] = limits.qd_max[j] * t_final;
+            trajectory[layout.a(k, j)] = limits.tau_max[j] * t_final * t_final;
         }
     }
-    let [h_min, _] = problem.interval_bounds();
     for k in 0..layout.n_intervals() {
-        trajectory[layout.h(k)] = h_min;
+        trajectory[layout.r(k)] = z[layout.r(k)];
     }
+    trajectory[layout.t_final()] = t_final;
     let mut state: Vec<f64> = (0..n).map(range).collect();
-    state.extend(limits.qd_max.iter());
+    state.extend(limits.qd_max.iter().map(|v| v * t_final));
     Scales { trajectory, state }
 }
 
@@ -253,7 +243,6 @@ fn violations(
     s: &ScpSettings,
 ) -> Option<String> {
     let layout = &disc.layout;
-    let _ = z;
     let mut worst: Option<(f64, String)> = None;
     let mut note = |amount: f64, what: String| {
         if worst.as_ref().is_none_or(|(a, _)| amount > *a) {
@@ -266,7 +255,7 @@ fn violations(
         let scale = if component < layout.nq {
             0.5 * (disc.problem.limits.q_max[component] - disc.problem.limits.q_min[component])
         } else {
-            disc.problem.limits.qd_max[component - layout.nq]
+            disc.problem.limits.qd_max[component - layout.nq] * z[layout.t_final()]
         };
         if d.abs() / scale > s.tol_defect {
             note(
@@ -309,23 +298,25 @@ fn violations(
     worst.map(|(_, what)| what)
 }
 
+/// The physical node trajectory: q̇ = w / T, τ = a / T², h = T r.
 fn node_trajectory(layout: &Layout, z: &[f64]) -> NodeTrajectory {
     let n = layout.nq;
-    let durations: Vec<f64> = (0..layout.n_intervals()).map(|k| z[layout.h(k)]).collect();
+    let t_final = z[layout.t_final()];
+    let durations: Vec<f64> = (0..layout.n_intervals()).map(|k| t_final * z[layout.r(k)]).collect();
     let mut time = vec![0.0];
     for d in &durations {
         time.push(time.last().copied().unwrap_or(0.0) + d);
     }
-    let column = |offset: usize| -> Vec<Vec<f64>> {
+    let column = |offset: usize, scale: f64| -> Vec<Vec<f64>> {
         (0..layout.n_nodes)
-            .map(|k| z[layout.node(k)][offset..offset + n].to_vec())
+            .map(|k| z[layout.node(k)][offset..offset + n].iter().map(|v| v / scale).collect())
             .collect()
     };
     NodeTrajectory {
         time,
         durations,
-        q: column(0),
-        qd: column(n),
-        tau: column(2 * n),
+        q: column(0, 1.0),
+        qd: column(n, t_final),
+        tau: column(2 * n, t_final * t_final),
     }
 }

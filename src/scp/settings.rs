@@ -37,6 +37,9 @@ pub struct ScpSettings {
     /// Points per node interval at which path constraints are scanned for their worst value.
     /// Default 16.
     pub scan_points: usize,
+    /// Fixed interior scan samples per interval that also get rows, for kinematic constraints
+    /// (besides both nodes and the worst point). Default 3.
+    pub interior_samples: usize,
     /// Gauss–Legendre points per node interval of the CTCS quadrature. Default 8.
     pub quadrature_points: usize,
     /// Project each candidate onto the exact dynamics for its interval durations before judging
@@ -63,6 +66,7 @@ impl Default for ScpSettings {
             margin_distance: 1e-3,
             margin_angle: 1e-3,
             scan_points: 16,
+            interior_samples: 3,
             quadrature_points: 8,
             second_order_correction: std::env::var("NO_CORR").is_err(),
             clarabel_max_iterations: 100,

@@ -97,7 +97,7 @@ impl Subproblem {
             .instances
             .iter()
             .enumerate()
-            .filter_map(|(r, &(k, c))| match disc.constraints[c] {
+            .filter_map(|(r, &(k, c, _))| match disc.constraints[c] {
                 PathConstraint::VelocityUpper { joint, bound } => Some((r, k, joint, bound, 1.0)),
                 PathConstraint::VelocityLower { joint, bound } => Some((r, k, joint, -bound, -1.0)),
                 _ => None,
@@ -158,21 +158,21 @@ impl Subproblem {
                 // q_{k+1} − ∇F·z − ν = F(z̄) − ∇F·z̄
                 let cols = [
                     (l.q(k, j), 1.0),
-                    (l.qd(k, j), flow.dq_dqd0),
-                    (l.tau(k, j), flow.dq_dtau0[j]),
-                    (l.tau(k + 1, j), flow.dq_dtau1[j]),
-                    (l.h(k), flow.dq_dh[j]),
+                    (l.w(k, j), flow.dq_dqd0),
+                    (l.a(k, j), flow.dq_dtau0[j]),
+                    (l.a(k + 1, j), flow.dq_dtau1[j]),
+                    (l.r(k), flow.dq_dh[j]),
                 ];
                 self.dynamics_row(k, j, l.q(k + 1, j), &cols, flow.q[j], z);
             }
             for j in 0..n {
                 let cols = [
-                    (l.qd(k, j), 1.0),
-                    (l.tau(k, j), flow.dqd_dtau0[j]),
-                    (l.tau(k + 1, j), flow.dqd_dtau1[j]),
-                    (l.h(k), flow.dqd_dh[j]),
+                    (l.w(k, j), 1.0),
+                    (l.a(k, j), flow.dqd_dtau0[j]),
+                    (l.a(k + 1, j), flow.dqd_dtau1[j]),
+                    (l.r(k), flow.dqd_dh[j]),
                 ];
-                self.dynamics_row(k, n + j, l.qd(k + 1, j), &cols, flow.qd[j], z);
+                self.dynamics_row(k, n + j, l.w(k + 1, j), &cols, flow.qd[j], z);
             }
             for g in 0..l.n_groups {
                 let (delta, coefficients) = &lin.ctcs[g * l.n_intervals() + k];
@@ -192,12 +192,14 @@ impl Subproblem {
             self.row(&[(l.q(0, j), 1.0)], self.start[j]);
         }
         for j in 0..n {
-            self.row(&[(l.qd(0, j), 1.0)], 0.0);
-            self.row(&[(l.qd(l.n_nodes - 1, j), 1.0)], 0.0);
+            self.row(&[(l.w(0, j), 1.0)], 0.0);
+            self.row(&[(l.w(l.n_nodes - 1, j), 1.0)], 0.0);
         }
         for g in 0..l.n_groups {
             self.row(&[(l.y(g, 0), 1.0)], 0.0);
         }
+        let fractions: Vec<(usize, f64)> = (0..l.n_intervals()).map(|k| (l.r(k), 1.0)).collect();
+        self.row(&fractions, 1.0);
         self.n_zero = self.b.len();
         // Inequalities Ax ≤ b: path rows, CTCS increments, boxes, non-negative slacks.
         for (r, row) in lin.path.iter().enumerate() {
@@ -224,9 +226,10 @@ impl Subproblem {
         for (r, row) in lin.nodes.iter().enumerate() {
             let mut cols = Vec::with_capacity(2 * n + 1);
             for j in 0..n {
-                cols.push((l.q(row.node, j), row.gradient.q[j]));
-                cols.push((l.qd(row.node, j), row.gradient.qd[j]));
+                cols.push((l.q(row.node, j), row.grad_q[j]));
+                cols.push((l.w(row.node, j), row.grad_w[j]));
             }
+            cols.push((l.t_final(), row.grad_t));
             let linear_at_reference: f64 = cols.iter().map(|&(c, v)| v * z[c]).sum();
             cols.push((self.buffer_base + lin.path.len() + r, -1.0));
             self.row(&cols, linear_at_reference - row.value);
@@ -237,24 +240,30 @@ impl Subproblem {
                 self.row(&[(l.y(g, k + 1), 1.0), (l.y(g, k), -1.0), (buffer, -1.0)], self.epsilon);
             }
         }
+        // Node boxes. |q̇| ≤ q̇_max is |w| ≤ T q̇_max (linear); |τ| ≤ τ_max is |a| ≤ T² τ_max,
+        // kept convex by the tangent T² ≥ 2T̄T − T̄² (exact at T = T̄, inside otherwise).
         let limits = &problem.limits;
+        let t_ref = z[l.t_final()];
         for k in 0..l.n_nodes {
             for j in 0..n {
                 self.row(&[(l.q(k, j), 1.0)], limits.q_max[j]);
                 self.row(&[(l.q(k, j), -1.0)], -limits.q_min[j]);
-                self.row(&[(l.qd(k, j), 1.0)], limits.qd_max[j]);
-                self.row(&[(l.qd(k, j), -1.0)], limits.qd_max[j]);
-                self.row(&[(l.tau(k, j), 1.0)], limits.tau_max[j]);
-                self.row(&[(l.tau(k, j), -1.0)], limits.tau_max[j]);
+                for side in [1.0, -1.0] {
+                    self.row(&[(l.w(k, j), side), (l.t_final(), -limits.qd_max[j])], 0.0);
+                    let tau = limits.tau_max[j];
+                    self.row(&[(l.a(k, j), side), (l.t_final(), -2.0 * t_ref * tau)], -t_ref * t_ref * tau);
+                }
             }
         }
+        // Interval durations h = T r within bounds, linearised at (T̄, r̄).
         let [h_min, h_max] = problem.interval_bounds();
         for k in 0..l.n_intervals() {
-            self.row(&[(l.h(k), 1.0)], h_max);
-            self.row(&[(l.h(k), -1.0)], -h_min);
+            let r_ref = z[l.r(k)];
+            let h = [(l.r(k), t_ref), (l.t_final(), r_ref)];
+            self.row(&h, h_max + t_ref * r_ref);
+            self.row(&h.map(|(c, v)| (c, -v)), -h_min - t_ref * r_ref);
         }
-        let total: Vec<(usize, f64)> = (0..l.n_intervals()).map(|k| (l.h(k), 1.0)).collect();
-        self.row(&total, problem.time.max_duration);
+        self.row(&[(l.t_final(), 1.0)], problem.time.max_duration);
         for v in self.vc_base..self.n_vars {
             self.row(&[(v, -1.0)], 0.0);
         }
@@ -280,30 +289,31 @@ impl Subproblem {
         }
     }
 
-    /// Velocity limit over a whole interval, exactly. With first-order-hold torque, q̇(σ) is a
-    /// quadratic, so `p(σ) = v_max − s·q̇(σ) = a + bσ + cσ²` (s = ±1 the side) must be ≥ 0 on
-    /// [0, 1]. By Lukács' theorem that holds iff `p = [1 σ] X [1 σ]ᵀ + t σ(1 − σ)` with X ⪰ 0 and
-    /// t ≥ 0, i.e. X₁₁ = a, 2X₁₂ = b − t, X₂₂ = c + t: one 3-dimensional second-order cone
-    /// `‖(2X₁₂, X₁₁ − X₂₂)‖ ≤ X₁₁ + X₂₂`. The buffer β relaxes a, so at the reference it equals
-    /// the interval's worst violation. The products h·τ are linearised at the reference.
+    /// Velocity limit over a whole interval, exactly. With first-order-hold torque the scaled
+    /// velocity w(σ) = w₀ + r I⁻¹ (a₀ σ + (a₁ − a₀) σ²/2) is a quadratic, so
+    /// `p(σ) = T q̇_max − s·w(σ) = α + βσ + γσ²` (s = ±1 the side) must be ≥ 0 on [0, 1]. By
+    /// Lukács' theorem that holds iff `p = [1 σ] X [1 σ]ᵀ + t σ(1 − σ)` with X ⪰ 0 and t ≥ 0,
+    /// i.e. X₁₁ = α, 2X₁₂ = β − t, X₂₂ = γ + t: one 3-dimensional second-order cone
+    /// `‖(2X₁₂, X₁₁ − X₂₂)‖ ≤ X₁₁ + X₂₂`. The buffer b relaxes α (in units of w, so a violation
+    /// of q̇ costs T times as much), and the products r·a are linearised at the reference.
     fn velocity_cone(&mut self, i: usize, z: &[f64]) {
         let l = self.layout;
-        let (r, k, j, limit, side) = self.velocity_rows[i];
+        let (row, k, j, limit, side) = self.velocity_rows[i];
         let m = self.inv_inertia[j];
-        let (v0, t0, t1, h) = (l.qd(k, j), l.tau(k, j), l.tau(k + 1, j), l.h(k));
-        let (h_ref, t0_ref, t1_ref) = (z[h], z[t0], z[t1]);
-        let (beta, t) = (self.buffer_base + r, self.sos_base + i);
+        let (w0, a0, a1, r, t_final) = (l.w(k, j), l.a(k, j), l.a(k + 1, j), l.r(k), l.t_final());
+        let (r_ref, a0_ref, a1_ref) = (z[r], z[a0], z[a1]);
+        let (buffer, t) = (self.buffer_base + row, self.sos_base + i);
         // Each cone entry as (constant, [(variable, coefficient)]).
-        let a = (limit, vec![(v0, -side), (beta, 1.0)]);
-        // b = −s m (h̄ τ₀ + τ̄₀ (h − h̄))
-        let b = (side * m * t0_ref * h_ref, vec![(t0, -side * m * h_ref), (h, -side * m * t0_ref)]);
-        // c = −s m/2 (h̄ (τ₁ − τ₀) + (τ̄₁ − τ̄₀)(h − h̄))
-        let dt = t1_ref - t0_ref;
-        let c = (
-            side * 0.5 * m * dt * h_ref,
-            vec![(t1, -side * 0.5 * m * h_ref), (t0, side * 0.5 * m * h_ref), (h, -side * 0.5 * m * dt)],
+        let alpha = (0.0, vec![(t_final, limit), (w0, -side), (buffer, 1.0)]);
+        // β = −s m (r̄ a₀ + ā₀ (r − r̄))
+        let beta = (side * m * a0_ref * r_ref, vec![(a0, -side * m * r_ref), (r, -side * m * a0_ref)]);
+        // γ = −s m/2 (r̄ (a₁ − a₀) + (ā₁ − ā₀)(r − r̄))
+        let da = a1_ref - a0_ref;
+        let gamma = (
+            side * 0.5 * m * da * r_ref,
+            vec![(a1, -side * 0.5 * m * r_ref), (a0, side * 0.5 * m * r_ref), (r, -side * 0.5 * m * da)],
         );
-        // s₀ = a + c + t, s₁ = b − t, s₂ = a − c − t; Clarabel wants s = rhs − A x.
+        // s₀ = α + γ + t, s₁ = β − t, s₂ = α − γ − t; Clarabel wants s = rhs − A x.
         let combine = |parts: &[(&(f64, Vec<(usize, f64)>), f64)], t_coef: f64| {
             let constant: f64 = parts.iter().map(|(p, w)| p.0 * w).sum();
             let mut cols: Vec<(usize, f64)> = vec![(t, -t_coef)];
@@ -313,9 +323,9 @@ impl Subproblem {
             (cols, constant)
         };
         for (cols, constant) in [
-            combine(&[(&a, 1.0), (&c, 1.0)], 1.0),
-            combine(&[(&b, 1.0)], -1.0),
-            combine(&[(&a, 1.0), (&c, -1.0)], -1.0),
+            combine(&[(&alpha, 1.0), (&gamma, 1.0)], 1.0),
+            combine(&[(&beta, 1.0)], -1.0),
+            combine(&[(&alpha, 1.0), (&gamma, -1.0)], -1.0),
         ] {
             self.row(&cols, constant);
         }
@@ -370,8 +380,8 @@ impl Subproblem {
                 c[i] = -2.0 * w * z[i];
             }
         }
+        c[l.t_final()] += weights.cost;
         for k in 0..l.n_intervals() {
-            c[l.h(k)] += weights.cost;
             for i in 0..2 * l.nq {
                 let vc = self.vc_base + 2 * (k * 2 * l.nq + i);
                 c[vc] = weights.virtual_control / scales.state[i];
@@ -442,7 +452,7 @@ impl Subproblem {
             }
         }
         let buffer: f64 = x[self.buffer_base..self.sos_base].iter().map(|b| b.max(0.0)).sum();
-        let cost: f64 = (0..l.n_intervals()).map(|k| candidate[l.h(k)]).sum();
+        let cost = candidate[l.t_final()];
         let trust_step = scales
             .trajectory
             .iter()
@@ -470,26 +480,23 @@ impl Subproblem {
 fn push_coefficients(cols: &mut Vec<(usize, f64)>, l: &Layout, k: usize, c: &RowCoefficients) {
     for j in 0..l.nq {
         cols.push((l.q(k, j), c.q0[j]));
-        cols.push((l.qd(k, j), c.qd0[j]));
-        cols.push((l.tau(k, j), c.tau0[j]));
-        cols.push((l.tau(k + 1, j), c.tau1[j]));
+        cols.push((l.w(k, j), c.w0[j]));
+        cols.push((l.a(k, j), c.a0[j]));
+        cols.push((l.a(k + 1, j), c.a1[j]));
     }
-    cols.push((l.h(k), c.h));
+    cols.push((l.r(k), c.r));
+    cols.push((l.t_final(), c.t));
 }
 
 /// The entries of a row that involves joint j only (joint and velocity limits).
-fn single_joint_coefficients(
-    l: &Layout,
-    k: usize,
-    j: usize,
-    c: &RowCoefficients,
-) -> [(usize, f64); 5] {
+fn single_joint_coefficients(l: &Layout, k: usize, j: usize, c: &RowCoefficients) -> [(usize, f64); 6] {
     [
         (l.q(k, j), c.q0[j]),
-        (l.qd(k, j), c.qd0[j]),
-        (l.tau(k, j), c.tau0[j]),
-        (l.tau(k + 1, j), c.tau1[j]),
-        (l.h(k), c.h),
+        (l.w(k, j), c.w0[j]),
+        (l.a(k, j), c.a0[j]),
+        (l.a(k + 1, j), c.a1[j]),
+        (l.r(k), c.r),
+        (l.t_final(), c.t),
     ]
 }
 
