@@ -3,8 +3,7 @@
 mod check;
 mod fk;
 mod json;
-
-use std::path::PathBuf;
+mod solve;
 
 use clap::{Parser, Subcommand};
 
@@ -22,6 +21,8 @@ enum Command {
     Check(check::Args),
     /// End-effector pose for joint values.
     Fk(fk::Args),
+    /// Solve a trajectory problem, verify it on the dense rollout and write the results.
+    Solve(solve::Args),
 }
 
 /// How a command that ran to the end came out.
@@ -47,12 +48,13 @@ pub fn run(cli: Cli) -> Result<Outcome, String> {
     match cli.command {
         Command::Check(args) => check::run(&args),
         Command::Fk(args) => fk::run(&args),
+        Command::Solve(args) => solve::run(&args),
     }
 }
 
 /// Loads a model and builds its chain, for the commands that take `ROBOT [--ee NAME]`.
 fn load_chain(
-    robot: &PathBuf,
+    robot: &std::path::Path,
     ee: Option<&str>,
 ) -> Result<(trajopt::model::RobotModel, trajopt::kinematics::Chain), String> {
     let model = trajopt::model::load(robot).map_err(|e| e.to_string())?;

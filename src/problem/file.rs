@@ -147,7 +147,9 @@ pub struct ScpSection {
     pub margin_distance: Option<f64>,
     pub margin_angle: Option<f64>,
     pub scan_points: Option<usize>,
+    pub interior_samples: Option<usize>,
     pub quadrature_points: Option<usize>,
+    pub second_order_correction: Option<bool>,
     pub clarabel_max_iterations: Option<u32>,
 }
 

@@ -839,7 +839,9 @@ fn scp_settings(parsed: &ParsedProblem) -> Result<ScpSettings, ProblemError> {
             margin_distance,
             margin_angle,
             scan_points,
+            interior_samples,
             quadrature_points,
+            second_order_correction,
             clarabel_max_iterations
         );
     }

@@ -12,12 +12,20 @@ use super::layout::Layout;
 /// Replaces w and a of z by the consistent motion through z's node configurations for z's time
 /// fractions, clipped to the node boxes |w| ≤ T q̇_max, |a| ≤ T² τ_max. A joint whose system is
 /// singular keeps its values.
-pub fn make_consistent(layout: &Layout, z: &mut [f64], inv_inertia: &[f64], qd_max: &[f64], tau_max: &[f64]) {
+pub fn make_consistent(
+    layout: &Layout,
+    z: &mut [f64],
+    inv_inertia: &[f64],
+    qd_max: &[f64],
+    tau_max: &[f64],
+) {
     let t_final = z[layout.t_final()];
     let fractions: Vec<f64> = (0..layout.n_intervals()).map(|k| z[layout.r(k)]).collect();
     for j in 0..layout.nq {
         let q: Vec<f64> = (0..layout.n_nodes).map(|k| z[layout.q(k, j)]).collect();
-        let Some((w, a)) = consistent_motion(&q, &fractions, inv_inertia[j]) else { continue };
+        let Some((w, a)) = consistent_motion(&q, &fractions, inv_inertia[j]) else {
+            continue;
+        };
         let (w_max, a_max) = (qd_max[j] * t_final, tau_max[j] * t_final * t_final);
         for k in 0..layout.n_nodes {
             z[layout.w(k, j)] = w[k].clamp(-w_max, w_max);

@@ -35,7 +35,14 @@ pub struct RowCoefficients {
 
 impl RowCoefficients {
     fn zeros(n: usize) -> Self {
-        RowCoefficients { q0: vec![0.0; n], w0: vec![0.0; n], a0: vec![0.0; n], a1: vec![0.0; n], r: 0.0, t: 0.0 }
+        RowCoefficients {
+            q0: vec![0.0; n],
+            w0: vec![0.0; n],
+            a0: vec![0.0; n],
+            a1: vec![0.0; n],
+            r: 0.0,
+            t: 0.0,
+        }
     }
 
     /// Adds `scale · ∂g/∂(interval variables)` by the chain rule through the scaled flow at
@@ -59,7 +66,6 @@ impl RowCoefficients {
 pub struct PathRow {
     pub interval: usize,
     pub constraint: usize,
-    pub sigma: f64,
     /// The interval's maximum of g (≤ 0 satisfied).
     pub value: f64,
     pub coefficients: RowCoefficients,
@@ -223,7 +229,6 @@ impl<'a> Discretizer<'a> {
                 path.push(PathRow {
                     interval: k,
                     constraint: c,
-                    sigma: point.sigma,
                     value,
                     coefficients,
                 });
@@ -318,7 +323,12 @@ impl<'a> Discretizer<'a> {
     }
 
     /// The scaled interval point at σ and the kinematics of its physical state.
-    fn evaluate(&self, iv: &IntervalRef, sigma: f64, t_final: f64) -> (IntervalPoint, PointKinematics) {
+    fn evaluate(
+        &self,
+        iv: &IntervalRef,
+        sigma: f64,
+        t_final: f64,
+    ) -> (IntervalPoint, PointKinematics) {
         let point = iv.point(sigma);
         let velocity: Vec<f64> = point.qd.iter().map(|w| w / t_final).collect();
         let at = PointKinematics::new(&self.problem.chain, &point.q, &velocity);
@@ -336,8 +346,14 @@ impl<'a> Discretizer<'a> {
         t_final: f64,
     ) -> (IntervalPoint, PointKinematics, f64) {
         let values: Vec<f64> = samples.iter().map(|(_, at)| constraint.value(at)).collect();
-        let range = if constraint.single_joint().is_some() { 0..values.len() } else { 1..values.len() - 1 };
-        let best = range.max_by(|&a, &b| values[a].total_cmp(&values[b])).unwrap_or(0);
+        let range = if constraint.single_joint().is_some() {
+            0..values.len()
+        } else {
+            1..values.len() - 1
+        };
+        let best = range
+            .max_by(|&a, &b| values[a].total_cmp(&values[b]))
+            .unwrap_or(0);
         let (point, at) = &samples[best];
         if best > 0 && best + 1 < values.len() {
             let (a, b, c) = (values[best - 1], values[best], values[best + 1]);

@@ -54,7 +54,8 @@ pub fn initial_guess(problem: &Problem, layout: &Layout) -> InitialGuess {
         for k in 0..problem.n_nodes {
             z[layout.q(k, j)] = q[k];
             z[layout.w(k, j)] = t_final * qd[k].clamp(-limits.qd_max[j], limits.qd_max[j]);
-            z[layout.a(k, j)] = t_final * t_final * tau[k].clamp(-limits.tau_max[j], limits.tau_max[j]);
+            z[layout.a(k, j)] =
+                t_final * t_final * tau[k].clamp(-limits.tau_max[j], limits.tau_max[j]);
         }
     }
     InitialGuess { z, start }
@@ -79,7 +80,8 @@ fn interval_durations(problem: &Problem, nodes_q: &[Vec<f64>]) -> Vec<f64> {
         let mut alpha: f64 = 0.0;
         for j in 0..problem.nq() {
             let q: Vec<f64> = nodes_q.iter().map(|q| q[j]).collect();
-            let Some((qd, tau)) = consistent_motion(&q, &durations, 1.0 / problem.inertia[j]) else {
+            let Some((qd, tau)) = consistent_motion(&q, &durations, 1.0 / problem.inertia[j])
+            else {
                 continue;
             };
             let v = qd.iter().fold(0.0, |a: f64, v| a.max(v.abs())) / limits.qd_max[j];

@@ -82,7 +82,13 @@ pub fn solve(
         let mut candidate = step.z.clone();
         if settings.second_order_correction {
             let limits = &problem.limits;
-            correction::make_consistent(&layout, &mut candidate, &inv_inertia, &limits.qd_max, &limits.tau_max);
+            correction::make_consistent(
+                &layout,
+                &mut candidate,
+                &inv_inertia,
+                &limits.qd_max,
+                &limits.tau_max,
+            );
         }
         let candidate_lin = disc.linearize(&candidate);
         disc.integrate_ctcs(&candidate_lin, &mut candidate);
@@ -201,24 +207,15 @@ fn merit(
         .map(|(i, d)| d.abs() / scales.state[i % ns])
         .sum();
     let path: f64 = lin.path_violation()
-        + lin.ctcs.iter().map(|(delta, _)| (delta - sub.ctcs_epsilon()).max(0.0)).sum::<f64>();
+        + lin
+            .ctcs
+            .iter()
+            .map(|(delta, _)| (delta - sub.ctcs_epsilon()).max(0.0))
+            .sum::<f64>();
     let waypoints: f64 = waypoint_excess(disc, sub, lin)
         .iter()
         .map(|e| e.max(0.0))
         .sum();
-    if std::env::var("TRAJOPT_DEBUG").is_ok() {
-        let nq = disc.layout.nq;
-        let (mut dq, mut dv, dy) = (0.0, 0.0, 0.0);
-        for (i, d) in lin.defects.iter().enumerate() {
-            let c = i % ns;
-            let v = d.abs() / scales.state[c];
-            if c < nq { dq += v } else { dv += v }
-        }
-        let mut worst: Vec<_> = lin.path.iter().filter(|r| r.value > 0.0).map(|r| (r.value, disc.constraints[r.constraint].describe(disc.problem), r.interval, r.sigma)).collect();
-        worst.sort_by(|a, b| b.0.total_cmp(&a.0));
-        for w in worst.iter().take(3) { eprintln!("      {:.3e} {} k{} σ{:.3}", w.0, w.1, w.2, w.3); }
-        eprintln!("   merit: t {:.6} dq {dq:.3e} dv {dv:.3e} dy {dy:.3e} path {path:.3e} wp {waypoints:.3e}", total_time(&disc.layout, z));
-    }
     w.cost * total_time(&disc.layout, z)
         + w.virtual_control * defects
         + w.buffer * (path + waypoints)
@@ -276,7 +273,10 @@ fn violations(
     for row in &lin.nodes {
         if row.value > s.tol_constraint {
             let what = disc.constraints[row.constraint].describe(disc.problem);
-            note(row.value / s.tol_constraint, format!("{what} at node {} (by {:.3e})", row.node, row.value));
+            note(
+                row.value / s.tol_constraint,
+                format!("{what} at node {} (by {:.3e})", row.node, row.value),
+            );
         }
     }
     for (w, excess) in disc
@@ -302,14 +302,21 @@ fn violations(
 fn node_trajectory(layout: &Layout, z: &[f64]) -> NodeTrajectory {
     let n = layout.nq;
     let t_final = z[layout.t_final()];
-    let durations: Vec<f64> = (0..layout.n_intervals()).map(|k| t_final * z[layout.r(k)]).collect();
+    let durations: Vec<f64> = (0..layout.n_intervals())
+        .map(|k| t_final * z[layout.r(k)])
+        .collect();
     let mut time = vec![0.0];
     for d in &durations {
         time.push(time.last().copied().unwrap_or(0.0) + d);
     }
     let column = |offset: usize, scale: f64| -> Vec<Vec<f64>> {
         (0..layout.n_nodes)
-            .map(|k| z[layout.node(k)][offset..offset + n].iter().map(|v| v / scale).collect())
+            .map(|k| {
+                z[layout.node(k)][offset..offset + n]
+                    .iter()
+                    .map(|v| v / scale)
+                    .collect()
+            })
             .collect()
     };
     NodeTrajectory {

@@ -3,7 +3,7 @@
 /// Settings of the penalised-trust-region SCP loop.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScpSettings {
-    /// Iteration limit. Default 60.
+    /// Iteration limit. Default 200.
     pub max_iterations: usize,
     /// Weight of the final time (per second) in the cost. Default 1.
     pub lam_cost: f64,
@@ -11,21 +11,23 @@ pub struct ScpSettings {
     /// Default 400.
     pub lam_vc: f64,
     /// Initial weight of the L1 virtual buffers (path and waypoint constraint violations, per
-    /// metre / radian / rad·s⁻¹). Default 100.
+    /// metre / radian / rad·s⁻¹). Default 3. Grown ×10 while the iterate is stationary but
+    /// infeasible (an exact penalty needs it above the constraints' multipliers).
     pub lam_vb: f64,
-    /// Initial trust-region weight (quadratic penalty on scaled steps). Default 1.
+    /// Initial trust-region weight (quadratic penalty on scaled steps). Default 30.
     pub trust_weight: f64,
     /// Bounds of the trust-region weight. Default [1e-3, 1e6].
     pub trust_weight_bounds: [f64; 2],
     /// Acceptance thresholds of ρ = actual / predicted reduction: reject below `rho[0]`, grow the
-    /// trust weight below `rho[1]`, shrink it above `rho[2]`. Default [0.0, 0.25, 0.7].
+    /// trust weight below `rho[1]`, shrink it above `rho[2]`. Default [0.0, 0.1, 0.5].
     pub rho: [f64; 3],
     /// Converged when feasible and the predicted reduction is below this fraction of the merit.
-    /// Default 1e-6.
+    /// Default 1e-3.
     pub tol_reduction: f64,
     /// Feasibility tolerance on dynamics defects, scaled units. Default 1e-7.
     pub tol_defect: f64,
-    /// Feasibility tolerance on path and waypoint constraints (m, rad). Default 1e-6.
+    /// Feasibility tolerance on path and waypoint constraints (m, rad, rad/s), measured against
+    /// the solver's margined bounds (so well inside the problem's own). Default 1e-4.
     pub tol_constraint: f64,
     /// CTCS budget: each interval's ∫ Σ max(0, g)² dt may be at most this (units²·s). Default 1e-10.
     pub ctcs_epsilon: f64,
@@ -38,12 +40,13 @@ pub struct ScpSettings {
     /// Default 16.
     pub scan_points: usize,
     /// Fixed interior scan samples per interval that also get rows, for kinematic constraints
-    /// (besides both nodes and the worst point). Default 3.
+    /// (besides both nodes and the worst point). Default 0.
     pub interior_samples: usize,
     /// Gauss–Legendre points per node interval of the CTCS quadrature. Default 8.
     pub quadrature_points: usize,
-    /// Project each candidate onto the exact dynamics for its interval durations before judging
-    /// it (second-order correction). Default true.
+    /// Replace each candidate's velocities and torques by the motion that follows the dynamics
+    /// exactly through its node configurations before judging it (second-order correction).
+    /// Default true.
     pub second_order_correction: bool,
     /// Clarabel iteration limit per subproblem. Default 100.
     pub clarabel_max_iterations: u32,
@@ -52,23 +55,23 @@ pub struct ScpSettings {
 impl Default for ScpSettings {
     fn default() -> Self {
         ScpSettings {
-            max_iterations: 60,
-            lam_cost: 10.0,
+            max_iterations: 200,
+            lam_cost: 1.0,
             lam_vc: 400.0,
-            lam_vb: 100.0,
+            lam_vb: 3.0,
             trust_weight: 30.0,
             trust_weight_bounds: [1e-3, 1e6],
             rho: [0.0, 0.1, 0.5],
-            tol_reduction: 1e-6,
+            tol_reduction: 1e-3,
             tol_defect: 1e-7,
-            tol_constraint: 1e-6,
+            tol_constraint: 1e-4,
             ctcs_epsilon: 1e-10,
             margin_distance: 1e-3,
             margin_angle: 1e-3,
             scan_points: 16,
-            interior_samples: 3,
+            interior_samples: 0,
             quadrature_points: 8,
-            second_order_correction: std::env::var("NO_CORR").is_err(),
+            second_order_correction: true,
             clarabel_max_iterations: 100,
         }
     }

@@ -134,11 +134,6 @@ impl Subproblem {
         self.epsilon
     }
 
-    /// Number of variables and constraint rows.
-    pub fn size(&self) -> (usize, usize) {
-        (self.n_vars, self.b.len())
-    }
-
     /// The waypoint tolerance the solver aims for: a little inside the problem's.
     pub fn waypoint_target(&self, tolerance: f64) -> f64 {
         tolerance - self.margin.min(0.1 * tolerance)
@@ -237,7 +232,10 @@ impl Subproblem {
         for g in 0..l.n_groups {
             for k in 0..l.n_intervals() {
                 let buffer = self.ctcs_base + g * l.n_intervals() + k;
-                self.row(&[(l.y(g, k + 1), 1.0), (l.y(g, k), -1.0), (buffer, -1.0)], self.epsilon);
+                self.row(
+                    &[(l.y(g, k + 1), 1.0), (l.y(g, k), -1.0), (buffer, -1.0)],
+                    self.epsilon,
+                );
             }
         }
         // Node boxes. |q̇| ≤ q̇_max is |w| ≤ T q̇_max (linear); |τ| ≤ τ_max is |a| ≤ T² τ_max,
@@ -251,7 +249,10 @@ impl Subproblem {
                 for side in [1.0, -1.0] {
                     self.row(&[(l.w(k, j), side), (l.t_final(), -limits.qd_max[j])], 0.0);
                     let tau = limits.tau_max[j];
-                    self.row(&[(l.a(k, j), side), (l.t_final(), -2.0 * t_ref * tau)], -t_ref * t_ref * tau);
+                    self.row(
+                        &[(l.a(k, j), side), (l.t_final(), -2.0 * t_ref * tau)],
+                        -t_ref * t_ref * tau,
+                    );
                 }
             }
         }
@@ -306,12 +307,19 @@ impl Subproblem {
         // Each cone entry as (constant, [(variable, coefficient)]).
         let alpha = (0.0, vec![(t_final, limit), (w0, -side), (buffer, 1.0)]);
         // β = −s m (r̄ a₀ + ā₀ (r − r̄))
-        let beta = (side * m * a0_ref * r_ref, vec![(a0, -side * m * r_ref), (r, -side * m * a0_ref)]);
+        let beta = (
+            side * m * a0_ref * r_ref,
+            vec![(a0, -side * m * r_ref), (r, -side * m * a0_ref)],
+        );
         // γ = −s m/2 (r̄ (a₁ − a₀) + (ā₁ − ā₀)(r − r̄))
         let da = a1_ref - a0_ref;
         let gamma = (
             side * 0.5 * m * da * r_ref,
-            vec![(a1, -side * 0.5 * m * r_ref), (a0, side * 0.5 * m * r_ref), (r, -side * 0.5 * m * da)],
+            vec![
+                (a1, -side * 0.5 * m * r_ref),
+                (a0, side * 0.5 * m * r_ref),
+                (r, -side * 0.5 * m * da),
+            ],
         );
         // s₀ = α + γ + t, s₁ = β − t, s₂ = α − γ − t; Clarabel wants s = rhs − A x.
         let combine = |parts: &[(&(f64, Vec<(usize, f64)>), f64)], t_coef: f64| {
@@ -401,13 +409,16 @@ impl Subproblem {
             SupportedConeT::SecondOrderConeT(4),
             n_soc,
         ));
-        cones.extend(std::iter::repeat_n(SupportedConeT::SecondOrderConeT(3), self.velocity_rows.len()));
+        cones.extend(std::iter::repeat_n(
+            SupportedConeT::SecondOrderConeT(3),
+            self.velocity_rows.len(),
+        ));
         let settings = DefaultSettingsBuilder::default()
-            .verbose(std::env::var("CLARABEL_VERBOSE").is_ok())
+            .verbose(false)
             .max_iter(self.max_iterations)
             .presolve_enable(false)
-            .iterative_refinement_enable(std::env::var("NO_REFINE").is_err())
-            .equilibrate_enable(std::env::var("NO_EQ").is_err())
+            // Refinement doubled the time per solve without changing a single SCP step here.
+            .iterative_refinement_enable(false)
             .build();
         let failed = |status: &str| Step {
             z: z.to_vec(),
@@ -422,15 +433,10 @@ impl Subproblem {
         let Ok(settings) = settings else {
             return failed("bad settings");
         };
-        let t0 = std::time::Instant::now();
         let Ok(mut solver) = DefaultSolver::new(&p, &c, &a, &self.b, &cones, settings) else {
             return failed("rejected data");
         };
         solver.solve();
-        if std::env::var("TRAJOPT_DEBUG").is_ok() {
-            eprintln!("   setup {:.2} ms solve {:.2} ms ({:?})", t0.elapsed().as_secs_f64()*1e3 - solver.solution.solve_time*1e3, solver.solution.solve_time*1e3, ());
-            eprintln!("   size: {} vars, {} rows, nnz A {}, zero {}, nn {}", self.n_vars, n_rows, a.nnz(), self.n_zero, self.n_nonneg);
-        }
         let solution = &solver.solution;
         let status = format!("{:?}", solution.status);
         let solved = matches!(
@@ -451,7 +457,10 @@ impl Subproblem {
                 virtual_control += (x[vc].max(0.0) + x[vc + 1].max(0.0)) / scales.state[i];
             }
         }
-        let buffer: f64 = x[self.buffer_base..self.sos_base].iter().map(|b| b.max(0.0)).sum();
+        let buffer: f64 = x[self.buffer_base..self.sos_base]
+            .iter()
+            .map(|b| b.max(0.0))
+            .sum();
         let cost = candidate[l.t_final()];
         let trust_step = scales
             .trajectory
@@ -489,7 +498,12 @@ fn push_coefficients(cols: &mut Vec<(usize, f64)>, l: &Layout, k: usize, c: &Row
 }
 
 /// The entries of a row that involves joint j only (joint and velocity limits).
-fn single_joint_coefficients(l: &Layout, k: usize, j: usize, c: &RowCoefficients) -> [(usize, f64); 6] {
+fn single_joint_coefficients(
+    l: &Layout,
+    k: usize,
+    j: usize,
+    c: &RowCoefficients,
+) -> [(usize, f64); 6] {
     [
         (l.q(k, j), c.q0[j]),
         (l.w(k, j), c.w0[j]),
