@@ -76,6 +76,45 @@ pub fn tree_fk_ee(model: &RobotModel, chain: &Chain, q: &[f64]) -> Isometry3<f64
     last * chain.link_from_ee()
 }
 
+/// Worst element-wise difference between PoE and tree-walk poses of every chain link and the
+/// end-effector over `samples` pseudo-random configurations (within limits, or ±π / ±0.5 m when
+/// unlimited). Deterministic: the same chain gives the same number.
+pub fn self_test(model: &RobotModel, chain: &Chain, samples: usize) -> f64 {
+    let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+    let mut worst: f64 = 0.0;
+    for _ in 0..samples {
+        let q: Vec<f64> = chain
+            .joints()
+            .iter()
+            .map(|j| {
+                let [lo, hi] = j.limits.unwrap_or(match j.kind {
+                    crate::model::JointKind::Prismatic => [-0.5, 0.5],
+                    _ => [-std::f64::consts::PI, std::f64::consts::PI],
+                });
+                lo + (hi - lo) * unit_random(&mut state)
+            })
+            .collect();
+        let frames = Frames::new(chain, &q);
+        for (i, tree) in tree_fk(model, chain, &q).iter().enumerate() {
+            let diff = frames.link_pose(chain, i).to_homogeneous() - tree.to_homogeneous();
+            worst = worst.max(diff.abs().max());
+        }
+        let diff = frames.ee.to_homogeneous() - tree_fk_ee(model, chain, &q).to_homogeneous();
+        worst = worst.max(diff.abs().max());
+    }
+    worst
+}
+
+/// SplitMix64 step mapped to [0, 1).
+fn unit_random(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -120,43 +159,4 @@ mod tests {
             .max();
         assert!(err < 1e-14, "{err}");
     }
-}
-
-/// Worst element-wise difference between PoE and tree-walk poses of every chain link and the
-/// end-effector over `samples` pseudo-random configurations (within limits, or ±π / ±0.5 m when
-/// unlimited). Deterministic: the same chain gives the same number.
-pub fn self_test(model: &RobotModel, chain: &Chain, samples: usize) -> f64 {
-    let mut state = 0x9E37_79B9_7F4A_7C15_u64;
-    let mut worst: f64 = 0.0;
-    for _ in 0..samples {
-        let q: Vec<f64> = chain
-            .joints()
-            .iter()
-            .map(|j| {
-                let [lo, hi] = j.limits.unwrap_or(match j.kind {
-                    crate::model::JointKind::Prismatic => [-0.5, 0.5],
-                    _ => [-std::f64::consts::PI, std::f64::consts::PI],
-                });
-                lo + (hi - lo) * unit_random(&mut state)
-            })
-            .collect();
-        let frames = Frames::new(chain, &q);
-        for (i, tree) in tree_fk(model, chain, &q).iter().enumerate() {
-            let diff = frames.link_pose(chain, i).to_homogeneous() - tree.to_homogeneous();
-            worst = worst.max(diff.abs().max());
-        }
-        let diff = frames.ee.to_homogeneous() - tree_fk_ee(model, chain, &q).to_homogeneous();
-        worst = worst.max(diff.abs().max());
-    }
-    worst
-}
-
-/// SplitMix64 step mapped to [0, 1).
-fn unit_random(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    (z >> 11) as f64 / (1u64 << 53) as f64
 }

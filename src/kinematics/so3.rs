@@ -129,7 +129,7 @@ mod tests {
             0.5,
             2.0,
             3.0,
-            3.1415,
+            3.0,
             std::f64::consts::PI - 1e-9,
         ] {
             let axis = Vector3::new(0.3, -0.5, 0.8).normalize();

@@ -1719,7 +1719,7 @@ mod tests {
 
     #[test]
     fn invalid_scp_settings() {
-        let text = edit(0, "rho = [0.0, 0.25, 0.7]", "rho = [0.0, 0.8, 0.7]");
+        let text = edit(0, "rho = [0.0, 0.1, 0.5]", "rho = [0.0, 0.8, 0.5]");
         fails(
             &text,
             "scp.rho",

@@ -92,19 +92,20 @@ impl IntervalRef<'_> {
 mod tests {
     use super::*;
 
-    fn reference() -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
-        (
+    /// q₀, q̇₀, τ₀, τ₁, I⁻¹ of a two-joint interval.
+    fn reference() -> [Vec<f64>; 5] {
+        [
             vec![0.3, -1.0],
             vec![0.5, -0.2],
             vec![2.0, -1.0],
             vec![-3.0, 0.5],
             vec![10.0, 4.0],
-        )
+        ]
     }
 
     #[test]
     fn flow_matches_a_fine_numerical_integration() {
-        let (q0, qd0, t0, t1, minv) = reference();
+        let [q0, qd0, t0, t1, minv] = reference();
         let h = 0.37;
         let iv = IntervalRef {
             q0: &q0,
@@ -137,7 +138,7 @@ mod tests {
 
     #[test]
     fn derivatives_match_finite_differences() {
-        let (q0, qd0, t0, t1, minv) = reference();
+        let [q0, qd0, t0, t1, minv] = reference();
         let h = 0.37;
         let sigma = 0.63;
         let eps = 1e-6;

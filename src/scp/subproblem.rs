@@ -24,6 +24,9 @@ use super::discretize::{Discretizer, Linearization, RowCoefficients};
 use super::layout::Layout;
 use super::sparse::{Pattern, Triplets};
 
+/// An affine expression `constant + Σ coefficient · variable`, as (constant, [(variable, coefficient)]).
+type AffineTerm = (f64, Vec<(usize, f64)>);
+
 /// Penalty and trust-region weights of one iteration.
 #[derive(Clone, Copy, Debug)]
 pub struct Weights {
@@ -322,7 +325,7 @@ impl Subproblem {
             ],
         );
         // s₀ = α + γ + t, s₁ = β − t, s₂ = α − γ − t; Clarabel wants s = rhs − A x.
-        let combine = |parts: &[(&(f64, Vec<(usize, f64)>), f64)], t_coef: f64| {
+        let combine = |parts: &[(&AffineTerm, f64)], t_coef: f64| {
             let constant: f64 = parts.iter().map(|(p, w)| p.0 * w).sum();
             let mut cols: Vec<(usize, f64)> = vec![(t, -t_coef)];
             for (p, w) in parts {

@@ -22,7 +22,7 @@ pub fn judge(
 ) -> (Verdict, f64) {
     let [lo, hi] = settings.trust_weight_bounds;
     let [reject, grow, shrink] = settings.rho;
-    if !(predicted > 0.0) || !actual.is_finite() {
+    if predicted.is_nan() || predicted <= 0.0 || !actual.is_finite() {
         return (Verdict::Reject, (trust_weight * 4.0).min(hi));
     }
     let rho = actual / predicted;
@@ -47,8 +47,9 @@ mod tests {
         assert_eq!(judge(&s, -1.0, 5.0, 1.0), (Verdict::Reject, 4.0));
         assert_eq!(judge(&s, 0.0, 0.0, 1.0).0, Verdict::Reject);
         assert_eq!(judge(&s, 1.0, -0.5, 1.0).0, Verdict::Reject);
-        assert_eq!(judge(&s, 1.0, 0.1, 1.0), (Verdict::Accept, 2.0));
-        assert_eq!(judge(&s, 1.0, 0.5, 1.0), (Verdict::Accept, 1.0));
+        // Default thresholds: grow below ρ = 0.1, shrink above ρ = 0.5.
+        assert_eq!(judge(&s, 1.0, 0.05, 1.0), (Verdict::Accept, 2.0));
+        assert_eq!(judge(&s, 1.0, 0.3, 1.0), (Verdict::Accept, 1.0));
         assert_eq!(judge(&s, 1.0, 0.95, 1.0), (Verdict::Accept, 0.5));
     }
 }
