@@ -1,5 +1,6 @@
 //! Command-line interface: argument definitions and dispatch, one file per subcommand.
 
+mod bench;
 mod check;
 mod fk;
 mod json;
@@ -23,6 +24,8 @@ enum Command {
     Fk(fk::Args),
     /// Solve a trajectory problem, verify it on the dense rollout and write the results.
     Solve(solve::Args),
+    /// Time `solve`: whole-process runs and a per-iteration breakdown by grid density.
+    Bench(bench::Args),
 }
 
 /// How a command that ran to the end came out.
@@ -49,6 +52,7 @@ pub fn run(cli: Cli) -> Result<Outcome, String> {
         Command::Check(args) => check::run(&args),
         Command::Fk(args) => fk::run(&args),
         Command::Solve(args) => solve::run(&args),
+        Command::Bench(args) => bench::run(&args),
     }
 }
 

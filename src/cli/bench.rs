@@ -1,0 +1,123 @@
+//! `trajopt bench PROBLEM [--runs N] [--nodes-per-segment 2,4,8,16]`: how fast `solve` is.
+//!
+//! Two measurements: the whole `trajopt solve PROBLEM` process, run N times as a child process
+//! (median, min, max wall time), and in-process solves for each grid density, with the median
+//! time per SCP iteration split into discretisation, assembly and Clarabel.
+
+use std::path::PathBuf;
+use std::process::Command;
+use std::time::Instant;
+
+use trajopt::problem::{self, Problem};
+use trajopt::scp::{self, IterationRecord};
+
+use super::Outcome;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Problem file (TOML).
+    problem: PathBuf,
+    /// Whole-process runs of `trajopt solve` to time.
+    #[arg(long, default_value_t = 10)]
+    runs: usize,
+    /// Grid densities (nodes per segment between waypoints) for the per-iteration breakdown.
+    #[arg(long, value_delimiter = ',', default_value = "2,4,8,16")]
+    nodes_per_segment: Vec<usize>,
+}
+
+pub fn run(args: &Args) -> Result<Outcome, String> {
+    let (problem, settings) = problem::load(&args.problem).map_err(|e| e.to_string())?;
+    let exe =
+        std::env::current_exe().map_err(|e| format!("cannot find the trajopt executable: {e}"))?;
+    let out = std::env::temp_dir().join(format!("trajopt-bench-{}", std::process::id()));
+    let mut wall = Vec::with_capacity(args.runs);
+    for _ in 0..args.runs {
+        let clock = Instant::now();
+        let status = Command::new(&exe)
+            .arg("solve")
+            .arg(&args.problem)
+            .arg("--quiet")
+            .arg("-o")
+            .arg(&out)
+            .status()
+            .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
+        wall.push(clock.elapsed().as_secs_f64() * 1e3);
+        if status.code() == Some(2) {
+            return Err("trajopt solve rejected the problem".into());
+        }
+    }
+    let _ = std::fs::remove_dir_all(&out);
+    let (median, min, max) = stats(&mut wall);
+    println!(
+        "whole process `trajopt solve {}`, {} runs: median {median:.1} ms (min {min:.1}, max {max:.1})",
+        args.problem.display(),
+        args.runs
+    );
+    println!();
+    println!(
+        "nodes/segment  nodes  iterations  final time s  solve ms  per iteration ms: discretize  assemble  clarabel  total"
+    );
+    let base_density = density(&problem);
+    for &nps in &args.nodes_per_segment {
+        let Some(refined) = with_density(&problem, base_density, nps) else {
+            println!("{nps:>13}  (the waypoint nodes do not scale to this density)");
+            continue;
+        };
+        let clock = Instant::now();
+        let solution = scp::solve(&refined, &settings, &mut |_| {});
+        let solve_ms = clock.elapsed().as_secs_f64() * 1e3;
+        let per = |f: fn(&IterationRecord) -> f64| {
+            let mut v: Vec<f64> = solution.iterations.iter().map(f).collect();
+            stats(&mut v).0
+        };
+        let (d, a, c) = (
+            per(|r| r.ms_discretize),
+            per(|r| r.ms_assemble),
+            per(|r| r.ms_clarabel),
+        );
+        println!(
+            "{nps:>13}  {:>5}  {:>10}  {:>12.4}  {solve_ms:>8.1}  {d:>28.2}  {a:>8.2}  {c:>8.2}  {:>5.2}   {}",
+            refined.n_nodes,
+            solution.iterations.len(),
+            solution.nodes.time.last().copied().unwrap_or(f64::NAN),
+            d + a + c,
+            solution.status.code()
+        );
+    }
+    Ok(Outcome::Success)
+}
+
+/// (median, min, max), sorting `values`.
+fn stats(values: &mut [f64]) -> (f64, f64, f64) {
+    if values.is_empty() {
+        return (f64::NAN, f64::NAN, f64::NAN);
+    }
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    let median = if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    };
+    (median, values[0], values[n - 1])
+}
+
+/// Nodes per segment of a problem whose waypoints are evenly spaced.
+fn density(problem: &Problem) -> usize {
+    (problem.n_nodes - 1) / (problem.waypoints.len() - 1).max(1)
+}
+
+/// The same problem on a grid with `nps` nodes per segment (node indices scaled).
+fn with_density(problem: &Problem, base: usize, nps: usize) -> Option<Problem> {
+    let scale = |node: usize| (node % base == 0).then_some(node / base * nps);
+    let mut p = problem.clone();
+    p.n_nodes = (problem.n_nodes - 1) / base * nps + 1;
+    for w in &mut p.waypoints {
+        w.node = scale(w.node)?;
+    }
+    for window in &mut p.orientation_windows {
+        window.start = scale(window.start)?;
+        window.end = scale(window.end)?;
+    }
+    Some(p)
+}
