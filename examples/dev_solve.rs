@@ -14,6 +14,8 @@ fn main() {
             "scan" => s.scan_points = v.parse().unwrap(),
             "it" => s.max_iterations = v.parse().unwrap(),
             "tr" => s.tol_reduction = v.parse().unwrap(),
+            "rho2" => s.rho[2] = v.parse().unwrap(),
+            "rho1" => s.rho[1] = v.parse().unwrap(),
             _ => panic!("{k}"),
         }
     }

@@ -1719,7 +1719,7 @@ mod tests {
 
     #[test]
     fn invalid_scp_settings() {
-        let text = edit(0, "rho = [0.0, 0.1, 0.5]", "rho = [0.0, 0.8, 0.5]");
+        let text = edit(0, "rho = [0.0, 0.1, 0.9]", "rho = [0.0, 0.95, 0.9]");
         fails(
             &text,
             "scp.rho",

@@ -19,7 +19,7 @@ pub struct ScpSettings {
     /// Bounds of the trust-region weight. Default [1e-3, 1e6].
     pub trust_weight_bounds: [f64; 2],
     /// Acceptance thresholds of ρ = actual / predicted reduction: reject below `rho[0]`, grow the
-    /// trust weight below `rho[1]`, shrink it above `rho[2]`. Default [0.0, 0.1, 0.5].
+    /// trust weight below `rho[1]`, shrink it above `rho[2]`. Default [0.0, 0.1, 0.9].
     pub rho: [f64; 3],
     /// Converged when feasible and the predicted reduction is below this fraction of the merit.
     /// Default 1e-3.
@@ -61,7 +61,7 @@ impl Default for ScpSettings {
             lam_vb: 3.0,
             trust_weight: 30.0,
             trust_weight_bounds: [1e-3, 1e6],
-            rho: [0.0, 0.1, 0.5],
+            rho: [0.0, 0.1, 0.9],
             tol_reduction: 1e-3,
             tol_defect: 1e-7,
             tol_constraint: 1e-4,

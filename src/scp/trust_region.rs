@@ -47,9 +47,9 @@ mod tests {
         assert_eq!(judge(&s, -1.0, 5.0, 1.0), (Verdict::Reject, 4.0));
         assert_eq!(judge(&s, 0.0, 0.0, 1.0).0, Verdict::Reject);
         assert_eq!(judge(&s, 1.0, -0.5, 1.0).0, Verdict::Reject);
-        // Default thresholds: grow below ρ = 0.1, shrink above ρ = 0.5.
+        // Default thresholds: grow below ρ = 0.1, shrink above ρ = 0.9.
         assert_eq!(judge(&s, 1.0, 0.05, 1.0), (Verdict::Accept, 2.0));
-        assert_eq!(judge(&s, 1.0, 0.3, 1.0), (Verdict::Accept, 1.0));
+        assert_eq!(judge(&s, 1.0, 0.5, 1.0), (Verdict::Accept, 1.0));
         assert_eq!(judge(&s, 1.0, 0.95, 1.0), (Verdict::Accept, 0.5));
     }
 }
