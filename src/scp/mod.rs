@@ -131,7 +131,7 @@ pub fn solve(
                     weights.buffer *= 10.0;
                 }
                 Some(violated) => {
-                    status = Some(ScpStatus::IterationLimit { violated });
+                    status = Some(ScpStatus::Infeasible { violated });
                     break;
                 }
             }

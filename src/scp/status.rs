@@ -8,6 +8,9 @@ pub enum ScpStatus {
     Converged,
     /// The iteration limit was reached first; the message says what was still violated.
     IterationLimit { violated: String },
+    /// Stationary but infeasible even with the penalty weights at their limit: a constraint that
+    /// cannot be met (locally), named in `violated`.
+    Infeasible { violated: String },
     /// The trust region shrank to its limit without an acceptable step.
     TrustRegionCollapsed { violated: String },
     /// Clarabel could not solve a subproblem.
@@ -15,12 +18,13 @@ pub enum ScpStatus {
 }
 
 impl ScpStatus {
-    /// Short machine-readable name: `converged`, `iteration_limit`, `trust_region_collapsed`,
-    /// `subproblem_failed`.
+    /// Short machine-readable name: `converged`, `iteration_limit`, `infeasible`,
+    /// `trust_region_collapsed`, `subproblem_failed`.
     pub fn code(&self) -> &'static str {
         match self {
             ScpStatus::Converged => "converged",
             ScpStatus::IterationLimit { .. } => "iteration_limit",
+            ScpStatus::Infeasible { .. } => "infeasible",
             ScpStatus::TrustRegionCollapsed { .. } => "trust_region_collapsed",
             ScpStatus::SubproblemFailed { .. } => "subproblem_failed",
         }
@@ -32,6 +36,11 @@ impl ScpStatus {
             ScpStatus::Converged => "converged".into(),
             ScpStatus::IterationLimit { violated } => {
                 format!("iteration limit reached; still violated: {violated}")
+            }
+            ScpStatus::Infeasible { violated } => {
+                format!(
+                    "no feasible trajectory found (penalty weights at their limit); cannot meet: {violated}"
+                )
             }
             ScpStatus::TrustRegionCollapsed { violated } => {
                 format!(
