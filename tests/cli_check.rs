@@ -394,8 +394,6 @@ fn truncated_xml_is_named() {
 }
 
 #[test]
-#[ignore = "bug: MJCF reader reports a truncated file at 1:1 (roxmltree's UnexpectedEndOfStream has \
-            no position); the URDF reader reports the end of the file"]
 fn truncated_xml_points_at_the_end_of_the_file() {
     check_fails_at_line("tests/models/mjcf/bad/truncated.xml", 6);
 }

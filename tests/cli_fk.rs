@@ -437,8 +437,6 @@ fn fk_with_an_unknown_ee_lists_the_leaves() {
 }
 
 #[test]
-#[ignore = "bug: fk's joint-value errors (--q and --q-file lines) carry no 'hint:' line, unlike \
-            the model errors; the fix is only inline in the message"]
 fn joint_value_errors_carry_a_hint() {
     for args in [
         vec![FR3, "--q", "0,0,0"],

@@ -55,8 +55,12 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
 }
 
 fn read_configurations(file: &PathBuf, chain: &Chain) -> Result<Vec<Vec<f64>>, String> {
-    let text = std::fs::read_to_string(file)
-        .map_err(|e| format!("{}: cannot read the file: {e}", file.display()))?;
+    let text = std::fs::read_to_string(file).map_err(|e| {
+        format!(
+            "{}: cannot read the file: {e}\n  hint: check the path of the --q-file",
+            file.display()
+        )
+    })?;
     let mut configurations = Vec::new();
     for (i, line) in text.lines().enumerate() {
         if line.trim().is_empty() {
@@ -68,24 +72,31 @@ fn read_configurations(file: &PathBuf, chain: &Chain) -> Result<Vec<Vec<f64>>, S
     }
     if configurations.is_empty() {
         return Err(format!(
-            "{}: no configurations in the file; write one comma-separated configuration per line",
+            "{}: no configurations in the file\n  hint: write one comma-separated configuration per line",
             file.display()
         ));
     }
     Ok(configurations)
 }
 
+/// How joint values are written.
+const FORMAT_HINT: &str =
+    "write finite numbers in radians/metres separated by commas, e.g. --q 0,-0.5,0,-2.1,0,1.6,0.8";
+
 /// Parses `a,b,…` into one finite value per chain joint.
 fn parse_configuration(text: &str, chain: &Chain) -> Result<Vec<f64>, String> {
     let mut q = Vec::new();
     for (i, item) in text.split(',').enumerate() {
         let item = item.trim();
-        let value: f64 = item
-            .parse()
-            .map_err(|_| format!("value {} ('{item}') is not a number", i + 1))?;
+        let value: f64 = item.parse().map_err(|_| {
+            format!(
+                "value {} ('{item}') is not a number\n  hint: {FORMAT_HINT}",
+                i + 1
+            )
+        })?;
         if !value.is_finite() {
             return Err(format!(
-                "value {} is {item}; joint values must be finite numbers",
+                "value {} is {item}, but joint values must be finite\n  hint: {FORMAT_HINT}",
                 i + 1
             ));
         }
@@ -94,7 +105,7 @@ fn parse_configuration(text: &str, chain: &Chain) -> Result<Vec<f64>, String> {
     if q.len() != chain.dof() {
         let names: Vec<&str> = chain.joints().iter().map(|j| j.name.as_str()).collect();
         return Err(format!(
-            "{} values given, but the chain to '{}' has {} joints ({}); give one value per joint",
+            "{} values given, but the chain to '{}' has {} joints ({})\n  hint: give one value per joint, in this order",
             q.len(),
             chain.ee_name(),
             chain.dof(),

@@ -8,6 +8,7 @@
 
 mod error;
 pub mod mjcf;
+mod syntax;
 pub mod urdf;
 
 use std::path::{Path, PathBuf};

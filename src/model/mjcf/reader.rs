@@ -107,12 +107,8 @@ struct Reader {
 impl Reader {
     /// Parses one file into its root element.
     fn document(&mut self, path: &Path, text: &str) -> Result<Element, ModelError> {
-        let doc = roxmltree::Document::parse(text).map_err(|e| {
-            let at = e.pos();
-            ModelError::new(path, format!("not well-formed XML: {e}"))
-                .at(at.row, at.col)
-                .with_hint("fix the XML syntax (unclosed or mismatched tags, unquoted attributes, a truncated file)")
-        })?;
+        let doc = roxmltree::Document::parse(text)
+            .map_err(|e| crate::model::syntax::xml_error(path, text, &e, "mujoco"))?;
         let file: Rc<Path> = Rc::from(path);
         let key = identity(path);
         self.open.insert(key.clone());

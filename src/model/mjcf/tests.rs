@@ -752,16 +752,13 @@ fn bad_number_in_a_default_points_at_the_default() {
 
 #[test]
 fn malformed_documents_are_errors_with_positions() {
-    for text in [
-        "",
-        "not xml",
-        "<mujoco><worldbody>",
-        "<mujoco><body></mujoco>",
-    ] {
-        let e = error(text);
-        assert!(e.message.contains("XML"), "{e}");
-        assert!(e.position.is_some());
-    }
+    assert!(error("").message.contains("empty"));
+    assert!(error("not xml").message.contains("XML"));
+    let e = error("<mujoco><body></mujoco>");
+    assert!(e.message.contains("XML") && e.position.is_some(), "{e}");
+    // A truncated file is reported where it ends, not at 1:1.
+    let e = error("<mujoco>\n<worldbody>");
+    assert_eq!(e.position, Some((2, 12)), "{e}");
     let e = error("<robot name=\"r\"/>");
     assert!(e.message.contains("not <mujoco>"), "{e}");
 }

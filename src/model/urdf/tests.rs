@@ -512,7 +512,7 @@ fn an_empty_file_is_an_error() {
 #[test]
 fn truncated_xml_is_an_error() {
     let e = parse_str("<robot name=\"r\">\n  <link name=\"a\">\n").expect_err("truncated");
-    assert!(e.message.contains("ends inside an element"), "{e}");
+    assert!(e.message.contains("ends inside an XML element"), "{e}");
     assert_eq!(e.position, Some((3, 1)));
     assert!(e.hint.as_deref().is_some_and(|h| h.contains("truncated")));
 }

@@ -147,7 +147,8 @@ pub(super) fn scan(path: &Path, text: &str) -> Result<RawRobot, ModelError> {
             "a URDF file holds one <robot name=\"...\"> element with links and joints",
         ));
     }
-    let doc = Document::parse(text).map_err(|e| xml_error(path, text, &e))?;
+    let doc = Document::parse(text)
+        .map_err(|e| crate::model::syntax::xml_error(path, text, &e, "robot"))?;
     let robot = doc.root_element();
     let scanner = Scanner {
         path,
@@ -219,35 +220,6 @@ fn is_version_1_2(robot: Node) -> bool {
 }
 
 /// A roxmltree parse error as a [`ModelError`].
-fn xml_error(path: &Path, text: &str, err: &roxmltree::Error) -> ModelError {
-    use roxmltree::Error as E;
-    match err {
-        E::UnexpectedEndOfStream | E::UnclosedRootNode => {
-            let (line, column) = end_position(text);
-            ModelError::new(path, "the file ends inside an element")
-                .at(line, column)
-                .with_hint("the file looks truncated: close every element, ending with </robot>")
-        }
-        E::NoRootNode => ModelError::new(path, "the file holds no XML element")
-            .with_hint("a URDF file holds one <robot name=\"...\"> element with links and joints"),
-        _ => {
-            let pos = err.pos();
-            ModelError::new(path, format!("not well-formed XML: {err}"))
-                .at(pos.row, pos.col)
-                .with_hint("fix the XML syntax at this position")
-        }
-    }
-}
-
-/// The 1-based line and column just past the end of `text`.
-fn end_position(text: &str) -> Pos {
-    let last_line = text.rsplit('\n').next().unwrap_or_default();
-    let line = text.matches('\n').count() + 1;
-    let column = last_line.chars().count() + 1;
-    let clamp = |n: usize| u32::try_from(n).unwrap_or(u32::MAX);
-    (clamp(line), clamp(column))
-}
-
 /// `link 'name'`, `joint 'name'`, or `<tag>` for an element without a name.
 fn element_label(node: Node) -> String {
     let tag = node.tag_name().name();
