@@ -109,7 +109,7 @@ fn density(problem: &Problem) -> usize {
 
 /// The same problem on a grid with `nps` nodes per segment (node indices scaled).
 fn with_density(problem: &Problem, base: usize, nps: usize) -> Option<Problem> {
-    let scale = |node: usize| (node % base == 0).then_some(node / base * nps);
+    let scale = |node: usize| node.is_multiple_of(base).then_some(node / base * nps);
     let mut p = problem.clone();
     p.n_nodes = (problem.n_nodes - 1) / base * nps + 1;
     for w in &mut p.waypoints {
