@@ -28,20 +28,24 @@ enum Command {
     Bench(bench::Args),
 }
 
-/// How a command that ran to the end came out.
+/// How a command that ran to the end came out, from best to worst.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Outcome {
     /// Everything asked for was done and holds.
     Success,
     /// The command ran, but its result did not pass its own checks.
     NotVerified,
+    /// Some of the input (of a batch) was bad; the rest ran.
+    BadInput,
 }
 
 impl Outcome {
-    /// Process exit code: 0 success, 1 not verified (2, bad input, is the `Err` path).
+    /// Process exit code: 0 success, 1 not verified, 2 bad input.
     pub fn exit_code(&self) -> u8 {
         match self {
             Outcome::Success => 0,
             Outcome::NotVerified => 1,
+            Outcome::BadInput => 2,
         }
     }
 }

@@ -1,7 +1,8 @@
-//! `trajopt solve PROBLEM [-o DIR] [--json] [--quiet]`: solve, verify on the dense rollout,
-//! write the results. Exit 0 when converged and every check holds, 1 otherwise (results still
-//! written), 2 for bad input (nothing written).
+//! `trajopt solve PROBLEM… [-o DIR] [-j N] [--set KEY=VALUE]… [--json] [--quiet]`: solve, verify
+//! on the dense rollout, write the results. Exit 0 when every problem converged and passed every
+//! dense check, 1 otherwise (results still written), 2 for bad input (nothing written for it).
 
+use std::collections::HashSet;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -17,12 +18,20 @@ use super::Outcome;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Problem file (TOML; see docs/problem-format.md).
-    problem: PathBuf,
-    /// Output directory (default: out/<problem file stem>/).
+    /// Problem files (TOML; see docs/problem-format.md).
+    #[arg(required = true)]
+    problems: Vec<PathBuf>,
+    /// Output directory of one problem (default out/<stem>/); with several problems, the
+    /// directory that holds one <stem>/ folder each (default out/).
     #[arg(short, long)]
     out: Option<PathBuf>,
-    /// Print summary.json to stdout.
+    /// Problems solved at once.
+    #[arg(short, long, default_value_t = 1)]
+    jobs: usize,
+    /// Override a problem-file value by its key path (repeatable), e.g. --set scp.lam_vc=200.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Print summary.json to stdout (one compact line per problem when there are several).
     #[arg(long)]
     json: bool,
     /// No progress or report on stderr.
@@ -30,22 +39,109 @@ pub struct Args {
     quiet: bool,
 }
 
+/// One finished run.
+pub struct Run {
+    pub outcome: Outcome,
+    /// summary.json as one line.
+    pub summary_line: String,
+    /// The report line for stderr.
+    pub message: String,
+}
+
 pub fn run(args: &Args) -> Result<Outcome, String> {
+    if let [problem] = args.problems.as_slice() {
+        let out = args.out.clone().unwrap_or_else(|| Path::new("out").join(stem(problem)));
+        let progress = Progress::new(args.quiet);
+        let run = solve_one(problem, &out, &args.set, &progress)?;
+        if args.json {
+            println!("{}", pretty(&run.summary_line));
+        }
+        if !args.quiet {
+            eprintln!("{}", run.message);
+        }
+        return Ok(run.outcome);
+    }
+    let base = args.out.clone().unwrap_or_else(|| PathBuf::from("out"));
+    let mut seen = HashSet::new();
+    let jobs: Vec<(PathBuf, PathBuf, Vec<String>)> = args
+        .problems
+        .iter()
+        .map(|p| {
+            let name = stem(p);
+            if !seen.insert(name.clone()) {
+                return Err(format!("two problems are called '{name}' and would write to the same folder {}\n  hint: give the problem files distinct names", base.join(&name).display()));
+            }
+            Ok((p.clone(), base.join(name), args.set.clone()))
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(run_batch(&jobs, args.jobs, args.json, args.quiet))
+}
+
+/// Runs `(problem, output dir, overrides)` jobs on `threads` threads, printing results in input
+/// order; returns the worst outcome (bad input counts as such: exit code 2).
+pub fn run_batch(jobs: &[(PathBuf, PathBuf, Vec<String>)], threads: usize, json: bool, quiet: bool) -> Outcome {
+    let results = parallel_map(jobs, threads.max(1), |(problem, out, set)| {
+        solve_one(problem, out, set, &Progress::new(true))
+    });
+    let mut worst = Outcome::Success;
+    for ((problem, _, _), result) in jobs.iter().zip(results) {
+        match result {
+            Ok(run) => {
+                if json {
+                    println!("{}", run.summary_line);
+                }
+                if !quiet {
+                    eprintln!("{}", run.message);
+                }
+                worst = worst.max(run.outcome);
+            }
+            Err(message) => {
+                if json {
+                    let line = serde_json::json!({ "problem_file": problem.display().to_string(), "status": "bad_input", "error": message });
+                    println!("{line}");
+                }
+                eprintln!("error: {message}");
+                worst = Outcome::BadInput;
+            }
+        }
+    }
+    worst
+}
+
+/// Applies `f` to every item on up to `threads` scoped threads; results in input order.
+fn parallel_map<T: Sync, R: Send>(items: &[T], threads: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut slots: Vec<Option<R>> = (0..items.len()).map(|_| None).collect();
+    let done = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..threads.min(items.len()) {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(item) = items.get(i) else { break };
+                let result = f(item);
+                if let Ok(mut done) = done.lock() {
+                    done.push((i, result));
+                }
+            });
+        }
+    });
+    for (i, result) in done.into_inner().unwrap_or_default() {
+        slots[i] = Some(result);
+    }
+    slots.into_iter().flatten().collect()
+}
+
+/// Solves one problem into `out`. `Err` is bad input (nothing written).
+pub fn solve_one(problem_file: &Path, out: &Path, set: &[String], progress: &Progress) -> Result<Run, String> {
     let clock = Instant::now();
-    let parsed = resolve::read(&args.problem).map_err(|e| e.to_string())?;
+    let parsed = resolve::read_with_overrides(problem_file, set).map_err(|e| e.to_string())?;
     let model = resolve::load_model(&parsed).map_err(|e| e.to_string())?;
     let (problem, settings) = resolve::resolve(&parsed, &model).map_err(|e| e.to_string())?;
-    let out_dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| default_out_dir(&args.problem));
     let ms_parse = ms(clock);
 
-    let progress = Progress::new(args.quiet, settings.max_iterations);
+    progress.start(settings.max_iterations);
     let solve_clock = Instant::now();
-    let solution = scp::solve(&problem, &settings, &mut |record| {
-        progress.iteration(record)
-    });
+    let solution = scp::solve(&problem, &settings, &mut |record| progress.iteration(record));
     let ms_solve = ms(solve_clock);
     progress.finish();
 
@@ -54,7 +150,7 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
     let verification = verify::verify(&problem, &solution.nodes, &dense);
     let mut report = Report {
         problem: &problem,
-        problem_file: &args.problem,
+        problem_file,
         robot_model: &parsed.model_path(),
         solution: &solution,
         dense: &dense,
@@ -70,42 +166,44 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
     // Output time covers the rollout and the checks; writing the files themselves is not in it.
     report.timings.output = ms(output_clock);
     report.timings.total = ms(clock);
-    output::write_run(&out_dir, &report)
-        .map_err(|e| format!("cannot write the results to {}: {e}", out_dir.display()))?;
+    output::write_run(out, &report).map_err(|e| format!("cannot write the results to {}: {e}", out.display()))?;
 
-    if args.json {
-        println!("{}", output::summary_json(&report));
-    }
     let verified = solution.converged() && verification.passed;
-    if !args.quiet {
-        eprintln!(
-            "{}: {} after {} iterations, final time {:.4} s, {} ({:.0} ms); results in {}",
-            problem.name,
-            solution.status.message(),
-            solution.iterations.len(),
-            verification.final_time,
-            if verification.passed {
-                "all dense checks pass".to_string()
-            } else {
-                format!("FAILED checks: {}", verification.failures().join("; "))
-            },
-            report.timings.total,
-            out_dir.display()
-        );
-    }
-    Ok(if verified {
-        Outcome::Success
+    let checks = if verification.passed {
+        "all dense checks pass".to_string()
     } else {
-        Outcome::NotVerified
+        format!("FAILED checks: {}", verification.failures().join("; "))
+    };
+    let message = format!(
+        "{}: {} after {} iterations, final time {:.4} s, {checks} ({:.0} ms); results in {}",
+        problem.name,
+        solution.status.message(),
+        solution.iterations.len(),
+        verification.final_time,
+        report.timings.total,
+        out.display()
+    );
+    Ok(Run {
+        outcome: if verified { Outcome::Success } else { Outcome::NotVerified },
+        summary_line: compact(&output::summary_json(&report)),
+        message,
     })
 }
 
-/// `out/<stem>/` of the problem file.
-fn default_out_dir(problem: &Path) -> PathBuf {
-    let stem = problem
-        .file_stem()
-        .map_or_else(|| "problem".into(), |s| s.to_string_lossy().into_owned());
-    PathBuf::from("out").join(stem)
+fn compact(json: &str) -> String {
+    serde_json::from_str::<serde_json::Value>(json).map_or_else(|_| json.replace('\n', " "), |v| v.to_string())
+}
+
+fn pretty(json: &str) -> String {
+    serde_json::from_str::<serde_json::Value>(json)
+        .ok()
+        .and_then(|v| serde_json::to_string_pretty(&v).ok())
+        .unwrap_or_else(|| json.to_string())
+}
+
+/// The file stem of a problem file.
+pub fn stem(problem: &Path) -> String {
+    problem.file_stem().map_or_else(|| "problem".into(), |s| s.to_string_lossy().into_owned())
 }
 
 fn ms(since: Instant) -> f64 {
@@ -113,42 +211,33 @@ fn ms(since: Instant) -> f64 {
 }
 
 /// Progress on stderr: a bar on a terminal, one plain line per iteration otherwise.
-struct Progress {
-    bar: Option<ProgressBar>,
-    plain: bool,
+pub struct Progress {
+    quiet: bool,
+    bar: std::sync::Mutex<Option<ProgressBar>>,
 }
 
 impl Progress {
-    fn new(quiet: bool, max_iterations: usize) -> Self {
-        if quiet {
-            return Progress {
-                bar: None,
-                plain: false,
-            };
+    pub fn new(quiet: bool) -> Self {
+        Progress { quiet, bar: std::sync::Mutex::new(None) }
+    }
+
+    fn start(&self, max_iterations: usize) {
+        if self.quiet || !std::io::stderr().is_terminal() {
+            return;
         }
-        if std::io::stderr().is_terminal() {
-            let bar = ProgressBar::with_draw_target(
-                Some(max_iterations as u64),
-                ProgressDrawTarget::stderr(),
-            );
-            if let Ok(style) =
-                ProgressStyle::with_template("{spinner} {elapsed} iteration {pos:>3} {msg}")
-            {
-                bar.set_style(style);
-            }
-            Progress {
-                bar: Some(bar),
-                plain: false,
-            }
-        } else {
-            Progress {
-                bar: None,
-                plain: true,
-            }
+        let bar = ProgressBar::with_draw_target(Some(max_iterations as u64), ProgressDrawTarget::stderr());
+        if let Ok(style) = ProgressStyle::with_template("{spinner} {elapsed} iteration {pos:>3} {msg}") {
+            bar.set_style(style);
+        }
+        if let Ok(mut slot) = self.bar.lock() {
+            *slot = Some(bar);
         }
     }
 
     fn iteration(&self, r: &IterationRecord) {
+        if self.quiet {
+            return;
+        }
         let line = format!(
             "t_f {:.4} s  virtual control {:.1e}  buffer {:.1e}  trust weight {:.1e}  {}",
             r.cost,
@@ -157,16 +246,19 @@ impl Progress {
             r.trust_weight,
             if r.accepted { "accepted" } else { "rejected" }
         );
-        if let Some(bar) = &self.bar {
-            bar.set_position(r.iteration as u64);
-            bar.set_message(line);
-        } else if self.plain {
-            eprintln!("iteration {:>3}  {line}", r.iteration);
+        match self.bar.lock().ok().as_deref() {
+            Some(Some(bar)) => {
+                bar.set_position(r.iteration as u64);
+                bar.set_message(line);
+            }
+            _ => eprintln!("iteration {:>3}  {line}", r.iteration),
         }
     }
 
     fn finish(&self) {
-        if let Some(bar) = &self.bar {
+        if let Ok(mut slot) = self.bar.lock()
+            && let Some(bar) = slot.take()
+        {
             bar.finish_and_clear();
         }
     }

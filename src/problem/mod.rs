@@ -6,6 +6,7 @@
 
 mod error;
 pub mod file;
+pub mod overrides;
 pub mod resolve;
 
 use std::path::Path;

@@ -13,6 +13,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use toml::de::{DeTable, DeValue};
 
 use super::error::ProblemError;
+use super::overrides::Override;
 use super::file::{FromModel, JointValues, PerJoint, ProblemFile, WaypointRef};
 use super::{
     JointLimits, Keypoint, LinkCapsule, OrientationWindow, Problem, SphereObstacle, TimeBounds,
@@ -33,7 +34,10 @@ pub struct ParsedProblem {
     pub file: ProblemFile,
     /// The problem file's path, as given.
     pub path: PathBuf,
+    /// The file's text, for positions in messages.
     text: String,
+    /// `--set` overrides applied on top of the file.
+    pub overrides: Vec<Override>,
 }
 
 impl ParsedProblem {
@@ -52,7 +56,12 @@ impl ParsedProblem {
     /// An error at `key` (dotted/indexed path), positioned at its value in the file or, when the
     /// key is absent, at the closest enclosing table that is present.
     pub fn error(&self, key: &str, message: impl Into<String>) -> ProblemError {
-        error_at(&self.path, &self.text, key, message)
+        match self.overrides.iter().rev().find(|o| key.starts_with(&o.key)) {
+            // The value at fault came from the command line, not from the file.
+            Some(o) => ProblemError::new(&self.path, format!("{} (value from --set {})", message.into(), o.text))
+                .with_key(key),
+            None => error_at(&self.path, &self.text, key, message),
+        }
     }
 }
 
@@ -77,6 +86,37 @@ pub fn read(path: &Path) -> Result<ParsedProblem, ProblemError> {
     parse(path, &text)
 }
 
+/// Reads the problem file at `path` with `--set KEY=VALUE` overrides applied to its values.
+pub fn read_with_overrides(path: &Path, overrides: &[String]) -> Result<ParsedProblem, ProblemError> {
+    if overrides.is_empty() {
+        return read(path);
+    }
+    let original = read(path)?;
+    let mut table: toml::Table = original
+        .text
+        .parse()
+        .map_err(|e: toml::de::Error| toml_error(path, &original.text, &e, None))?;
+    let mut parsed_overrides = Vec::with_capacity(overrides.len());
+    for text in overrides {
+        let o = Override::parse(text).map_err(|m| ProblemError::new(path, m))?;
+        o.apply(&mut table)
+            .map_err(|m| ProblemError::new(path, m).with_key(&o.key).with_hint("--set takes a key path of the problem file; see docs/problem-format.md"))?;
+        parsed_overrides.push(o);
+    }
+    let text = toml::to_string(&table).map_err(|e| ProblemError::new(path, format!("cannot apply --set: {e}")))?;
+    let mut parsed = parse(path, &text).map_err(|mut e| {
+        // Positions in the rewritten text mean nothing to the user: name the key and the override.
+        e.position = None;
+        if let Some(o) = e.key.as_ref().and_then(|k| parsed_overrides.iter().rev().find(|o| k.starts_with(&o.key))) {
+            e.message = format!("{} (value from --set {})", e.message, o.text);
+        }
+        e
+    })?;
+    parsed.text = original.text;
+    parsed.overrides = parsed_overrides;
+    Ok(parsed)
+}
+
 /// Parses problem-file text read from `path`: TOML syntax, then the format's keys and types,
 /// then no NaN or infinity anywhere.
 pub fn parse(path: &Path, text: &str) -> Result<ParsedProblem, ProblemError> {
@@ -89,6 +129,7 @@ pub fn parse(path: &Path, text: &str) -> Result<ParsedProblem, ProblemError> {
         file,
         path: path.to_path_buf(),
         text: text.to_string(),
+        overrides: Vec::new(),
     };
     if let Some((key, literal)) = first_non_finite(text) {
         return Err(parsed
