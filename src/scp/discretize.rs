@@ -371,3 +371,364 @@ impl<'a> Discretizer<'a> {
         (point.clone(), at.clone(), values[best])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! Finite-difference checks of [`Discretizer::linearize`] on the reference problem, at a
+    //! deterministically perturbed initial guess.
+    //!
+    //! One sweep perturbs every entry of z by ±h (central differences) and records every scalar
+    //! the linearisation produces (defects, path and node row values, CTCS increments, waypoint
+    //! positions). Each analytic derivative is then compared against its full FD row: the
+    //! entries it names, and exact zeros everywhere else (sparsity).
+    //!
+    //! Path rows are the one subtle case: a row's `value` is the maximum of g over the interval,
+    //! taken at a worst point σ that is itself a function of z (the scan's best sample, or the
+    //! vertex of the parabola through it and its neighbours, whose σ moves continuously with z).
+    //! FD of `value` is therefore not the derivative at a fixed σ wherever σ moves, and the
+    //! coefficients are, by design, the derivative at fixed σ (envelope theorem). So the
+    //! rigorous comparison is against FD of g evaluated at the row's own σ — recomputed here
+    //! with the same `worst_point`, and checked to reproduce `value` exactly — for every path
+    //! row. In addition, where the worst point does not move under a perturbation (a scan
+    //! sample staying the argmax), FD of `value` itself must match too, which checks the
+    //! envelope property on the real output.
+
+    use std::path::Path;
+
+    use super::*;
+    use crate::scp::ScpSettings;
+
+    fn reference() -> (Problem, ScpSettings) {
+        crate::problem::load(Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/problems/fr3v2_pick_place.toml"
+        )))
+        .unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// The initial guess, perturbed by a fixed pseudo-random pattern of a few per cent of each
+    /// quantity's scale, so that no derivative is special (no zero velocities, no symmetric
+    /// torques) while staying near a realistic trajectory.
+    fn perturbed_guess(problem: &Problem, disc: &Discretizer) -> Vec<f64> {
+        let l = &disc.layout;
+        let mut z = super::super::init::initial_guess(problem, l).z;
+        let t = z[l.t_final()];
+        let wiggle = |i: usize| (0.7 + 1.3 * i as f64).sin();
+        for k in 0..l.n_nodes {
+            for j in 0..l.nq {
+                z[l.q(k, j)] += 0.03 * wiggle(l.q(k, j));
+                z[l.w(k, j)] += 0.1 * t * wiggle(l.w(k, j));
+                z[l.a(k, j)] += 0.5 * t * t * wiggle(l.a(k, j));
+            }
+        }
+        for k in 0..l.n_intervals() {
+            z[l.r(k)] *= 1.0 + 0.1 * wiggle(l.r(k));
+        }
+        z[l.t_final()] *= 1.05;
+        z
+    }
+
+    /// FD step of entry i: relative to its size (a = T² τ is in the hundreds, r about 0.1).
+    fn step(z: &[f64], i: usize) -> f64 {
+        1e-6 * z[i].abs().max(1.0)
+    }
+
+    /// Relative agreement to 1e-5, with an absolute floor for the rounding noise of a central
+    /// difference of a quantity of size `size` with step h (≈ 1e-15 · size / h, kept 100×).
+    fn assert_close(analytic: f64, fd: f64, size: f64, h: f64, what: &dyn Fn() -> String) {
+        let tol = 1e-5 * analytic.abs().max(fd.abs()) + 1e-13 * size.abs().max(1.0) / h;
+        assert!(
+            (analytic - fd).abs() <= tol,
+            "{}: analytic {analytic:e} vs fd {fd:e} (tol {tol:e})",
+            what()
+        );
+    }
+
+    /// Every scalar of a linearisation that has an analytic derivative, flattened.
+    struct Outputs {
+        defects: Vec<f64>,
+        path: Vec<f64>,
+        nodes: Vec<f64>,
+        ctcs: Vec<f64>,
+        waypoints: Vec<f64>,
+    }
+
+    impl Outputs {
+        fn of(lin: &Linearization) -> Self {
+            Outputs {
+                defects: lin.defects.clone(),
+                path: lin.path.iter().map(|r| r.value).collect(),
+                nodes: lin.nodes.iter().map(|r| r.value).collect(),
+                ctcs: lin.ctcs.iter().map(|(d, _)| *d).collect(),
+                waypoints: lin
+                    .waypoints
+                    .iter()
+                    .flat_map(|w| w.position.iter().copied().collect::<Vec<_>>())
+                    .collect(),
+            }
+        }
+
+        fn central(plus: &Outputs, minus: &Outputs, h: f64) -> Outputs {
+            let d = |a: &[f64], b: &[f64]| -> Vec<f64> {
+                a.iter().zip(b).map(|(a, b)| (a - b) / (2.0 * h)).collect()
+            };
+            Outputs {
+                defects: d(&plus.defects, &minus.defects),
+                path: d(&plus.path, &minus.path),
+                nodes: d(&plus.nodes, &minus.nodes),
+                ctcs: d(&plus.ctcs, &minus.ctcs),
+                waypoints: d(&plus.waypoints, &minus.waypoints),
+            }
+        }
+    }
+
+    /// The worst-point σ of every path row of interval k at z, as `linearize` chooses it.
+    fn row_sigmas(disc: &Discretizer, z: &[f64], k: usize) -> Vec<(usize, f64, f64)> {
+        let t_final = z[disc.layout.t_final()];
+        let iv = disc.interval(z, k);
+        let samples: Vec<(IntervalPoint, PointKinematics)> = (0..=disc.scan)
+            .map(|i| disc.evaluate(&iv, i as f64 / disc.scan as f64, t_final))
+            .collect();
+        disc.instances
+            .iter()
+            .enumerate()
+            .filter(|(_, (ki, _, _))| *ki == k)
+            .map(|(row, &(_, c, sample))| {
+                let constraint = &disc.constraints[c];
+                let (sigma, value) = match sample {
+                    None => {
+                        let (p, _, v) = disc.worst_point(&iv, constraint, &samples, t_final);
+                        (p.sigma, v)
+                    }
+                    Some(i) => (i as f64 / disc.scan as f64, constraint.value(&samples[i].1)),
+                };
+                (row, sigma, value)
+            })
+            .collect()
+    }
+
+    /// (z index, analytic ∂/∂z) of a row's coefficients on interval k.
+    fn coefficient_entries(l: &Layout, k: usize, c: &RowCoefficients) -> Vec<(usize, f64)> {
+        let mut out = Vec::new();
+        for j in 0..l.nq {
+            out.push((l.q(k, j), c.q0[j]));
+            out.push((l.w(k, j), c.w0[j]));
+            out.push((l.a(k, j), c.a0[j]));
+            out.push((l.a(k + 1, j), c.a1[j]));
+        }
+        out.push((l.r(k), c.r));
+        out.push((l.t_final(), c.t));
+        out
+    }
+
+    /// A full analytic row (dense over z) from its nonzero entries; entries may repeat.
+    fn dense(n: usize, entries: &[(usize, f64)]) -> Vec<f64> {
+        let mut row = vec![0.0; n];
+        for &(i, v) in entries {
+            row[i] += v;
+        }
+        row
+    }
+
+    fn kind(c: &PathConstraint) -> &'static str {
+        match c {
+            PathConstraint::JointUpper { .. } | PathConstraint::JointLower { .. } => "joint",
+            PathConstraint::VelocityUpper { .. } | PathConstraint::VelocityLower { .. } => {
+                "velocity"
+            }
+            PathConstraint::Floor(_) => "floor",
+            PathConstraint::Orientation(_) => "orientation",
+            PathConstraint::Obstacle(_) => "obstacle",
+        }
+    }
+
+    #[test]
+    fn linearization_matches_finite_differences() {
+        let (problem, settings) = reference();
+        let disc = Discretizer::new(&problem, &settings);
+        let l = disc.layout;
+        let nz = l.n_trajectory();
+        let n = l.nq;
+        let z = perturbed_guess(&problem, &disc);
+        let lin = disc.linearize(&z);
+        let at_z = Outputs::of(&lin);
+        assert_eq!(lin.path.len(), disc.instances.len());
+        assert_eq!(lin.nodes.len(), disc.node_instances.len());
+
+        // Worst points at z, and a check that they reproduce the rows' values exactly.
+        let sigmas: Vec<(usize, f64, f64)> = (0..l.n_intervals())
+            .flat_map(|k| row_sigmas(&disc, &z, k))
+            .collect();
+        for &(row, _, value) in &sigmas {
+            assert_eq!(value, lin.path[row].value, "row {row}: worst point");
+        }
+        let sigma_of: Vec<f64> = {
+            let mut s = vec![f64::NAN; lin.path.len()];
+            for &(row, sigma, _) in &sigmas {
+                s[row] = sigma;
+            }
+            s
+        };
+
+        // The sweep: FD of every output with respect to every z entry (jac[i] = column i), and
+        // whether each path row's worst point stayed put under both perturbations of entry i.
+        let mut jac = Vec::with_capacity(nz);
+        let mut steps = Vec::with_capacity(nz);
+        let mut sigma_fixed = vec![vec![false; nz]; lin.path.len()];
+        for i in 0..nz {
+            let h = step(&z, i);
+            let (mut zp, mut zm) = (z.clone(), z.clone());
+            zp[i] += h;
+            zm[i] -= h;
+            let (op, om) = (
+                Outputs::of(&disc.linearize(&zp)),
+                Outputs::of(&disc.linearize(&zm)),
+            );
+            jac.push(Outputs::central(&op, &om, h));
+            steps.push(h);
+            for k in 0..l.n_intervals() {
+                let (sp, sm) = (row_sigmas(&disc, &zp, k), row_sigmas(&disc, &zm, k));
+                for (&(row, a, _), &(_, b, _)) in sp.iter().zip(&sm) {
+                    sigma_fixed[row][i] = a == sigma_of[row] && b == sigma_of[row];
+                }
+            }
+        }
+        let fd_row = |get: &dyn Fn(&Outputs) -> f64| -> Vec<f64> { jac.iter().map(get).collect() };
+
+        // Dynamics: defect = x_{k+1} − F(q_k, w_k, a_k, a_{k+1}, r_k), so ∂defect = −∂F, +1 on
+        // x_{k+1}, and 0 on everything else (T and the CTCS states included).
+        for (k, f) in lin.flows.iter().enumerate() {
+            for j in 0..n {
+                let q_entries = [
+                    (l.q(k + 1, j), 1.0),
+                    (l.q(k, j), -1.0),
+                    (l.w(k, j), -f.dq_dqd0),
+                    (l.a(k, j), -f.dq_dtau0[j]),
+                    (l.a(k + 1, j), -f.dq_dtau1[j]),
+                    (l.r(k), -f.dq_dh[j]),
+                ];
+                let w_entries = [
+                    (l.w(k + 1, j), 1.0),
+                    (l.w(k, j), -1.0),
+                    (l.a(k, j), -f.dqd_dtau0[j]),
+                    (l.a(k + 1, j), -f.dqd_dtau1[j]),
+                    (l.r(k), -f.dqd_dh[j]),
+                ];
+                for (component, entries) in [(j, &q_entries[..]), (n + j, &w_entries[..])] {
+                    let d = k * 2 * n + component;
+                    let analytic = dense(nz, entries);
+                    let fd = fd_row(&|o| o.defects[d]);
+                    for i in 0..nz {
+                        assert_close(analytic[i], fd[i], at_z.defects[d], steps[i], &|| {
+                            format!("defect {d} (interval {k}, component {component}) / z[{i}]")
+                        });
+                    }
+                }
+            }
+        }
+
+        // Path rows.
+        let mut covered = std::collections::BTreeMap::new();
+        let mut envelope_checks = 0;
+        for (row, r) in lin.path.iter().enumerate() {
+            let k = r.interval;
+            let constraint = &disc.constraints[r.constraint];
+            let sigma = sigma_of[row];
+            let what = |i: usize| {
+                format!(
+                    "path row {row} ({}, interval {k}, σ = {sigma}) / z[{i}]",
+                    constraint.describe(&problem)
+                )
+            };
+            let entries = coefficient_entries(&l, k, &r.coefficients);
+            // (a) Rigorous: FD of g at the row's own fixed σ, on the interval's variables and T.
+            for &(i, analytic) in &entries {
+                let h = steps[i];
+                let g_at = |zz: &[f64]| {
+                    let (_, at) = disc.evaluate(&disc.interval(zz, k), sigma, zz[l.t_final()]);
+                    constraint.value(&at)
+                };
+                let (mut zp, mut zm) = (z.clone(), z.clone());
+                zp[i] += h;
+                zm[i] -= h;
+                let fd = (g_at(&zp) - g_at(&zm)) / (2.0 * h);
+                assert_close(analytic, fd, r.value, h, &|| what(i));
+            }
+            // (b) The row's value depends on nothing outside the interval and T.
+            let analytic = dense(nz, &entries);
+            let fd = fd_row(&|o| o.path[row]);
+            for i in 0..nz {
+                if entries.iter().all(|&(e, _)| e != i) {
+                    assert_eq!(fd[i], 0.0, "{}", what(i));
+                } else if sigma_fixed[row][i] {
+                    // (c) Envelope: where the worst point stays put, FD of the value matches.
+                    assert_close(analytic[i], fd[i], r.value, steps[i], &|| what(i));
+                    envelope_checks += 1;
+                }
+            }
+            *covered.entry(kind(constraint)).or_insert(0) += 1;
+        }
+        for k in ["joint", "velocity", "floor", "orientation", "obstacle"] {
+            assert!(covered.get(k).copied().unwrap_or(0) > 0, "no {k} rows");
+        }
+        assert!(
+            envelope_checks > 100,
+            "only {envelope_checks} envelope checks"
+        );
+
+        // Node rows: value at node k's (q, w/T).
+        for (row, r) in lin.nodes.iter().enumerate() {
+            let mut entries: Vec<(usize, f64)> = (0..n)
+                .flat_map(|j| [(l.q(r.node, j), r.grad_q[j]), (l.w(r.node, j), r.grad_w[j])])
+                .collect();
+            entries.push((l.t_final(), r.grad_t));
+            let analytic = dense(nz, &entries);
+            let fd = fd_row(&|o| o.nodes[row]);
+            for i in 0..nz {
+                assert_close(analytic[i], fd[i], r.value, steps[i], &|| {
+                    format!(
+                        "node row {row} ({} at node {}) / z[{i}]",
+                        disc.constraints[r.constraint].describe(&problem),
+                        r.node
+                    )
+                });
+            }
+        }
+
+        // CTCS increments where they are nonzero (the guess grazes the obstacle and more).
+        let mut nonzero_group0 = 0;
+        for (index, (delta, c)) in lin.ctcs.iter().enumerate() {
+            if *delta == 0.0 {
+                continue;
+            }
+            let (g, k) = (index / l.n_intervals(), index % l.n_intervals());
+            if g == 0 {
+                nonzero_group0 += 1;
+            }
+            let analytic = dense(nz, &coefficient_entries(&l, k, c));
+            let fd = fd_row(&|o| o.ctcs[index]);
+            for i in 0..nz {
+                assert_close(analytic[i], fd[i], *delta, steps[i], &|| {
+                    format!("CTCS Δ (group {g}, interval {k}) = {delta:e} / z[{i}]")
+                });
+            }
+        }
+        assert!(nonzero_group0 > 0, "no nonzero group-0 CTCS increment");
+
+        // Waypoints: EE position at the waypoint's node, Jacobian in q.
+        for (w, (waypoint, point)) in problem.waypoints.iter().zip(&lin.waypoints).enumerate() {
+            for axis in 0..3 {
+                let entries: Vec<(usize, f64)> = (0..n)
+                    .map(|j| (l.q(waypoint.node, j), point.jacobian[(axis, j)]))
+                    .collect();
+                let analytic = dense(nz, &entries);
+                let fd = fd_row(&|o| o.waypoints[3 * w + axis]);
+                for i in 0..nz {
+                    assert_close(analytic[i], fd[i], point.position[axis], steps[i], &|| {
+                        format!("waypoint {w} ('{}') axis {axis} / z[{i}]", waypoint.name)
+                    });
+                }
+            }
+        }
+    }
+}

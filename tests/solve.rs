@@ -1,0 +1,597 @@
+//! `trajopt solve` end to end: the reference problem, determinism, a perturbed and an infeasible
+//! variant, bad problem files, and the `--json` / `--quiet` flags.
+//!
+//! The reference problem is solved twice (once plainly, once with `--json --quiet`), shared by
+//! the tests that need it; each solve takes a second or two.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::Output;
+use std::sync::OnceLock;
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+const REFERENCE: &str = "problems/fr3v2_pick_place.toml";
+
+/// `trajopt <args>`, run from the repository root.
+fn trajopt(args: &[&str]) -> Output {
+    Command::cargo_bin("trajopt")
+        .expect("the trajopt binary")
+        .current_dir(repo(""))
+        .args(args)
+        .output()
+        .expect("trajopt runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Exit code, with both streams in the message if it is not `expected`.
+fn assert_exit(o: &Output, expected: i32) {
+    assert_eq!(
+        o.status.code(),
+        Some(expected),
+        "exit status {:?}, expected {expected}\nstdout:\n{}\nstderr:\n{}",
+        o.status,
+        stdout(o),
+        stderr(o)
+    );
+}
+
+/// One solve: the output directory (kept alive with its temp dir) and the process output.
+struct Run {
+    _tmp: tempfile::TempDir,
+    dir: PathBuf,
+    output: Output,
+}
+
+impl Run {
+    fn read(&self, name: &str) -> String {
+        std::fs::read_to_string(self.dir.join(name))
+            .unwrap_or_else(|e| panic!("{}: {e}", self.dir.join(name).display()))
+    }
+
+    fn summary(&self) -> Value {
+        serde_json::from_str(&self.read("summary.json")).expect("summary.json is JSON")
+    }
+}
+
+/// `trajopt solve problem -o <fresh temp dir>/run extra…`.
+fn solve(problem: &Path, extra: &[&str]) -> Run {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("run");
+    let mut args = vec![
+        "solve",
+        problem.to_str().unwrap(),
+        "-o",
+        dir.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let output = trajopt(&args);
+    Run {
+        _tmp: tmp,
+        dir,
+        output,
+    }
+}
+
+/// The reference problem, solved plainly (progress and report on stderr).
+fn reference_run() -> &'static Run {
+    static RUN: OnceLock<Run> = OnceLock::new();
+    RUN.get_or_init(|| solve(&repo(REFERENCE), &[]))
+}
+
+/// The reference problem, solved again with `--json --quiet`.
+fn reference_run_json_quiet() -> &'static Run {
+    static RUN: OnceLock<Run> = OnceLock::new();
+    RUN.get_or_init(|| solve(&repo(REFERENCE), &["--json", "--quiet"]))
+}
+
+/// A CSV file as its header and rows of numbers.
+struct Csv {
+    header: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl Csv {
+    fn parse(text: &str) -> Csv {
+        let mut lines = text.lines();
+        let header: Vec<String> = lines
+            .next()
+            .expect("a header")
+            .split(',')
+            .map(str::to_string)
+            .collect();
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| {
+                let row: Vec<f64> = l
+                    .split(',')
+                    .map(|f| f.parse().unwrap_or_else(|_| panic!("number: {f:?}")))
+                    .collect();
+                assert_eq!(row.len(), header.len(), "row {l}");
+                row
+            })
+            .collect();
+        Csv { header, rows }
+    }
+
+    /// Indices of the columns whose name starts with `prefix`.
+    fn columns(&self, prefix: &str) -> Vec<usize> {
+        self.header
+            .iter()
+            .enumerate()
+            .filter(|(_, h)| h.starts_with(prefix))
+            .map(|(i, _)| i)
+            .collect()
+    }
+
+    fn column(&self, name: &str) -> usize {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header))
+    }
+}
+
+/// The reference problem's limits, written out independently of the solver.
+const Q_MIN: [f64; 7] = [-2.7437, -1.7837, -2.9007, -3.0421, -2.8065, 0.5445, -3.0159];
+const Q_MAX: [f64; 7] = [2.7437, 1.7837, 2.9007, -0.1518, 2.8065, 4.5169, 3.0159];
+const QD_MAX: f64 = 2.5;
+const TAU_MAX: [f64; 7] = [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0];
+const OBSTACLE: [f64; 3] = [0.45, 0.0, 0.28];
+const CLEARANCE: f64 = 0.055 + 0.032;
+const LIMIT_SLACK: f64 = 1e-3;
+
+/// Status, convergence, waypoints and checks of a summary that should have verified.
+fn assert_verified(s: &Value) {
+    assert_eq!(s["status"], "converged", "{s:#}");
+    assert_eq!(s["converged"], true, "{s:#}");
+    assert_eq!(s["verified"], true, "{s:#}");
+    let waypoints = s["waypoints"].as_array().expect("waypoints");
+    assert_eq!(waypoints.len(), 6);
+    for w in waypoints {
+        let error = w["position_error"].as_f64().expect("position_error");
+        let tolerance = w["tolerance"].as_f64().expect("tolerance");
+        assert!(error <= tolerance, "waypoint {w}");
+        assert_eq!(w["passed"], true, "waypoint {w}");
+    }
+    let checks = s["checks"].as_object().expect("checks");
+    assert!(!checks.is_empty());
+    for (name, c) in checks {
+        assert_eq!(c["passed"], true, "check {name}: {c}");
+    }
+    for name in [
+        "joint_limit",
+        "velocity",
+        "torque",
+        "floor",
+        "obstacle:ball",
+        "start_at_rest",
+        "end_at_rest",
+        "dynamics_consistency",
+    ] {
+        assert!(checks.contains_key(name), "no check {name}");
+    }
+}
+
+#[test]
+fn reference_problem_solves_and_verifies() {
+    let run = reference_run();
+    assert_exit(&run.output, 0);
+    let s = run.summary();
+    assert_verified(&s);
+    let t_final = s["final_time"].as_f64().expect("final_time");
+    assert!((0.5..=5.0).contains(&t_final), "final time {t_final}");
+    let report = stderr(&run.output);
+    assert!(
+        report.contains("all dense checks pass"),
+        "stderr:\n{report}"
+    );
+}
+
+#[test]
+fn reference_trajectory_rechecked_from_the_csv() {
+    let run = reference_run();
+    assert_exit(&run.output, 0);
+    let csv = Csv::parse(&run.read("trajectory.csv"));
+    let (q, qd, tau) = (csv.columns("q_"), csv.columns("qd_"), csv.columns("tau_"));
+    assert_eq!(
+        (q.len(), qd.len(), tau.len()),
+        (7, 7, 7),
+        "{:?}",
+        csv.header
+    );
+    let ee: Vec<usize> = ["ee_x", "ee_y", "ee_z", "ee_qw", "ee_qx", "ee_qy", "ee_qz"]
+        .iter()
+        .map(|c| csv.column(c))
+        .collect();
+    // Column order: time, q_*, qd_*, tau_*, ee_x … ee_qz.
+    let expected_order: Vec<usize> = std::iter::once(csv.column("time"))
+        .chain(q.iter().copied())
+        .chain(qd.iter().copied())
+        .chain(tau.iter().copied())
+        .chain(ee.iter().copied())
+        .collect();
+    assert_eq!(expected_order, (0..csv.header.len()).collect::<Vec<_>>());
+
+    let rows = &csv.rows;
+    assert!(rows.len() > 50, "{} rows", rows.len());
+    let time: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    assert_eq!(time[0], 0.0);
+    for (i, pair) in time.windows(2).enumerate() {
+        let dt = pair[1] - pair[0];
+        assert!(dt > 0.0, "time not increasing at row {}", i + 1);
+        if i + 2 < time.len() {
+            assert!((dt - 0.01).abs() < 1e-9, "spacing {dt} at row {}", i + 1);
+        } else {
+            assert!(dt <= 0.01 + 1e-9, "last spacing {dt}");
+        }
+    }
+    let s = run.summary();
+    let t_final = s["final_time"].as_f64().unwrap();
+    assert!((time[time.len() - 1] - t_final).abs() < 1e-9);
+
+    let mut closest = f64::INFINITY;
+    for (i, r) in rows.iter().enumerate() {
+        for j in 0..7 {
+            let (qj, vj, tj) = (r[q[j]], r[qd[j]], r[tau[j]]);
+            assert!(
+                qj >= Q_MIN[j] - LIMIT_SLACK && qj <= Q_MAX[j] + LIMIT_SLACK,
+                "row {i}: q{j} = {qj}"
+            );
+            assert!(vj.abs() <= QD_MAX + LIMIT_SLACK, "row {i}: qd{j} = {vj}");
+            assert!(
+                tj.abs() <= TAU_MAX[j] + LIMIT_SLACK,
+                "row {i}: tau{j} = {tj}"
+            );
+        }
+        let p = [r[ee[0]], r[ee[1]], r[ee[2]]];
+        assert!(p[2] >= 0.0, "row {i}: EE below the floor, z = {}", p[2]);
+        let d = ((p[0] - OBSTACLE[0]).powi(2)
+            + (p[1] - OBSTACLE[1]).powi(2)
+            + (p[2] - OBSTACLE[2]).powi(2))
+        .sqrt();
+        closest = closest.min(d);
+        let norm: f64 = ee[3..].iter().map(|&c| r[c] * r[c]).sum::<f64>().sqrt();
+        assert!((norm - 1.0).abs() < 1e-9, "row {i}: |quaternion| = {norm}");
+    }
+    // The EE point is one end of the last capsule (joint7 → ee, radius 0.032), so its distance
+    // to the ball's centre bounds the capsule's from above: it must exceed both radii.
+    assert!(
+        closest >= CLEARANCE - 1e-9,
+        "EE within {closest} m of the obstacle centre"
+    );
+    for r in [&rows[0], &rows[rows.len() - 1]] {
+        for &c in &qd {
+            assert!(r[c].abs() <= 1e-6, "not at rest at t = {}: {}", r[0], r[c]);
+        }
+    }
+
+    // The EE pose columns against `trajopt fk` on a few rows.
+    let picks: Vec<usize> = vec![
+        0,
+        rows.len() / 4,
+        rows.len() / 2,
+        3 * rows.len() / 4,
+        rows.len() - 1,
+    ];
+    let lines: Vec<String> = picks
+        .iter()
+        .map(|&i| {
+            q.iter()
+                .map(|&c| format!("{:?}", rows[i][c]))
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .collect();
+    let tmp = tempfile::tempdir().unwrap();
+    let q_file = tmp.path().join("q.txt");
+    std::fs::write(&q_file, lines.join("\n") + "\n").unwrap();
+    let fk = trajopt(&[
+        "fk",
+        "robots/fr3v2.xml",
+        "--ee",
+        "fr3v2_link8",
+        "--q-file",
+        q_file.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_exit(&fk, 0);
+    let poses: Value = serde_json::from_str(&stdout(&fk)).expect("fk --json");
+    let poses = poses.as_array().expect("an array of poses");
+    assert_eq!(poses.len(), picks.len());
+    for (pose, &i) in poses.iter().zip(&picks) {
+        let expected: Vec<f64> = pose["position"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .chain(pose["quaternion_wxyz"].as_array().unwrap())
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        for (k, (&c, e)) in ee.iter().zip(&expected).enumerate() {
+            assert!(
+                (rows[i][c] - e).abs() <= 1e-9,
+                "row {i}, {}: csv {} vs fk {e}",
+                ["ee_x", "ee_y", "ee_z", "ee_qw", "ee_qx", "ee_qy", "ee_qz"][k],
+                rows[i][c]
+            );
+        }
+    }
+}
+
+/// `iterations.csv` without its `ms_*` (timing) columns.
+fn iterations_without_timings(text: &str) -> Vec<Vec<String>> {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let keep: Vec<bool> = header.iter().map(|h| !h.starts_with("ms_")).collect();
+    assert!(keep.iter().any(|k| !k), "no ms_ columns in {header:?}");
+    std::iter::once(text.lines().next().unwrap())
+        .chain(lines)
+        .map(|l| {
+            // No field of this file is quoted unless the Clarabel status needs it; it never
+            // contains a comma, so a plain split is exact.
+            let fields: Vec<&str> = l.split(',').collect();
+            assert_eq!(fields.len(), header.len(), "{l}");
+            fields
+                .iter()
+                .zip(&keep)
+                .filter(|(_, k)| **k)
+                .map(|(f, _)| f.to_string())
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn solving_twice_gives_identical_outputs() {
+    let (a, b) = (reference_run(), reference_run_json_quiet());
+    assert_exit(&a.output, 0);
+    assert_exit(&b.output, 0);
+    for name in ["trajectory.csv", "nodes.csv"] {
+        assert!(a.read(name) == b.read(name), "{name} differs between runs");
+    }
+    let strip = |mut s: Value| {
+        let object = s.as_object_mut().unwrap();
+        assert!(object.remove("timings_ms").is_some());
+        s
+    };
+    assert_eq!(strip(a.summary()), strip(b.summary()));
+    let (ia, ib) = (
+        iterations_without_timings(&a.read("iterations.csv")),
+        iterations_without_timings(&b.read("iterations.csv")),
+    );
+    assert!(ia.len() > 2);
+    assert_eq!(ia, ib);
+}
+
+#[test]
+fn json_prints_the_summary_and_quiet_is_silent() {
+    let run = reference_run_json_quiet();
+    assert_exit(&run.output, 0);
+    assert_eq!(stderr(&run.output), "", "--quiet wrote to stderr");
+    let printed: Value = serde_json::from_str(&stdout(&run.output)).expect("stdout is JSON");
+    let file = run.summary();
+    assert!(printed["final_time"].as_f64().is_some());
+    assert_eq!(printed["final_time"], file["final_time"]);
+    assert_eq!(printed["status"], file["status"]);
+    assert_eq!(printed["verified"], true);
+}
+
+#[test]
+fn obstacle_on_the_straight_path_still_solves() {
+    let run = solve(
+        &repo("tests/problems/fr3v2_obstacle_on_path.toml"),
+        &["--quiet"],
+    );
+    assert_exit(&run.output, 0);
+    let s = run.summary();
+    assert_verified(&s);
+    // The EE must go around the ball, which sits on the straight pre_grasp → pre_place line.
+    let csv = Csv::parse(&run.read("trajectory.csv"));
+    let ee: Vec<usize> = ["ee_x", "ee_y", "ee_z"]
+        .iter()
+        .map(|c| csv.column(c))
+        .collect();
+    let centre = [0.45, 0.0, 0.21];
+    let closest = csv
+        .rows
+        .iter()
+        .map(|r| {
+            (0..3)
+                .map(|i| (r[ee[i]] - centre[i]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(closest >= 0.05 + 0.032 - 1e-9, "EE within {closest} m");
+}
+
+#[test]
+fn unreachable_waypoint_exits_1_with_outputs() {
+    let run = solve(&repo("tests/problems/fr3v2_unreachable.toml"), &[]);
+    assert_exit(&run.output, 1);
+    for name in [
+        "trajectory.csv",
+        "nodes.csv",
+        "iterations.csv",
+        "summary.json",
+    ] {
+        assert!(run.dir.join(name).is_file(), "{name} not written");
+    }
+    let s = run.summary();
+    assert!(s["converged"] == false || s["verified"] == false, "{s:#}");
+    assert_eq!(s["verified"], false);
+    let message = s["status_message"].as_str().unwrap();
+    let report = stderr(&run.output);
+    assert!(
+        message.contains("waypoint") && message.contains("pre_place"),
+        "status message: {message}"
+    );
+    assert!(
+        report.contains("waypoint:pre_place"),
+        "stderr does not name the failed waypoint:\n{report}"
+    );
+    let pre_place = s["waypoints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|w| w["name"] == "pre_place")
+        .unwrap();
+    assert_eq!(pre_place["passed"], false);
+}
+
+/// The reference text with the `nth` (0-based) occurrence of `from` replaced by `to`, its robot
+/// model given by absolute path, written to a temp dir as `name`. Returns (dir, path, text).
+fn edited(name: &str, nth: usize, from: &str, to: &str) -> (tempfile::TempDir, PathBuf, String) {
+    let text = std::fs::read_to_string(repo(REFERENCE)).unwrap().replace(
+        "\"../robots/fr3v2.xml\"",
+        &format!("{:?}", repo("robots/fr3v2.xml").display().to_string()),
+    );
+    let (i, _) = text.match_indices(from).nth(nth).expect("text to edit");
+    let text = format!("{}{}{}", &text[..i], to, &text[i + from.len()..]);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(name);
+    std::fs::write(&path, &text).unwrap();
+    (dir, path, text)
+}
+
+fn line_of(text: &str, needle: &str) -> usize {
+    let i = text.find(needle).expect("needle");
+    text[..i].matches('\n').count() + 1
+}
+
+/// `solve` on a bad file exits 2, writes nothing (the `-o` dir is not even created), and its
+/// stderr names the file, the key and, if given, the line, and contains `message`.
+fn rejected(path: &Path, key: &str, line: Option<usize>, message: &str) -> String {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let o = trajopt(&["solve", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_exit(&o, 2);
+    assert!(!out.exists(), "{} was created", out.display());
+    let err = stderr(&o);
+    assert!(stdout(&o).is_empty(), "stdout: {}", stdout(&o));
+    let file = path.to_str().unwrap();
+    assert!(err.contains(file), "stderr lacks the file {file}:\n{err}");
+    assert!(err.contains(key), "stderr lacks the key {key}:\n{err}");
+    if let Some(line) = line {
+        assert!(
+            err.contains(&format!("{file}:{line}:")),
+            "stderr lacks {file}:{line}:\n{err}"
+        );
+    }
+    assert!(err.contains(message), "stderr lacks {message:?}:\n{err}");
+    err
+}
+
+#[test]
+fn bad_file_unknown_key() {
+    let (_d, path, text) = edited("typo.toml", 2, "tolerance = 0.01", "toleranse = 0.01");
+    let err = rejected(
+        &path,
+        "waypoints[2].toleranse",
+        Some(line_of(&text, "toleranse")),
+        "unknown key",
+    );
+    assert!(err.contains("tolerance"), "no hint:\n{err}");
+}
+
+#[test]
+fn bad_file_wrong_type() {
+    let (_d, path, text) = edited("type.toml", 0, "radius = 0.055", "radius = \"big\"");
+    rejected(
+        &path,
+        "obstacles[0].radius",
+        Some(line_of(&text, "\"big\"")),
+        "invalid type",
+    );
+}
+
+#[test]
+fn bad_file_missing_robot_file() {
+    // The reference text as is, in a directory without ../robots/fr3v2.xml.
+    let text = std::fs::read_to_string(repo(REFERENCE)).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("no_robot.toml");
+    std::fs::write(&path, &text).unwrap();
+    let err = rejected(
+        &path,
+        "robot.model",
+        Some(line_of(&text, "model =")),
+        "fr3v2.xml",
+    );
+    assert!(err.starts_with("error: "), "{err}");
+}
+
+#[test]
+fn bad_file_negative_tolerance() {
+    let (_d, path, text) = edited("tol.toml", 2, "tolerance = 0.01", "tolerance = -0.01");
+    rejected(
+        &path,
+        "waypoints[2].tolerance",
+        Some(line_of(&text, "-0.01")),
+        "-0.01",
+    );
+}
+
+#[test]
+fn bad_file_waypoint_count_vs_nodes_mismatch() {
+    let (_d, path, text) = edited("grid.toml", 0, "nodes_per_segment = 2", "nodes = 12");
+    let err = rejected(
+        &path,
+        "grid.nodes",
+        Some(line_of(&text, "nodes = 12")),
+        "waypoint count vs nodes mismatch",
+    );
+    assert!(err.contains("nodes = 11 or 16"), "{err}");
+}
+
+#[test]
+fn bad_file_nan_value() {
+    let (_d, path, text) = edited("nan.toml", 0, "radius = 0.055", "radius = nan");
+    rejected(
+        &path,
+        "obstacles[0].radius",
+        Some(line_of(&text, "= nan")),
+        "nan",
+    );
+}
+
+#[test]
+fn missing_problem_file_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("absent.toml");
+    let out = dir.path().join("out");
+    let o = trajopt(&["solve", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_exit(&o, 2);
+    assert!(!out.exists());
+    assert!(stderr(&o).contains("absent.toml"), "{}", stderr(&o));
+}
+
+/// Every row of `summary.json`'s `checks` has a value, a limit and a pass flag consistent with
+/// them (`passed = value ≤ limit`).
+#[test]
+fn summary_checks_are_consistent() {
+    let s = reference_run().summary();
+    let mut seen = HashMap::new();
+    for (name, c) in s["checks"].as_object().unwrap() {
+        let (v, l) = (c["value"].as_f64().unwrap(), c["limit"].as_f64().unwrap());
+        assert_eq!(c["passed"].as_bool().unwrap(), v <= l, "{name}: {c}");
+        seen.insert(name.clone(), v);
+        assert_eq!(
+            s["violations"][name].as_f64().unwrap(),
+            v.max(0.0),
+            "{name}"
+        );
+    }
+    assert!(seen.len() >= 8);
+}
