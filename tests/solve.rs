@@ -48,9 +48,10 @@ fn assert_exit(o: &Output, expected: i32) {
     );
 }
 
-/// One solve: the output directory (kept alive with its temp dir) and the process output.
+/// One solve: the output directory (kept alive with its temp dir, if any) and the process
+/// output.
 struct Run {
-    _tmp: tempfile::TempDir,
+    _tmp: Option<tempfile::TempDir>,
     dir: PathBuf,
     output: Output,
 }
@@ -70,6 +71,20 @@ impl Run {
 fn solve(problem: &Path, extra: &[&str]) -> Run {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("run");
+    solve_into(problem, dir, Some(tmp), extra)
+}
+
+/// A run shared by several tests lives in a static, which is never dropped: it goes to a fixed
+/// directory under Cargo's per-target temp dir instead of a temp dir that would be left behind.
+fn shared_solve(name: &str, problem: &Path, extra: &[&str]) -> Run {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("solve-tests")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    solve_into(problem, dir, None, extra)
+}
+
+fn solve_into(problem: &Path, dir: PathBuf, tmp: Option<tempfile::TempDir>, extra: &[&str]) -> Run {
     let mut args = vec![
         "solve",
         problem.to_str().unwrap(),
@@ -88,13 +103,19 @@ fn solve(problem: &Path, extra: &[&str]) -> Run {
 /// The reference problem, solved plainly (progress and report on stderr).
 fn reference_run() -> &'static Run {
     static RUN: OnceLock<Run> = OnceLock::new();
-    RUN.get_or_init(|| solve(&repo(REFERENCE), &[]))
+    RUN.get_or_init(|| shared_solve("reference", &repo(REFERENCE), &[]))
 }
 
 /// The reference problem, solved again with `--json --quiet`.
 fn reference_run_json_quiet() -> &'static Run {
     static RUN: OnceLock<Run> = OnceLock::new();
-    RUN.get_or_init(|| solve(&repo(REFERENCE), &["--json", "--quiet"]))
+    RUN.get_or_init(|| {
+        shared_solve(
+            "reference_json_quiet",
+            &repo(REFERENCE),
+            &["--json", "--quiet"],
+        )
+    })
 }
 
 /// A CSV file as its header and rows of numbers.
@@ -385,6 +406,8 @@ fn json_prints_the_summary_and_quiet_is_silent() {
     assert_eq!(printed["final_time"], file["final_time"]);
     assert_eq!(printed["status"], file["status"]);
     assert_eq!(printed["verified"], true);
+    // The same report as the file, timings included.
+    assert_eq!(printed, file);
 }
 
 #[test]
