@@ -624,12 +624,13 @@ fn summary_checks_are_consistent() {
 /// penalty weights hit their growth limit (`PENALTY_GROWTH_LIMIT` in src/scp/mod.rs), and still
 /// reports `iteration_limit`.
 #[test]
-#[ignore = "bug: iteration_limit reported when the penalty weights stop growing, well before max_iterations"]
 fn iteration_limit_status_means_the_limit_was_reached() {
     let run = solve(&repo("tests/problems/fr3v2_unreachable.toml"), &["--quiet"]);
     assert_exit(&run.output, 1);
     let s = run.summary();
     if s["status"] == "iteration_limit" {
         assert_eq!(s["iterations"], 200, "{}", s["status_message"]);
+    } else {
+        assert_eq!(s["status"], "infeasible", "{}", s["status_message"]);
     }
 }

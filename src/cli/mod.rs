@@ -5,6 +5,7 @@ mod check;
 mod fk;
 mod json;
 mod solve;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -24,6 +25,8 @@ enum Command {
     Fk(fk::Args),
     /// Solve a trajectory problem, verify it on the dense rollout and write the results.
     Solve(solve::Args),
+    /// Solve a grid of variants of one problem (a Cartesian product of --set overrides).
+    Sweep(sweep::Args),
     /// Time `solve`: whole-process runs and a per-iteration breakdown by grid density.
     Bench(bench::Args),
 }
@@ -56,6 +59,7 @@ pub fn run(cli: Cli) -> Result<Outcome, String> {
         Command::Check(args) => check::run(&args),
         Command::Fk(args) => fk::run(&args),
         Command::Solve(args) => solve::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
         Command::Bench(args) => bench::run(&args),
     }
 }

@@ -50,7 +50,10 @@ pub struct Run {
 
 pub fn run(args: &Args) -> Result<Outcome, String> {
     if let [problem] = args.problems.as_slice() {
-        let out = args.out.clone().unwrap_or_else(|| Path::new("out").join(stem(problem)));
+        let out = args
+            .out
+            .clone()
+            .unwrap_or_else(|| Path::new("out").join(stem(problem)));
         let progress = Progress::new(args.quiet);
         let run = solve_one(problem, &out, &args.set, &progress)?;
         if args.json {
@@ -79,7 +82,12 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
 
 /// Runs `(problem, output dir, overrides)` jobs on `threads` threads, printing results in input
 /// order; returns the worst outcome (bad input counts as such: exit code 2).
-pub fn run_batch(jobs: &[(PathBuf, PathBuf, Vec<String>)], threads: usize, json: bool, quiet: bool) -> Outcome {
+pub fn run_batch(
+    jobs: &[(PathBuf, PathBuf, Vec<String>)],
+    threads: usize,
+    json: bool,
+    quiet: bool,
+) -> Outcome {
     let results = parallel_map(jobs, threads.max(1), |(problem, out, set)| {
         solve_one(problem, out, set, &Progress::new(true))
     });
@@ -109,18 +117,24 @@ pub fn run_batch(jobs: &[(PathBuf, PathBuf, Vec<String>)], threads: usize, json:
 }
 
 /// Applies `f` to every item on up to `threads` scoped threads; results in input order.
-fn parallel_map<T: Sync, R: Send>(items: &[T], threads: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+fn parallel_map<T: Sync, R: Send>(
+    items: &[T],
+    threads: usize,
+    f: impl Fn(&T) -> R + Sync,
+) -> Vec<R> {
     let next = std::sync::atomic::AtomicUsize::new(0);
     let mut slots: Vec<Option<R>> = (0..items.len()).map(|_| None).collect();
     let done = std::sync::Mutex::new(Vec::new());
     std::thread::scope(|scope| {
         for _ in 0..threads.min(items.len()) {
-            scope.spawn(|| loop {
-                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(item) = items.get(i) else { break };
-                let result = f(item);
-                if let Ok(mut done) = done.lock() {
-                    done.push((i, result));
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(item) = items.get(i) else { break };
+                    let result = f(item);
+                    if let Ok(mut done) = done.lock() {
+                        done.push((i, result));
+                    }
                 }
             });
         }
@@ -132,7 +146,12 @@ fn parallel_map<T: Sync, R: Send>(items: &[T], threads: usize, f: impl Fn(&T) ->
 }
 
 /// Solves one problem into `out`. `Err` is bad input (nothing written).
-pub fn solve_one(problem_file: &Path, out: &Path, set: &[String], progress: &Progress) -> Result<Run, String> {
+pub fn solve_one(
+    problem_file: &Path,
+    out: &Path,
+    set: &[String],
+    progress: &Progress,
+) -> Result<Run, String> {
     let clock = Instant::now();
     let parsed = resolve::read_with_overrides(problem_file, set).map_err(|e| e.to_string())?;
     let model = resolve::load_model(&parsed).map_err(|e| e.to_string())?;
@@ -141,7 +160,9 @@ pub fn solve_one(problem_file: &Path, out: &Path, set: &[String], progress: &Pro
 
     progress.start(settings.max_iterations);
     let solve_clock = Instant::now();
-    let solution = scp::solve(&problem, &settings, &mut |record| progress.iteration(record));
+    let solution = scp::solve(&problem, &settings, &mut |record| {
+        progress.iteration(record)
+    });
     let ms_solve = ms(solve_clock);
     progress.finish();
 
@@ -166,7 +187,8 @@ pub fn solve_one(problem_file: &Path, out: &Path, set: &[String], progress: &Pro
     // Output time covers the rollout and the checks; writing the files themselves is not in it.
     report.timings.output = ms(output_clock);
     report.timings.total = ms(clock);
-    output::write_run(out, &report).map_err(|e| format!("cannot write the results to {}: {e}", out.display()))?;
+    output::write_run(out, &report)
+        .map_err(|e| format!("cannot write the results to {}: {e}", out.display()))?;
 
     let verified = solution.converged() && verification.passed;
     let checks = if verification.passed {
@@ -184,14 +206,19 @@ pub fn solve_one(problem_file: &Path, out: &Path, set: &[String], progress: &Pro
         out.display()
     );
     Ok(Run {
-        outcome: if verified { Outcome::Success } else { Outcome::NotVerified },
+        outcome: if verified {
+            Outcome::Success
+        } else {
+            Outcome::NotVerified
+        },
         summary_line: compact(&output::summary_json(&report)),
         message,
     })
 }
 
 fn compact(json: &str) -> String {
-    serde_json::from_str::<serde_json::Value>(json).map_or_else(|_| json.replace('\n', " "), |v| v.to_string())
+    serde_json::from_str::<serde_json::Value>(json)
+        .map_or_else(|_| json.replace('\n', " "), |v| v.to_string())
 }
 
 fn pretty(json: &str) -> String {
@@ -203,7 +230,9 @@ fn pretty(json: &str) -> String {
 
 /// The file stem of a problem file.
 pub fn stem(problem: &Path) -> String {
-    problem.file_stem().map_or_else(|| "problem".into(), |s| s.to_string_lossy().into_owned())
+    problem
+        .file_stem()
+        .map_or_else(|| "problem".into(), |s| s.to_string_lossy().into_owned())
 }
 
 fn ms(since: Instant) -> f64 {
@@ -218,15 +247,23 @@ pub struct Progress {
 
 impl Progress {
     pub fn new(quiet: bool) -> Self {
-        Progress { quiet, bar: std::sync::Mutex::new(None) }
+        Progress {
+            quiet,
+            bar: std::sync::Mutex::new(None),
+        }
     }
 
     fn start(&self, max_iterations: usize) {
         if self.quiet || !std::io::stderr().is_terminal() {
             return;
         }
-        let bar = ProgressBar::with_draw_target(Some(max_iterations as u64), ProgressDrawTarget::stderr());
-        if let Ok(style) = ProgressStyle::with_template("{spinner} {elapsed} iteration {pos:>3} {msg}") {
+        let bar = ProgressBar::with_draw_target(
+            Some(max_iterations as u64),
+            ProgressDrawTarget::stderr(),
+        );
+        if let Ok(style) =
+            ProgressStyle::with_template("{spinner} {elapsed} iteration {pos:>3} {msg}")
+        {
             bar.set_style(style);
         }
         if let Ok(mut slot) = self.bar.lock() {

@@ -27,13 +27,19 @@ enum Segment {
 impl Override {
     /// Parses `KEY=VALUE`; the error says what is malformed.
     pub fn parse(text: &str) -> Result<Override, String> {
-        let (key, value) = text
-            .split_once('=')
-            .ok_or_else(|| format!("--set {text}: expected KEY=VALUE, e.g. --set scp.lam_vc=200"))?;
-        let segments = segments(key.trim())
-            .ok_or_else(|| format!("--set {text}: `{key}` is not a key path (write e.g. obstacles.0.radius)"))?;
+        let (key, value) = text.split_once('=').ok_or_else(|| {
+            format!("--set {text}: expected KEY=VALUE, e.g. --set scp.lam_vc=200")
+        })?;
+        let segments = segments(key.trim()).ok_or_else(|| {
+            format!("--set {text}: `{key}` is not a key path (write e.g. obstacles.0.radius)")
+        })?;
         let value = parse_value(value.trim());
-        Ok(Override { key: key_text(&segments), text: text.to_string(), segments, value })
+        Ok(Override {
+            key: key_text(&segments),
+            text: text.to_string(),
+            segments,
+            value,
+        })
     }
 
     /// Sets the value in `table`, creating missing tables (not array entries) on the way.
@@ -44,7 +50,9 @@ impl Override {
             let next_is_index = matches!(self.segments[depth + 1], Segment::Index(_));
             here = match (here, segment) {
                 (Place::Table(t), Segment::Key(k)) => {
-                    let entry = t.entry(k.clone()).or_insert_with(|| Value::Table(Table::new()));
+                    let entry = t
+                        .entry(k.clone())
+                        .or_insert_with(|| Value::Table(Table::new()));
                     place(entry, next_is_index).ok_or_else(|| self.not_a_container(depth))?
                 }
                 (Place::Array(a), Segment::Index(i)) => {
@@ -61,7 +69,8 @@ impl Override {
             }
             (Place::Array(a), Segment::Index(i)) => {
                 let len = a.len();
-                *a.get_mut(*i).ok_or_else(|| self.out_of_range(path.len(), len))? = self.value.clone();
+                *a.get_mut(*i)
+                    .ok_or_else(|| self.out_of_range(path.len(), len))? = self.value.clone();
             }
             _ => return Err(self.not_a_container(path.len().saturating_sub(1))),
         }
@@ -73,11 +82,19 @@ impl Override {
     }
 
     fn not_a_container(&self, depth: usize) -> String {
-        format!("--set {}: `{}` is not a table or array of the problem file", self.text, self.prefix(depth))
+        format!(
+            "--set {}: `{}` is not a table or array of the problem file",
+            self.text,
+            self.prefix(depth)
+        )
     }
 
     fn out_of_range(&self, depth: usize, len: usize) -> String {
-        format!("--set {}: `{}` has {len} entries (indices start at 0)", self.text, self.prefix(depth))
+        format!(
+            "--set {}: `{}` has {len} entries (indices start at 0)",
+            self.text,
+            self.prefix(depth)
+        )
     }
 }
 
@@ -118,7 +135,11 @@ fn segments(key: &str) -> Option<Vec<Segment>> {
         if !name.is_empty() {
             out.push(match name.parse::<usize>() {
                 Ok(i) => Segment::Index(i),
-                Err(_) if name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') => {
+                Err(_)
+                    if name
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') =>
+                {
                     Segment::Key(name.to_string())
                 }
                 Err(_) => return None,
@@ -126,7 +147,7 @@ fn segments(key: &str) -> Option<Vec<Segment>> {
         } else if rest.is_empty() {
             return None;
         }
-        for index in rest.split('[') {
+        for index in rest.split('[').filter(|_| !rest.is_empty()) {
             let index = index.strip_suffix(']')?;
             out.push(Segment::Index(index.parse().ok()?));
         }
@@ -153,8 +174,15 @@ mod tests {
 
     #[test]
     fn nested_keys_arrays_and_new_tables() {
-        let mut t = table("[[obstacles]]\nradius = 0.05\ncenter = [0.1, 0.2, 0.3]\n[scp]\nlam_vc = 1.0\n");
-        for s in ["obstacles.0.radius=0.08", "obstacles[0].center[2]=0.4", "scp.lam_vc=200", "time.max=3.5", "robot.ee=link7"] {
+        let mut t =
+            table("[[obstacles]]\nradius = 0.05\ncenter = [0.1, 0.2, 0.3]\n[scp]\nlam_vc = 1.0\n");
+        for s in [
+            "obstacles.0.radius=0.08",
+            "obstacles[0].center[2]=0.4",
+            "scp.lam_vc=200",
+            "time.max=3.5",
+            "robot.ee=link7",
+        ] {
             Override::parse(s).expect(s).apply(&mut t).expect(s);
         }
         assert_eq!(t["obstacles"][0]["radius"].as_float(), Some(0.08));
@@ -162,17 +190,34 @@ mod tests {
         assert_eq!(t["scp"]["lam_vc"].as_integer(), Some(200));
         assert_eq!(t["time"]["max"].as_float(), Some(3.5));
         assert_eq!(t["robot"]["ee"].as_str(), Some("link7"));
-        assert_eq!(Override::parse("obstacles.0.radius=1").map(|o| o.key), Ok("obstacles[0].radius".into()));
+        assert_eq!(
+            Override::parse("obstacles.0.radius=1").map(|o| o.key),
+            Ok("obstacles[0].radius".into())
+        );
     }
 
     #[test]
     fn bad_overrides_say_what_is_wrong() {
         let mut t = table("[[obstacles]]\nradius = 0.05\n");
-        assert!(Override::parse("scp.lam_vc").unwrap_err().contains("KEY=VALUE"));
-        assert!(Override::parse("0.x=1").unwrap_err().contains("not a key path"));
-        let e = Override::parse("obstacles.3.radius=1").unwrap().apply(&mut t).unwrap_err();
+        assert!(
+            Override::parse("scp.lam_vc")
+                .unwrap_err()
+                .contains("KEY=VALUE")
+        );
+        assert!(
+            Override::parse("0.x=1")
+                .unwrap_err()
+                .contains("not a key path")
+        );
+        let e = Override::parse("obstacles.3.radius=1")
+            .unwrap()
+            .apply(&mut t)
+            .unwrap_err();
         assert!(e.contains("has 1 entries"), "{e}");
-        let e = Override::parse("obstacles.0.radius.x=1").unwrap().apply(&mut t).unwrap_err();
+        let e = Override::parse("obstacles.0.radius.x=1")
+            .unwrap()
+            .apply(&mut t)
+            .unwrap_err();
         assert!(e.contains("not a table"), "{e}");
     }
 }

@@ -13,8 +13,8 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use toml::de::{DeTable, DeValue};
 
 use super::error::ProblemError;
-use super::overrides::Override;
 use super::file::{FromModel, JointValues, PerJoint, ProblemFile, WaypointRef};
+use super::overrides::Override;
 use super::{
     JointLimits, Keypoint, LinkCapsule, OrientationWindow, Problem, SphereObstacle, TimeBounds,
     Waypoint,
@@ -56,10 +56,18 @@ impl ParsedProblem {
     /// An error at `key` (dotted/indexed path), positioned at its value in the file or, when the
     /// key is absent, at the closest enclosing table that is present.
     pub fn error(&self, key: &str, message: impl Into<String>) -> ProblemError {
-        match self.overrides.iter().rev().find(|o| key.starts_with(&o.key)) {
+        match self
+            .overrides
+            .iter()
+            .rev()
+            .find(|o| key.starts_with(&o.key))
+        {
             // The value at fault came from the command line, not from the file.
-            Some(o) => ProblemError::new(&self.path, format!("{} (value from --set {})", message.into(), o.text))
-                .with_key(key),
+            Some(o) => ProblemError::new(
+                &self.path,
+                format!("{} (value from --set {})", message.into(), o.text),
+            )
+            .with_key(key),
             None => error_at(&self.path, &self.text, key, message),
         }
     }
@@ -87,7 +95,10 @@ pub fn read(path: &Path) -> Result<ParsedProblem, ProblemError> {
 }
 
 /// Reads the problem file at `path` with `--set KEY=VALUE` overrides applied to its values.
-pub fn read_with_overrides(path: &Path, overrides: &[String]) -> Result<ParsedProblem, ProblemError> {
+pub fn read_with_overrides(
+    path: &Path,
+    overrides: &[String],
+) -> Result<ParsedProblem, ProblemError> {
     if overrides.is_empty() {
         return read(path);
     }
@@ -99,15 +110,24 @@ pub fn read_with_overrides(path: &Path, overrides: &[String]) -> Result<ParsedPr
     let mut parsed_overrides = Vec::with_capacity(overrides.len());
     for text in overrides {
         let o = Override::parse(text).map_err(|m| ProblemError::new(path, m))?;
-        o.apply(&mut table)
-            .map_err(|m| ProblemError::new(path, m).with_key(&o.key).with_hint("--set takes a key path of the problem file; see docs/problem-format.md"))?;
+        o.apply(&mut table).map_err(|m| {
+            ProblemError::new(path, m)
+                .with_key(&o.key)
+                .with_hint("--set takes a key path of the problem file; see docs/problem-format.md")
+        })?;
         parsed_overrides.push(o);
     }
-    let text = toml::to_string(&table).map_err(|e| ProblemError::new(path, format!("cannot apply --set: {e}")))?;
+    let text = toml::to_string(&table)
+        .map_err(|e| ProblemError::new(path, format!("cannot apply --set: {e}")))?;
     let mut parsed = parse(path, &text).map_err(|mut e| {
         // Positions in the rewritten text mean nothing to the user: name the key and the override.
         e.position = None;
-        if let Some(o) = e.key.as_ref().and_then(|k| parsed_overrides.iter().rev().find(|o| k.starts_with(&o.key))) {
+        if let Some(o) = e.key.as_ref().and_then(|k| {
+            parsed_overrides
+                .iter()
+                .rev()
+                .find(|o| k.starts_with(&o.key))
+        }) {
             e.message = format!("{} (value from --set {})", e.message, o.text);
         }
         e

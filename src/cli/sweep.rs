@@ -1,0 +1,119 @@
+//! `trajopt sweep PROBLEM --grid KEY=V1,V2,… [--grid …] [-o DIR] [-j N] [--set …]`: solve every
+//! combination of the grid values (a Cartesian product of `--set` overrides), each into
+//! `DIR/run-NNN/`, with one summary line per run (JSON Lines with `--json`) in grid order.
+
+use std::path::{Path, PathBuf};
+
+use super::Outcome;
+use super::solve::{run_batch, stem};
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Problem file (TOML).
+    problem: PathBuf,
+    /// A swept key and its values: KEY=V1,V2,… (values separated by `;` instead when they contain
+    /// commas, e.g. 'obstacles.0.center=[0.4,0,0.3];[0.5,0,0.3]'). Repeat for more dimensions.
+    #[arg(long, value_name = "KEY=VALUES", required = true)]
+    grid: Vec<String>,
+    /// Overrides applied to every run (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Directory of the runs (default out/<stem>-sweep/).
+    #[arg(short, long)]
+    out: Option<PathBuf>,
+    /// Runs solved at once.
+    #[arg(short, long, default_value_t = 1)]
+    jobs: usize,
+    /// Print one summary.json line per run on stdout.
+    #[arg(long)]
+    json: bool,
+    /// No report lines on stderr.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+pub fn run(args: &Args) -> Result<Outcome, String> {
+    let axes = args
+        .grid
+        .iter()
+        .map(|g| axis(g))
+        .collect::<Result<Vec<_>, _>>()?;
+    let base = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(format!("{}-sweep", stem(&args.problem))));
+    let jobs: Vec<(PathBuf, PathBuf, Vec<String>)> = product(&axes)
+        .into_iter()
+        .enumerate()
+        .map(|(i, combination)| {
+            let mut set = args.set.clone();
+            set.extend(combination);
+            (args.problem.clone(), base.join(format!("run-{i:03}")), set)
+        })
+        .collect();
+    Ok(run_batch(&jobs, args.jobs, args.json, args.quiet))
+}
+
+/// `KEY=V1,V2` ⇒ ["KEY=V1", "KEY=V2"].
+fn axis(grid: &str) -> Result<Vec<String>, String> {
+    let (key, values) = grid.split_once('=').ok_or_else(|| {
+        format!("--grid {grid}: expected KEY=V1,V2,… e.g. --grid obstacles.0.radius=0.04,0.06")
+    })?;
+    let separator = if values.contains(';') || values.contains('[') {
+        ';'
+    } else {
+        ','
+    };
+    let values: Vec<String> = values
+        .split(separator)
+        .map(str::trim)
+        .filter(|v| !v.is_empty())
+        .map(|v| format!("{key}={v}"))
+        .collect();
+    if values.is_empty() {
+        return Err(format!("--grid {grid}: no values given"));
+    }
+    Ok(values)
+}
+
+/// Every combination, the first axis varying slowest.
+fn product(axes: &[Vec<String>]) -> Vec<Vec<String>> {
+    axes.iter().fold(vec![Vec::new()], |combinations, axis| {
+        combinations
+            .iter()
+            .flat_map(|prefix| {
+                axis.iter().map(move |value| {
+                    let mut next = prefix.clone();
+                    next.push(value.clone());
+                    next
+                })
+            })
+            .collect()
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grids_expand_to_their_cartesian_product_in_order() {
+        let a = axis("obstacles.0.radius=0.04,0.06").unwrap();
+        let b = axis("obstacles.0.center=[0.4,0,0.3];[0.5,0,0.3]").unwrap();
+        assert_eq!(
+            b,
+            vec![
+                "obstacles.0.center=[0.4,0,0.3]",
+                "obstacles.0.center=[0.5,0,0.3]"
+            ]
+        );
+        let all = product(&[a, b]);
+        assert_eq!(all.len(), 4);
+        assert_eq!(
+            all[1],
+            vec!["obstacles.0.radius=0.04", "obstacles.0.center=[0.5,0,0.3]"]
+        );
+        assert!(axis("nothing").is_err());
+        assert!(axis("k=").is_err());
+    }
+}
