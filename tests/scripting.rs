@@ -1,0 +1,190 @@
+//! Scripting: `--set` overrides, several problems in one `solve` (in parallel with `-j`), JSON
+//! Lines, and `trajopt sweep`.
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+const REFERENCE: &str = "problems/fr3v2_pick_place.toml";
+const ON_PATH: &str = "tests/problems/fr3v2_obstacle_on_path.toml";
+
+fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+fn trajopt(args: &[&str]) -> Output {
+    Command::cargo_bin("trajopt")
+        .expect("the trajopt binary")
+        .current_dir(repo(""))
+        .args(args)
+        .output()
+        .expect("trajopt runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn summary(dir: &Path) -> Value {
+    let raw = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
+    serde_json::from_str(&raw).expect("JSON")
+}
+
+/// The bytes of a run's files that do not depend on the wall clock.
+fn deterministic_files(dir: &Path) -> Vec<Vec<u8>> {
+    let mut s = summary(dir);
+    s.as_object_mut().map(|o| o.remove("timings_ms"));
+    vec![
+        std::fs::read(dir.join("trajectory.csv")).expect("trajectory.csv"),
+        std::fs::read(dir.join("nodes.csv")).expect("nodes.csv"),
+        s.to_string().into_bytes(),
+    ]
+}
+
+#[test]
+fn set_overrides_a_nested_value_and_is_type_checked() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("run");
+    let o = trajopt(&[
+        "solve",
+        REFERENCE,
+        "-q",
+        "-o",
+        out.to_str().unwrap(),
+        "--set",
+        "obstacles.0.radius=0.06",
+        "--set",
+        "waypoints[5].tolerance=0.02",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let s = summary(&out);
+    assert_eq!(s["waypoints"][5]["tolerance"], 0.02);
+    // The obstacle grew: clearance is measured against the new radius and still holds.
+    assert_eq!(s["checks"]["obstacle:ball"]["passed"], true);
+}
+
+#[test]
+fn bad_overrides_exit_2_naming_the_key_and_write_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("run");
+    for (set, expect) in [
+        ("scp.lam_vcc=3", "did you mean `lam_vc`"),
+        (
+            "waypoints[2].tolerance=-1",
+            "value from --set waypoints[2].tolerance=-1",
+        ),
+        ("waypoints[9].tolerance=0.1", "has 6 entries"),
+        ("obstacles.0.radius=big", "obstacles[0].radius"),
+        ("scp.lam_vc", "KEY=VALUE"),
+    ] {
+        let o = trajopt(&[
+            "solve",
+            REFERENCE,
+            "-q",
+            "-o",
+            out.to_str().unwrap(),
+            "--set",
+            set,
+        ]);
+        let err = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "--set {set}: {err}");
+        assert!(
+            err.contains(expect),
+            "--set {set}: expected `{expect}` in\n{err}"
+        );
+        assert!(!err.contains("panicked"));
+        assert!(!out.exists(), "--set {set} wrote {}", out.display());
+    }
+}
+
+#[test]
+fn parallel_batches_give_the_same_bytes_as_sequential_ones_in_input_order() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (seq, par) = (tmp.path().join("seq"), tmp.path().join("par"));
+    let lines = |dir: &Path, jobs: &str| {
+        let o = trajopt(&[
+            "solve",
+            REFERENCE,
+            ON_PATH,
+            "-q",
+            "--json",
+            "-j",
+            jobs,
+            "-o",
+            dir.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+        text(&o.stdout)
+            .lines()
+            .map(|l| serde_json::from_str::<Value>(l).expect("a JSON line"))
+            .collect::<Vec<_>>()
+    };
+    let (a, b) = (lines(&seq, "1"), lines(&par, "2"));
+    assert_eq!(a.len(), 2);
+    assert_eq!(a[0]["problem"], "fr3v2_pick_place");
+    assert_eq!(b[1]["problem"], "fr3v2_obstacle_on_path");
+    for stem in ["fr3v2_pick_place", "fr3v2_obstacle_on_path"] {
+        assert_eq!(
+            deterministic_files(&seq.join(stem)),
+            deterministic_files(&par.join(stem)),
+            "{stem}"
+        );
+    }
+}
+
+#[test]
+fn a_bad_problem_in_a_batch_is_reported_and_the_others_still_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let bad = tmp.path().join("bad.toml");
+    std::fs::write(&bad, "name = 3\n").unwrap();
+    let out = tmp.path().join("out");
+    let o = trajopt(&[
+        "solve",
+        ON_PATH,
+        bad.to_str().unwrap(),
+        "-q",
+        "--json",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let lines: Vec<Value> = text(&o.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines[0]["converged"], true);
+    assert_eq!(lines[1]["status"], "bad_input");
+    assert!(text(&o.stderr).contains("bad.toml"));
+    assert!(out.join("fr3v2_obstacle_on_path/summary.json").is_file());
+    assert!(!out.join("bad").exists());
+}
+
+#[test]
+fn sweep_runs_the_grid_product_into_numbered_folders() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("sweep");
+    let o = trajopt(&[
+        "sweep",
+        ON_PATH,
+        "--grid",
+        "obstacles.0.radius=0.045,0.055",
+        "-j",
+        "2",
+        "-q",
+        "--json",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let lines: Vec<Value> = text(&o.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2);
+    for (i, line) in lines.iter().enumerate() {
+        assert_eq!(line["verified"], true, "run {i}");
+        assert!(out.join(format!("run-{i:03}/trajectory.csv")).is_file());
+    }
+}
