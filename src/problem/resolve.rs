@@ -1551,7 +1551,7 @@ mod tests {
             "`-inf` is not allowed",
             line_of(&text, "-inf"),
         );
-        let text = edit(0, "lam_vc = 400.0", "lam_vc = inf");
+        let text = edit(0, "lam_vc = 100.0", "lam_vc = inf");
         fails(&text, "scp.lam_vc", "`inf`", line_of(&text, "= inf"));
     }
 

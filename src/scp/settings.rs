@@ -8,7 +8,7 @@ pub struct ScpSettings {
     /// Weight of the final time (per second) in the cost. Default 1.
     pub lam_cost: f64,
     /// Initial weight of the L1 virtual control (dynamics defects, per unit of scaled state).
-    /// Default 400.
+    /// Default 100.
     pub lam_vc: f64,
     /// Initial weight of the L1 virtual buffers (path and waypoint constraint violations, per
     /// metre / radian / rad·s⁻¹). Default 3. Grown ×10 while the iterate is stationary but
@@ -57,7 +57,7 @@ impl Default for ScpSettings {
         ScpSettings {
             max_iterations: 200,
             lam_cost: 1.0,
-            lam_vc: 400.0,
+            lam_vc: 100.0,
             lam_vb: 3.0,
             trust_weight: 30.0,
             trust_weight_bounds: [1e-3, 1e6],
