@@ -6,6 +6,7 @@
 
 mod chain;
 mod fk;
+pub mod geometry;
 mod jacobian;
 pub mod se3;
 pub mod so3;

@@ -26,6 +26,7 @@ pub struct ProblemFile {
     pub obstacles: Vec<ObstacleEntry>,
     #[serde(default)]
     pub capsules: Vec<CapsuleEntry>,
+    pub self_collision: Option<SelfCollisionSection>,
     pub time: TimeSection,
     pub output: Option<OutputSection>,
     pub scp: Option<ScpSection>,
@@ -111,6 +112,17 @@ pub struct CapsuleEntry {
     pub from: String,
     pub to: String,
     pub radius: f64,
+}
+
+/// `[self_collision]`: keep non-adjacent capsules apart.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SelfCollisionSection {
+    /// Default true (the section's presence turns it on).
+    pub enabled: Option<bool>,
+    /// Capsule name pairs never checked.
+    #[serde(default)]
+    pub exclude: Vec<[String; 2]>,
 }
 
 /// `[time]`

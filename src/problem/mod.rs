@@ -55,6 +55,11 @@ pub struct Problem {
     pub capsules: Vec<LinkCapsule>,
     /// Spherical obstacles.
     pub obstacles: Vec<SphereObstacle>,
+    /// Capsule pairs (indices into `capsules`) kept apart: self-collision avoidance.
+    pub self_collision: Vec<[usize; 2]>,
+    /// Capsule pairs not checked, and why (adjacent in the chain, excluded by the file, touching
+    /// at the IK seed), like an SRDF's disabled collisions.
+    pub self_collision_skipped: Vec<([usize; 2], String)>,
     pub time: TimeBounds,
     /// Sample period of the dense output trajectory (s).
     pub output_period: f64,
@@ -107,6 +112,20 @@ pub enum Keypoint {
     Joint(usize),
     /// The end-effector origin.
     Ee,
+}
+
+impl Keypoint {
+    /// World position at the configuration of `frames`.
+    pub fn position(&self, chain: &Chain, frames: &crate::kinematics::Frames) -> Vector3<f64> {
+        match *self {
+            Keypoint::Base => Vector3::zeros(),
+            // A point on joint i's axis moves with the joints before it only.
+            Keypoint::Joint(i) => {
+                (frames.prefix[i] * nalgebra::Point3::from(chain.joints()[i].anchor_home)).coords
+            }
+            Keypoint::Ee => frames.ee.translation.vector,
+        }
+    }
 }
 
 /// A capsule between two keypoints: the swept sphere of `radius` along the segment.

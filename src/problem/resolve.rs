@@ -481,7 +481,9 @@ pub fn resolve(
         }
         Some(JointValues::Keyframe(k)) => keyframe(parsed, model, k, &joint_names)?,
     };
-    let ik_seed = (0..nq).map(|i| seed[i].clamp(q_min[i], q_max[i])).collect();
+    let ik_seed: Vec<f64> = (0..nq).map(|i| seed[i].clamp(q_min[i], q_max[i])).collect();
+    let (self_collision, self_collision_skipped) =
+        self_collision_pairs(parsed, &chain, &capsules, &ik_seed)?;
 
     // Time.
     let t = &f.time;
@@ -576,10 +578,85 @@ pub fn resolve(
         floor,
         capsules,
         obstacles,
+        self_collision,
+        self_collision_skipped,
         time,
         output_period,
     };
     Ok((problem, scp))
+}
+
+/// Checked capsule pairs, and skipped ones with the reason.
+type SelfCollisionPairs = (Vec<[usize; 2]>, Vec<([usize; 2], String)>);
+
+/// The capsule pairs `[self_collision]` keeps apart: every pair except those sharing a keypoint
+/// (adjacent links), those the file excludes by name, and those already touching at the IK seed
+/// (the home pose), which are reported instead of enforced.
+fn self_collision_pairs(
+    parsed: &ParsedProblem,
+    chain: &Chain,
+    capsules: &[LinkCapsule],
+    seed: &[f64],
+) -> Result<SelfCollisionPairs, ProblemError> {
+    let Some(section) = &parsed.file.self_collision else {
+        return Ok((Vec::new(), Vec::new()));
+    };
+    if !section.enabled.unwrap_or(true) {
+        return Ok((Vec::new(), Vec::new()));
+    }
+    let index = |name: &str, key: String| {
+        capsules.iter().position(|c| c.name == name).ok_or_else(|| {
+            let names: Vec<&str> = capsules.iter().map(|c| c.name.as_str()).collect();
+            parsed
+                .error(&key, format!("no capsule named '{name}'"))
+                .with_hint(format!(
+                    "name capsules of [[capsules]]: {}",
+                    names.join(", ")
+                ))
+        })
+    };
+    let mut excluded = Vec::new();
+    for (i, [a, b]) in section.exclude.iter().enumerate() {
+        let (a, b) = (
+            index(a, format!("self_collision.exclude[{i}][0]"))?,
+            index(b, format!("self_collision.exclude[{i}][1]"))?,
+        );
+        excluded.push([a.min(b), a.max(b)]);
+    }
+    let frames = crate::kinematics::Frames::new(chain, seed);
+    let segment = |c: &LinkCapsule| {
+        (
+            c.from.position(chain, &frames),
+            c.to.position(chain, &frames),
+        )
+    };
+    let (mut pairs, mut skipped) = (Vec::new(), Vec::new());
+    for a in 0..capsules.len() {
+        for b in a + 1..capsules.len() {
+            let (ca, cb) = (&capsules[a], &capsules[b]);
+            let shared = [ca.from, ca.to]
+                .iter()
+                .any(|k| *k == cb.from || *k == cb.to);
+            let ((p0, p1), (q0, q1)) = (segment(ca), segment(cb));
+            let gap = crate::kinematics::geometry::segment_distance(&p0, &p1, &q0, &q1)
+                - ca.radius
+                - cb.radius;
+            let reason = if shared {
+                Some("adjacent (a shared keypoint)".to_string())
+            } else if excluded.contains(&[a, b]) {
+                Some("excluded by self_collision.exclude".to_string())
+            } else if gap <= 0.0 {
+                Some(format!("touching at the IK seed (gap {gap:.4} m)"))
+            } else {
+                None
+            };
+            match reason {
+                Some(r) => skipped.push(([a, b], r)),
+                None => pairs.push([a, b]),
+            }
+        }
+    }
+    Ok((pairs, skipped))
 }
 
 /// Checks that a per-joint array has one value per chain joint.
@@ -1394,6 +1471,33 @@ mod tests {
         assert!((lo - 0.15).abs() < 1e-15 && (hi - 1.5).abs() < 1e-15);
         assert_eq!(p.output_period, 0.01);
         assert_eq!(scp, ScpSettings::default());
+    }
+
+    #[test]
+    fn self_collision_skips_adjacent_excluded_and_touching_pairs() {
+        let (p, _) = run(REFERENCE).expect("reference resolves");
+        // 8 capsules: 28 pairs, 7 adjacent, 3 touching in the home pose (link0–link2,
+        // link2–link4, link4–link6 around coincident anchors).
+        assert_eq!(p.self_collision.len(), 18);
+        assert_eq!(p.self_collision_skipped.len(), 10);
+        assert!(p.self_collision.contains(&[0, 7]) && !p.self_collision.contains(&[0, 2]));
+        let text = edit(0, "enabled = true", "exclude = [[\"link7\", \"link0\"]]");
+        let (p, _) = run(&text).expect("resolves");
+        assert_eq!(p.self_collision.len(), 17);
+        assert!(
+            p.self_collision_skipped
+                .iter()
+                .any(|(pair, why)| *pair == [0, 7] && why.contains("excluded"))
+        );
+        let text = edit(0, "enabled = true", "exclude = [[\"link7\", \"elbow\"]]");
+        fails(
+            &text,
+            "self_collision.exclude[0][1]",
+            "no capsule named 'elbow'",
+            line_of(&text, "exclude ="),
+        );
+        let text = edit(0, "enabled = true", "enabled = false");
+        assert!(run(&text).expect("resolves").0.self_collision.is_empty());
     }
 
     #[test]

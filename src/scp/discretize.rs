@@ -539,6 +539,7 @@ mod tests {
             PathConstraint::Floor(_) => "floor",
             PathConstraint::Orientation(_) => "orientation",
             PathConstraint::Obstacle(_) => "obstacle",
+            PathConstraint::SelfCollision(_) => "self-collision",
         }
     }
 

@@ -73,6 +73,36 @@ pub fn sphere_clearance(
     })
 }
 
+/// Smallest gap between two capsules (segment distance minus both radii). Computed without the
+/// solver's closed form: the distance from a point sliding along one segment to the other
+/// segment is convex in the slide parameter, so a golden-section search on it converges to the
+/// minimum (to ~1e-12 of the parameter after 60 steps).
+pub fn capsule_gap(chain: &Chain, frames: &Frames, a: &LinkCapsule, b: &LinkCapsule) -> f64 {
+    let (a0, a1) = (
+        keypoint_position(chain, frames, a.from),
+        keypoint_position(chain, frames, a.to),
+    );
+    let (b0, b1) = (
+        keypoint_position(chain, frames, b.from),
+        keypoint_position(chain, frames, b.to),
+    );
+    let distance = |s: f64| point_segment_distance(&(a0 + (a1 - a0) * s), &b0, &b1);
+    let ratio = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..60 {
+        let (m1, m2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
+        if distance(m1) <= distance(m2) {
+            hi = m2;
+        } else {
+            lo = m1;
+        }
+    }
+    let best = distance(0.5 * (lo + hi))
+        .min(distance(0.0))
+        .min(distance(1.0));
+    best - a.radius - b.radius
+}
+
 /// Real roots of `c0 + c1 s + c2 s²` strictly inside (0, h).
 fn quadratic_roots_in(c0: f64, c1: f64, c2: f64, h: f64) -> Vec<f64> {
     let mut roots = Vec::new();

@@ -20,6 +20,7 @@
 //! | `floor` | max floor − EE z (m) | 0 |
 //! | `orientation:<window>` | max angle(R_targetᵀ R_ee) − max_angle over the window (degrees) | 1e-3 rad in degrees |
 //! | `obstacle:<name>` | −(min clearance) = −min(dist(centre, capsule segment) − r_capsule − r_sphere) (m) | 0 |
+//! | `self_collision` | −(min gap) over the checked capsule pairs = −min(segment distance − r_a − r_b) (m) | 0 |
 //! | `start_at_rest` | max \|q̇(0)\| | 1e-6 |
 //! | `end_at_rest` | max \|q̇(t_f)\| of the rollout | 1e-6 |
 //! | `dynamics_consistency` | max over nodes of \|node q − rollout q\|, \|node q̇ − rollout q̇\|, \|node time − rollout time\| | 1e-6 |
@@ -258,6 +259,7 @@ pub fn verify(problem: &Problem, nodes: &NodeTrajectory, dense: &DenseTrajectory
     let mut floor_worst = f64::NEG_INFINITY;
     let mut window_worst = vec![f64::NEG_INFINITY; problem.orientation_windows.len()];
     let mut clearance = vec![f64::INFINITY; problem.obstacles.len()];
+    let mut self_gap = f64::INFINITY;
     for &t in &times {
         let (q, _, _) = prop.state_at(t);
         let frames = Frames::new(chain, &q);
@@ -283,6 +285,11 @@ pub fn verify(problem: &Problem, nodes: &NodeTrajectory, dense: &DenseTrajectory
             );
             clearance[o] = lesser(clearance[o], c);
         }
+        for &[a, b] in &problem.self_collision {
+            let gap =
+                checks::capsule_gap(chain, &frames, &problem.capsules[a], &problem.capsules[b]);
+            self_gap = lesser(self_gap, gap);
+        }
     }
     // A window whose span is unknown (bad node index) or contains no sample is unmeasured.
     for (i, &(t0, t1)) in window_spans.iter().enumerate() {
@@ -302,6 +309,9 @@ pub fn verify(problem: &Problem, nodes: &NodeTrajectory, dense: &DenseTrajectory
     }
     for (o, c) in problem.obstacles.iter().zip(&clearance) {
         checks.push(Check::new(format!("obstacle:{}", o.name), -c, 0.0));
+    }
+    if !problem.self_collision.is_empty() {
+        checks.push(Check::new("self_collision", -self_gap, 0.0));
     }
 
     // Rest at both ends, on the rollout.
@@ -379,7 +389,7 @@ fn dynamics_mismatch(problem: &Problem, nodes: &NodeTrajectory, prop: &Propagati
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::problem::SphereObstacle;
+    use crate::problem::{Keypoint, LinkCapsule, SphereObstacle};
     use nalgebra::{UnitQuaternion, Vector3};
 
     fn run(problem: &Problem, nodes: &NodeTrajectory) -> Verification {
@@ -518,6 +528,57 @@ mod tests {
         assert!((check(&v, "obstacle:beside").value + 0.36).abs() < 1e-12);
         // Past the EE end: distance to (0.9, 0, 0.3) is 0.5; minus 0.04 and 0.1.
         assert!((check(&v, "obstacle:beyond").value + 0.36).abs() < 1e-12);
+    }
+
+    /// The planar arm with a capsule on its hand, checked against its upper arm, held still at
+    /// elbow angle `elbow`.
+    fn folded_arm(elbow: f64) -> Verification {
+        let mut problem = test_problem::problem();
+        let q = vec![0.0, elbow, 0.0];
+        let nodes = test_problem::nodes_from(&problem, q, vec![vec![0.0; 3]; 3], vec![0.5, 0.5]);
+        problem.capsules = vec![
+            LinkCapsule {
+                name: "upper".into(),
+                from: Keypoint::Joint(0),
+                to: Keypoint::Joint(1),
+                radius: 0.05,
+            },
+            LinkCapsule {
+                name: "fore".into(),
+                from: Keypoint::Joint(1),
+                to: Keypoint::Joint(2),
+                radius: 0.04,
+            },
+            LinkCapsule {
+                name: "hand".into(),
+                from: Keypoint::Joint(2),
+                to: Keypoint::Ee,
+                radius: 0.02,
+            },
+        ];
+        problem.self_collision = vec![[0, 2]];
+        run(&problem, &nodes)
+    }
+
+    #[test]
+    fn folding_the_arm_into_itself_fails() {
+        // Stretched: the hand is 0.4 m beyond the upper arm's end.
+        let stretched = folded_arm(0.0);
+        let c = check(&stretched, "self_collision");
+        assert!(
+            c.passed && (c.value + (0.4 - 0.07)).abs() < 1e-9,
+            "{}",
+            c.value
+        );
+        // Folded back by 3 rad: the hand sits 0.4 sin 3 = 0.056 m beside the upper arm.
+        let v = folded_arm(3.0);
+        let c = check(&v, "self_collision");
+        assert!(!c.passed && !v.passed);
+        assert!(
+            (c.value - (0.07 - 0.4 * 3f64.sin())).abs() < 1e-9,
+            "{}",
+            c.value
+        );
     }
 
     #[test]

@@ -110,6 +110,8 @@ pub fn problem() -> Problem {
         floor: None,
         capsules: vec![],
         obstacles: vec![],
+        self_collision: vec![],
+        self_collision_skipped: vec![],
         time: TimeBounds {
             horizon_guess: 1.0,
             max_duration: 10.0,

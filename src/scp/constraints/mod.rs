@@ -7,6 +7,7 @@
 mod floor;
 mod obstacle;
 mod orientation;
+mod self_collision;
 
 use nalgebra::{Matrix3, Point3, Vector3};
 
@@ -69,6 +70,7 @@ pub enum PathConstraint {
     Floor(floor::Floor),
     Orientation(orientation::OrientationWindow),
     Obstacle(obstacle::CapsuleClearance),
+    SelfCollision(self_collision::CapsulePair),
 }
 
 /// Gradient of a constraint at a point: `∂g/∂q` and `∂g/∂q̇` (dense, one entry per joint).
@@ -131,6 +133,12 @@ impl PathConstraint {
                 )));
             }
         }
+        for &pair in &problem.self_collision {
+            let [a, b] = pair.map(|c| &problem.capsules[c]);
+            out.push(PathConstraint::SelfCollision(
+                self_collision::CapsulePair::new(pair, a, b, settings.margin_distance),
+            ));
+        }
         out
     }
 
@@ -175,6 +183,7 @@ impl PathConstraint {
             PathConstraint::Floor(c) => c.value(at),
             PathConstraint::Orientation(c) => c.value(at),
             PathConstraint::Obstacle(c) => c.value(at),
+            PathConstraint::SelfCollision(c) => c.value(at),
         }
     }
 
@@ -190,6 +199,7 @@ impl PathConstraint {
             PathConstraint::Floor(c) => c.gradient(at, &mut grad.q),
             PathConstraint::Orientation(c) => c.gradient(at, &mut grad.q),
             PathConstraint::Obstacle(c) => c.gradient(at, &mut grad.q),
+            PathConstraint::SelfCollision(c) => c.gradient(at, &mut grad.q),
         }
     }
 
@@ -228,6 +238,10 @@ impl PathConstraint {
             PathConstraint::Obstacle(c) => format!(
                 "clearance of capsule '{}' from obstacle '{}'",
                 problem.capsules[c.capsule].name, problem.obstacles[c.obstacle].name
+            ),
+            PathConstraint::SelfCollision(c) => format!(
+                "self-collision of capsules '{}' and '{}'",
+                problem.capsules[c.capsules[0]].name, problem.capsules[c.capsules[1]].name
             ),
         }
     }
@@ -323,6 +337,26 @@ mod tests {
                 0, c, &obstacle, capsule, 0.0,
             )));
         }
+        // Self-collision between two skew links (and a degenerate point capsule).
+        let a = &capsules[0];
+        let b = LinkCapsule {
+            name: "d".into(),
+            from: Keypoint::Joint(4),
+            to: Keypoint::Ee,
+            radius: 0.02,
+        };
+        let point = LinkCapsule {
+            name: "p".into(),
+            from: Keypoint::Joint(5),
+            to: Keypoint::Joint(5),
+            radius: 0.0,
+        };
+        all.push(PathConstraint::SelfCollision(
+            self_collision::CapsulePair::new([0, 1], a, &b, 0.0),
+        ));
+        all.push(PathConstraint::SelfCollision(
+            self_collision::CapsulePair::new([0, 2], a, &point, 0.0),
+        ));
         for c in &all {
             check_gradient(c, &chain, &q, &qd);
         }
