@@ -121,8 +121,13 @@ fn reference_problem_resolves_to_the_example() {
     }
     assert_eq!(p.floor, Some(0.0));
     assert_eq!(p.obstacles.len(), 1);
-    assert_eq!(p.obstacles[0].center, Vector3::new(0.45, 0.0, 0.28));
-    assert_eq!(p.obstacles[0].radius, 0.055);
+    assert_eq!(
+        p.obstacles[0].shape,
+        trajopt::problem::Shape::Sphere {
+            center: Vector3::new(0.45, 0.0, 0.28),
+            radius: 0.055
+        }
+    );
     use Keypoint::{Base, Ee, Joint as J};
     let capsules: Vec<(Keypoint, Keypoint, f64)> = p
         .capsules

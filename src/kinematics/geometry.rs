@@ -125,3 +125,222 @@ mod tests {
         }
     }
 }
+
+/// A solid obstacle shape in world coordinates.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    Sphere {
+        center: Vector3<f64>,
+        radius: f64,
+    },
+    /// The points within `radius` of the segment [a, b].
+    Capsule {
+        a: Vector3<f64>,
+        b: Vector3<f64>,
+        radius: f64,
+    },
+    /// An oriented box: `world = center + rotation · local`, |local| ≤ half_extents.
+    Box {
+        center: Vector3<f64>,
+        half_extents: Vector3<f64>,
+        rotation: nalgebra::Rotation3<f64>,
+    },
+    /// The half-space `normal · (x − point) ≤ 0` (normal unit, pointing to the free side): a
+    /// table top or a wall.
+    HalfSpace {
+        point: Vector3<f64>,
+        normal: Vector3<f64>,
+    },
+}
+
+/// The signed distance between segment [a, b] and a shape (negative: penetration), the segment
+/// parameter s of the segment's nearest point, and the unit direction n along which moving that
+/// point increases the distance: `∂d = n · ((1 − s) ∂a + s ∂b)` (a subgradient where the
+/// nearest surface is not unique, which happens only inside a shape).
+pub fn segment_shape_distance(
+    a: &Vector3<f64>,
+    b: &Vector3<f64>,
+    shape: &Shape,
+) -> (f64, f64, Vector3<f64>) {
+    let along = |s: f64| a + (b - a) * s;
+    let direction = |v: Vector3<f64>| {
+        if v.norm() > 1e-12 {
+            v.normalize()
+        } else {
+            Vector3::z()
+        }
+    };
+    match shape {
+        Shape::Sphere { center, radius } => {
+            let s = closest_parameter(a, b, center);
+            let offset = along(s) - center;
+            (offset.norm() - radius, s, direction(offset))
+        }
+        Shape::Capsule {
+            a: c0,
+            b: c1,
+            radius,
+        } => {
+            let (s, t) = closest_segment_parameters(a, b, c0, c1);
+            let offset = along(s) - (c0 + (c1 - c0) * t);
+            (offset.norm() - radius, s, direction(offset))
+        }
+        Shape::HalfSpace { point, normal } => {
+            let (da, db) = (normal.dot(&(a - point)), normal.dot(&(b - point)));
+            if da <= db {
+                (da, 0.0, *normal)
+            } else {
+                (db, 1.0, *normal)
+            }
+        }
+        Shape::Box {
+            center,
+            half_extents,
+            rotation,
+        } => {
+            // The signed distance to a convex set is convex, and so is its restriction to the
+            // segment: a golden-section search finds the minimum over s.
+            let local = |s: f64| rotation.inverse() * (along(s) - center);
+            let sd = |s: f64| box_signed_distance(&local(s), half_extents).0;
+            let s = golden_minimum(&sd);
+            let (d, n_local) = box_signed_distance(&local(s), half_extents);
+            (d, s, rotation * n_local)
+        }
+    }
+}
+
+/// The segment parameter t ∈ [0, 1] of the point of [a, b] closest to c.
+pub fn closest_parameter(a: &Vector3<f64>, b: &Vector3<f64>, c: &Vector3<f64>) -> f64 {
+    let ab = b - a;
+    let len2 = ab.norm_squared();
+    if len2 <= DEGENERATE {
+        return 0.0;
+    }
+    ((c - a).dot(&ab) / len2).clamp(0.0, 1.0)
+}
+
+/// Signed distance from local point u to the box |u| ≤ e, and its gradient (the outward
+/// direction to the nearest surface point).
+fn box_signed_distance(u: &Vector3<f64>, e: &Vector3<f64>) -> (f64, Vector3<f64>) {
+    let q = u.abs() - e;
+    let outside = q.map(|v| v.max(0.0));
+    if outside.norm() > 0.0 {
+        let n = outside.component_mul(&u.map(|v| if v < 0.0 { -1.0 } else { 1.0 }));
+        return (outside.norm(), n.normalize());
+    }
+    // Inside: the nearest face is the one with the largest (least negative) q.
+    let i = (0..3).max_by(|&i, &j| q[i].total_cmp(&q[j])).unwrap_or(0);
+    let mut n = Vector3::zeros();
+    n[i] = if u[i] < 0.0 { -1.0 } else { 1.0 };
+    (q[i], n)
+}
+
+/// The minimiser over [0, 1] of a convex function, by golden-section search with the ends.
+fn golden_minimum(f: &dyn Fn(f64) -> f64) -> f64 {
+    let ratio = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut lo, mut hi) = (0.0, 1.0);
+    let (mut x1, mut x2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    for _ in 0..80 {
+        if f1 <= f2 {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - ratio * (hi - lo);
+            f1 = f(x1);
+        } else {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + ratio * (hi - lo);
+            f2 = f(x2);
+        }
+    }
+    let mid = 0.5 * (lo + hi);
+    [0.0, mid, 1.0]
+        .into_iter()
+        .min_by(|&p, &q| f(p).total_cmp(&f(q)))
+        .unwrap_or(mid)
+}
+
+#[cfg(test)]
+mod shape_tests {
+    use super::*;
+    use nalgebra::Rotation3;
+
+    /// Signed distance from a point to each shape, the slow obvious way.
+    fn point_distance(x: &Vector3<f64>, shape: &Shape) -> f64 {
+        match shape {
+            Shape::Sphere { center, radius } => (x - center).norm() - radius,
+            Shape::Capsule { a, b, radius } => {
+                (0..=2000)
+                    .map(|i| (x - (a + (b - a) * (i as f64 / 2000.0))).norm())
+                    .fold(f64::INFINITY, f64::min)
+                    - radius
+            }
+            Shape::HalfSpace { point, normal } => normal.dot(&(x - point)),
+            Shape::Box {
+                center,
+                half_extents,
+                rotation,
+            } => box_signed_distance(&(rotation.inverse() * (x - center)), half_extents).0,
+        }
+    }
+
+    fn shapes() -> Vec<Shape> {
+        let v = Vector3::new;
+        vec![
+            Shape::Sphere {
+                center: v(0.3, 0.1, 0.2),
+                radius: 0.1,
+            },
+            Shape::Capsule {
+                a: v(0.0, 0.5, 0.0),
+                b: v(0.4, 0.5, 0.3),
+                radius: 0.05,
+            },
+            Shape::HalfSpace {
+                point: v(0.0, 0.0, 0.05),
+                normal: v(0.0, 0.0, 1.0),
+            },
+            Shape::Box {
+                center: v(0.5, 0.0, 0.3),
+                half_extents: v(0.2, 0.1, 0.05),
+                rotation: Rotation3::from_euler_angles(0.3, -0.2, 0.7),
+            },
+        ]
+    }
+
+    #[test]
+    fn segment_distances_match_dense_sampling_and_gradients_match_finite_differences() {
+        let v = Vector3::new;
+        let segments = [
+            (v(-0.2, -0.3, 0.4), v(0.6, 0.4, 0.1)),
+            (v(0.45, 0.0, 0.6), v(0.55, 0.05, 0.0)),
+            (v(0.1, 0.2, 0.3), v(0.1, 0.2, 0.3)),
+        ];
+        for shape in shapes() {
+            for (a, b) in &segments {
+                let (d, s, n) = segment_shape_distance(a, b, &shape);
+                let sampled = (0..=4000)
+                    .map(|i| point_distance(&(a + (b - a) * (i as f64 / 4000.0)), &shape))
+                    .fold(f64::INFINITY, f64::min);
+                assert!((d - sampled).abs() < 2e-4, "{shape:?}: {d} vs {sampled}");
+                // Moving both ends by δ changes d by n·δ (first order). Inside a shape the nearest
+                // surface can switch (a penetrating segment crossing a box's medial plane): the
+                // direction is then only a subgradient, so the check is for clear segments.
+                if d <= 0.0 {
+                    continue;
+                }
+                let delta = v(1e-6, -2e-6, 1.5e-6);
+                let (d2, _, _) = segment_shape_distance(&(a + delta), &(b + delta), &shape);
+                assert!(
+                    ((d2 - d) - n.dot(&delta)).abs() < 1e-9,
+                    "{shape:?} s = {s}: {} vs {}",
+                    d2 - d,
+                    n.dot(&delta)
+                );
+            }
+        }
+    }
+}

@@ -27,6 +27,9 @@ pub struct ProblemFile {
     #[serde(default)]
     pub capsules: Vec<CapsuleEntry>,
     pub self_collision: Option<SelfCollisionSection>,
+    /// Safety distance kept from every obstacle and between self-collision pairs (m);
+    /// default 0. An obstacle's own `margin` replaces it.
+    pub collision_margin: Option<f64>,
     pub time: TimeSection,
     pub output: Option<OutputSection>,
     pub scp: Option<ScpSection>,
@@ -99,8 +102,24 @@ pub struct FloorSection {
 #[serde(deny_unknown_fields)]
 pub struct ObstacleEntry {
     pub name: Option<String>,
-    pub center: [f64; 3],
-    pub radius: f64,
+    /// `"sphere"` (default), `"capsule"`, `"box"` or `"half_space"`.
+    pub shape: Option<String>,
+    /// Sphere and box centre.
+    pub center: Option<[f64; 3]>,
+    /// Sphere and capsule radius.
+    pub radius: Option<f64>,
+    /// Capsule segment ends.
+    pub from: Option<[f64; 3]>,
+    pub to: Option<[f64; 3]>,
+    /// Box half-extents along its own axes.
+    pub half_extents: Option<[f64; 3]>,
+    /// Box orientation; default identity.
+    pub orientation_wxyz: Option<[f64; 4]>,
+    /// Half-space: a point on its plane and the normal pointing to the free side.
+    pub point: Option<[f64; 3]>,
+    pub normal: Option<[f64; 3]>,
+    /// Safety distance to keep; default `collision_margin`.
+    pub margin: Option<f64>,
 }
 
 /// `[[capsules]]`

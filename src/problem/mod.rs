@@ -14,6 +14,7 @@ use std::path::Path;
 use nalgebra::{UnitQuaternion, Vector3};
 
 use crate::kinematics::Chain;
+pub use crate::kinematics::geometry::Shape;
 use crate::scp::ScpSettings;
 
 pub use error::ProblemError;
@@ -53,10 +54,12 @@ pub struct Problem {
     pub floor: Option<f64>,
     /// Link capsules used for obstacle clearance.
     pub capsules: Vec<LinkCapsule>,
-    /// Spherical obstacles.
-    pub obstacles: Vec<SphereObstacle>,
+    /// Obstacles (sphere, capsule, box, half-space).
+    pub obstacles: Vec<Obstacle>,
     /// Capsule pairs (indices into `capsules`) kept apart: self-collision avoidance.
     pub self_collision: Vec<[usize; 2]>,
+    /// Safety distance between self-collision pairs (m).
+    pub self_collision_margin: f64,
     /// Capsule pairs not checked, and why (adjacent in the chain, excluded by the file, touching
     /// at the IK seed), like an SRDF's disabled collisions.
     pub self_collision_skipped: Vec<([usize; 2], String)>,
@@ -137,12 +140,24 @@ pub struct LinkCapsule {
     pub radius: f64,
 }
 
-/// A spherical obstacle every capsule must stay clear of.
+/// An obstacle every capsule must stay clear of, by at least `margin`.
 #[derive(Clone, Debug)]
-pub struct SphereObstacle {
+pub struct Obstacle {
     pub name: String,
-    pub center: Vector3<f64>,
-    pub radius: f64,
+    pub shape: Shape,
+    /// Safety distance to keep (m).
+    pub margin: f64,
+}
+
+impl Obstacle {
+    /// A sphere without margin.
+    pub fn sphere(name: &str, center: Vector3<f64>, radius: f64) -> Obstacle {
+        Obstacle {
+            name: name.into(),
+            shape: Shape::Sphere { center, radius },
+            margin: 0.0,
+        }
+    }
 }
 
 /// Time grid bounds (free final time).

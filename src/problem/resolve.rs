@@ -13,10 +13,10 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use toml::de::{DeTable, DeValue};
 
 use super::error::ProblemError;
-use super::file::{FromModel, JointValues, PerJoint, ProblemFile, WaypointRef};
+use super::file::{FromModel, JointValues, ObstacleEntry, PerJoint, ProblemFile, WaypointRef};
 use super::overrides::Override;
 use super::{
-    JointLimits, Keypoint, LinkCapsule, OrientationWindow, Problem, SphereObstacle, TimeBounds,
+    JointLimits, Keypoint, LinkCapsule, Obstacle, OrientationWindow, Problem, Shape, TimeBounds,
     Waypoint,
 };
 use crate::kinematics::{Chain, fk};
@@ -402,20 +402,17 @@ pub fn resolve(
 
     // Geometry.
     let floor = f.floor.as_ref().map(|fl| fl.z);
+    let collision_margin = f.collision_margin.unwrap_or(0.0);
+    if collision_margin.is_nan() || collision_margin < 0.0 {
+        return Err(err(
+            "collision_margin",
+            format!("must be ≥ 0 (got {collision_margin})"),
+        )
+        .with_hint("the safety distance kept from obstacles and between links, in metres"));
+    }
     let mut obstacles = Vec::with_capacity(f.obstacles.len());
     for (i, o) in f.obstacles.iter().enumerate() {
-        if not_positive(o.radius) {
-            return Err(err(
-                &format!("obstacles[{i}].radius"),
-                format!("must be > 0 (got {})", o.radius),
-            )
-            .with_hint("the sphere's radius in metres"));
-        }
-        obstacles.push(SphereObstacle {
-            name: o.name.clone().unwrap_or_else(|| format!("obstacle{i}")),
-            center: Vector3::from(o.center),
-            radius: o.radius,
-        });
+        obstacles.push(obstacle(parsed, i, o, collision_margin)?);
     }
     let mut capsules = Vec::with_capacity(f.capsules.len());
     for (i, c) in f.capsules.iter().enumerate() {
@@ -484,6 +481,7 @@ pub fn resolve(
     let ik_seed: Vec<f64> = (0..nq).map(|i| seed[i].clamp(q_min[i], q_max[i])).collect();
     let (self_collision, self_collision_skipped) =
         self_collision_pairs(parsed, &chain, &capsules, &ik_seed)?;
+    let self_collision_margin = collision_margin;
 
     // Time.
     let t = &f.time;
@@ -579,12 +577,104 @@ pub fn resolve(
         capsules,
         obstacles,
         self_collision,
+        self_collision_margin,
         self_collision_skipped,
         time,
         output_period,
     };
     Ok((problem, scp))
 }
+
+/// One `[[obstacles]]` entry: its shape from the keys that shape takes.
+fn obstacle(
+    parsed: &ParsedProblem,
+    i: usize,
+    o: &ObstacleEntry,
+    default_margin: f64,
+) -> Result<Obstacle, ProblemError> {
+    let key = |k: &str| format!("obstacles[{i}].{k}");
+    let shape_name = o.shape.as_deref().unwrap_or("sphere");
+    let need = |value: Option<[f64; 3]>, k: &str| {
+        value.map(Vector3::from).ok_or_else(|| {
+            parsed
+                .error(
+                    &format!("obstacles[{i}]"),
+                    format!("a {shape_name} needs `{k}`"),
+                )
+                .with_hint(SHAPE_HINT)
+        })
+    };
+    let positive = |value: Option<f64>, k: &str| match value {
+        Some(v) if v > 0.0 => Ok(v),
+        Some(v) => Err(parsed
+            .error(&key(k), format!("must be > 0 (got {v})"))
+            .with_hint("a length in metres")),
+        None => Err(parsed
+            .error(
+                &format!("obstacles[{i}]"),
+                format!("a {shape_name} needs `{k}`"),
+            )
+            .with_hint(SHAPE_HINT)),
+    };
+    let shape = match shape_name {
+        "sphere" => Shape::Sphere {
+            center: need(o.center, "center")?,
+            radius: positive(o.radius, "radius")?,
+        },
+        "capsule" => Shape::Capsule {
+            a: need(o.from, "from")?,
+            b: need(o.to, "to")?,
+            radius: positive(o.radius, "radius")?,
+        },
+        "box" => {
+            let half_extents = need(o.half_extents, "half_extents")?;
+            if half_extents.iter().any(|h| h.is_nan() || *h <= 0.0) {
+                return Err(parsed
+                    .error(&key("half_extents"), "every half-extent must be > 0")
+                    .with_hint("half the box's size along each of its axes, in metres"));
+            }
+            let rotation = match o.orientation_wxyz {
+                None => nalgebra::Rotation3::identity(),
+                Some(q) => {
+                    unit_quaternion(parsed, &key("orientation_wxyz"), q)?.to_rotation_matrix()
+                }
+            };
+            Shape::Box {
+                center: need(o.center, "center")?,
+                half_extents,
+                rotation,
+            }
+        }
+        "half_space" => {
+            let normal = need(o.normal, "normal")?;
+            if normal.norm() < 1e-12 {
+                return Err(parsed.error(&key("normal"), "the normal has zero length").with_hint("the direction from the obstacle into free space, e.g. [0, 0, 1] for a table top"));
+            }
+            Shape::HalfSpace {
+                point: need(o.point, "point")?,
+                normal: normal.normalize(),
+            }
+        }
+        other => {
+            return Err(parsed
+                .error(&key("shape"), format!("unknown shape `{other}`"))
+                .with_hint(SHAPE_HINT));
+        }
+    };
+    let margin = o.margin.unwrap_or(default_margin);
+    if margin.is_nan() || margin < 0.0 {
+        return Err(parsed
+            .error(&key("margin"), format!("must be ≥ 0 (got {margin})"))
+            .with_hint("the safety distance in metres"));
+    }
+    Ok(Obstacle {
+        name: o.name.clone().unwrap_or_else(|| format!("obstacle{i}")),
+        shape,
+        margin,
+    })
+}
+
+const SHAPE_HINT: &str = "shapes and their keys: sphere (center, radius), capsule (from, to, radius), box (center, half_extents, orientation_wxyz), half_space (point, normal)";
 
 /// Checked capsule pairs, and skipped ones with the reason.
 type SelfCollisionPairs = (Vec<[usize; 2]>, Vec<([usize; 2], String)>);
@@ -1443,8 +1533,14 @@ mod tests {
         assert_eq!(p.ik_seed, home);
         assert_eq!(p.floor, Some(0.0));
         assert_eq!(p.obstacles.len(), 1);
-        assert_eq!(p.obstacles[0].center, Vector3::new(0.45, 0.0, 0.28));
-        assert_eq!(p.obstacles[0].radius, 0.055);
+        assert_eq!(
+            p.obstacles[0].shape,
+            Shape::Sphere {
+                center: Vector3::new(0.45, 0.0, 0.28),
+                radius: 0.055
+            }
+        );
+        assert_eq!(p.obstacles[0].margin, 0.0);
         let capsules: Vec<(Keypoint, Keypoint, f64)> = p
             .capsules
             .iter()

@@ -7,7 +7,7 @@ use nalgebra::{Point3, Vector3};
 
 use super::rollout::{JointFlow, Propagation};
 use crate::kinematics::{Chain, Frames};
-use crate::problem::{Keypoint, LinkCapsule, Problem};
+use crate::problem::{Keypoint, LinkCapsule, Obstacle, Problem, Shape};
 
 /// The larger of two values; NaN if either is NaN.
 pub fn worse(a: f64, b: f64) -> f64 {
@@ -54,29 +54,60 @@ pub fn keypoint_position(chain: &Chain, frames: &Frames, keypoint: Keypoint) -> 
     }
 }
 
-/// Minimum over `capsules` of the clearance between a sphere (centre, radius) and each capsule:
-/// distance(centre, segment) − capsule radius − sphere radius. +∞ without capsules.
-pub fn sphere_clearance(
+/// Smallest clearance of any capsule from an obstacle: signed distance from the capsule's
+/// segment to the shape, minus the capsule radius and the obstacle's margin (negative:
+/// penetration). Written apart from the solver's closed forms: the signed distance from a point
+/// sliding along the segment to a convex shape is convex in the slide parameter, so one
+/// golden-section search over it serves every shape.
+pub fn obstacle_clearance(
     chain: &Chain,
     frames: &Frames,
     capsules: &[LinkCapsule],
-    center: &Vector3<f64>,
-    radius: f64,
+    obstacle: &Obstacle,
 ) -> f64 {
     capsules.iter().fold(f64::INFINITY, |worst, c| {
         let a = keypoint_position(chain, frames, c.from);
         let b = keypoint_position(chain, frames, c.to);
-        lesser(
-            worst,
-            point_segment_distance(center, &a, &b) - c.radius - radius,
-        )
+        let d = convex_minimum(&|s| point_shape_distance(&(a + (b - a) * s), &obstacle.shape));
+        lesser(worst, d - c.radius - obstacle.margin)
     })
 }
 
-/// Smallest gap between two capsules (segment distance minus both radii). Computed without the
-/// solver's closed form: the distance from a point sliding along one segment to the other
-/// segment is convex in the slide parameter, so a golden-section search on it converges to the
-/// minimum (to ~1e-12 of the parameter after 60 steps).
+/// Signed distance from a point to a shape.
+fn point_shape_distance(x: &Vector3<f64>, shape: &Shape) -> f64 {
+    match shape {
+        Shape::Sphere { center, radius } => (x - center).norm() - radius,
+        Shape::Capsule { a, b, radius } => point_segment_distance(x, a, b) - radius,
+        Shape::HalfSpace { point, normal } => normal.dot(&(x - point)),
+        Shape::Box {
+            center,
+            half_extents,
+            rotation,
+        } => {
+            let u = rotation.inverse() * (x - center);
+            let q = u.abs() - half_extents;
+            let outside = q.map(|v| v.max(0.0)).norm();
+            outside + q.max().min(0.0)
+        }
+    }
+}
+
+/// The minimum over s ∈ [0, 1] of a convex function (golden section, then the ends).
+fn convex_minimum(f: &dyn Fn(f64) -> f64) -> f64 {
+    let ratio = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..60 {
+        let (m1, m2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
+        if f(m1) <= f(m2) {
+            hi = m2;
+        } else {
+            lo = m1;
+        }
+    }
+    f(0.5 * (lo + hi)).min(f(0.0)).min(f(1.0))
+}
+
+/// Smallest gap between two capsules (segment distance minus both radii), by the same search.
 pub fn capsule_gap(chain: &Chain, frames: &Frames, a: &LinkCapsule, b: &LinkCapsule) -> f64 {
     let (a0, a1) = (
         keypoint_position(chain, frames, a.from),
@@ -86,21 +117,9 @@ pub fn capsule_gap(chain: &Chain, frames: &Frames, a: &LinkCapsule, b: &LinkCaps
         keypoint_position(chain, frames, b.from),
         keypoint_position(chain, frames, b.to),
     );
-    let distance = |s: f64| point_segment_distance(&(a0 + (a1 - a0) * s), &b0, &b1);
-    let ratio = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut lo, mut hi) = (0.0, 1.0);
-    for _ in 0..60 {
-        let (m1, m2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
-        if distance(m1) <= distance(m2) {
-            hi = m2;
-        } else {
-            lo = m1;
-        }
-    }
-    let best = distance(0.5 * (lo + hi))
-        .min(distance(0.0))
-        .min(distance(1.0));
-    best - a.radius - b.radius
+    convex_minimum(&|s| point_segment_distance(&(a0 + (a1 - a0) * s), &b0, &b1))
+        - a.radius
+        - b.radius
 }
 
 /// Real roots of `c0 + c1 s + c2 s²` strictly inside (0, h).

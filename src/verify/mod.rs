@@ -276,19 +276,13 @@ pub fn verify(problem: &Problem, nodes: &NodeTrajectory, dense: &DenseTrajectory
             }
         }
         for (o, obstacle) in problem.obstacles.iter().enumerate() {
-            let c = checks::sphere_clearance(
-                chain,
-                &frames,
-                &problem.capsules,
-                &obstacle.center,
-                obstacle.radius,
-            );
+            let c = checks::obstacle_clearance(chain, &frames, &problem.capsules, obstacle);
             clearance[o] = lesser(clearance[o], c);
         }
         for &[a, b] in &problem.self_collision {
             let gap =
                 checks::capsule_gap(chain, &frames, &problem.capsules[a], &problem.capsules[b]);
-            self_gap = lesser(self_gap, gap);
+            self_gap = lesser(self_gap, gap - problem.self_collision_margin);
         }
     }
     // A window whose span is unknown (bad node index) or contains no sample is unmeasured.
@@ -389,7 +383,7 @@ fn dynamics_mismatch(problem: &Problem, nodes: &NodeTrajectory, prop: &Propagati
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::problem::{Keypoint, LinkCapsule, SphereObstacle};
+    use crate::problem::{Keypoint, LinkCapsule, Obstacle};
     use nalgebra::{UnitQuaternion, Vector3};
 
     fn run(problem: &Problem, nodes: &NodeTrajectory) -> Verification {
@@ -486,11 +480,11 @@ mod tests {
         // The forearm sweeps through the point at 0.7 m from the base at angle 0.3 rad (j1
         // and j2 rotate to 0.6 and −0.48 rad); put a small sphere on the upper arm's path.
         let angle: f64 = 0.3;
-        problem.obstacles.push(SphereObstacle {
-            name: "in_the_way".into(),
-            center: Vector3::new(0.25 * angle.cos(), 0.25 * angle.sin(), 0.3),
-            radius: 0.01,
-        });
+        problem.obstacles.push(Obstacle::sphere(
+            "in_the_way",
+            Vector3::new(0.25 * angle.cos(), 0.25 * angle.sin(), 0.3),
+            0.01,
+        ));
         let v = run(&problem, &nodes);
         assert!(!v.passed);
         let c = check(&v, "obstacle:in_the_way");
@@ -512,16 +506,8 @@ mod tests {
         );
         problem.capsules = test_problem::passing_case().0.capsules;
         problem.obstacles = vec![
-            SphereObstacle {
-                name: "beside".into(),
-                center: Vector3::new(0.7, 0.5, 0.3),
-                radius: 0.1,
-            },
-            SphereObstacle {
-                name: "beyond".into(),
-                center: Vector3::new(1.2, 0.0, 0.7),
-                radius: 0.1,
-            },
+            Obstacle::sphere("beside", Vector3::new(0.7, 0.5, 0.3), 0.1),
+            Obstacle::sphere("beyond", Vector3::new(1.2, 0.0, 0.7), 0.1),
         ];
         let v = run(&problem, &nodes);
         // 0.5 from the forearm axis − 0.04 − 0.1.

@@ -9,8 +9,7 @@ use super::rollout::Propagation;
 use crate::kinematics::Chain;
 use crate::model::{Body, Joint, JointKind, ModelFormat, RobotModel};
 use crate::problem::{
-    JointLimits, Keypoint, LinkCapsule, OrientationWindow, Problem, SphereObstacle, TimeBounds,
-    Waypoint,
+    JointLimits, Keypoint, LinkCapsule, Obstacle, OrientationWindow, Problem, TimeBounds, Waypoint,
 };
 use crate::scp::NodeTrajectory;
 
@@ -111,6 +110,7 @@ pub fn problem() -> Problem {
         capsules: vec![],
         obstacles: vec![],
         self_collision: vec![],
+        self_collision_margin: 0.0,
         self_collision_skipped: vec![],
         time: TimeBounds {
             horizon_guess: 1.0,
@@ -218,10 +218,6 @@ pub fn passing_case() -> (Problem, NodeTrajectory) {
             radius: 0.06,
         },
     ];
-    problem.obstacles = vec![SphereObstacle {
-        name: "far".into(),
-        center: Vector3::new(-1.0, -1.0, 0.3),
-        radius: 0.1,
-    }];
+    problem.obstacles = vec![Obstacle::sphere("far", Vector3::new(-1.0, -1.0, 0.3), 0.1)];
     (problem, nodes)
 }

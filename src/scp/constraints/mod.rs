@@ -250,8 +250,9 @@ impl PathConstraint {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kinematics::geometry::Shape;
     use crate::kinematics::test_chain;
-    use crate::problem::{LinkCapsule, OrientationWindow as Window, SphereObstacle};
+    use crate::problem::{LinkCapsule, Obstacle, OrientationWindow as Window};
     use nalgebra::UnitQuaternion;
 
     /// Central differences of g over q and q̇ against the analytic gradient.
@@ -295,11 +296,35 @@ mod tests {
             target: UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0),
             max_angle: 0.5,
         };
-        let obstacle = SphereObstacle {
-            name: "o".into(),
-            center: Vector3::new(0.1, 0.2, 0.5),
-            radius: 0.05,
-        };
+        let obstacles = [
+            Obstacle::sphere("o", Vector3::new(0.1, 0.2, 0.5), 0.05),
+            Obstacle {
+                name: "pipe".into(),
+                shape: Shape::Capsule {
+                    a: Vector3::new(-0.3, 0.4, 0.6),
+                    b: Vector3::new(0.4, 0.3, 0.7),
+                    radius: 0.03,
+                },
+                margin: 0.01,
+            },
+            Obstacle {
+                name: "crate".into(),
+                shape: Shape::Box {
+                    center: Vector3::new(0.3, -0.3, 0.4),
+                    half_extents: Vector3::new(0.1, 0.05, 0.08),
+                    rotation: nalgebra::Rotation3::from_euler_angles(0.2, 0.1, -0.4),
+                },
+                margin: 0.0,
+            },
+            Obstacle {
+                name: "table".into(),
+                shape: Shape::HalfSpace {
+                    point: Vector3::new(0.0, 0.0, 0.2),
+                    normal: Vector3::z(),
+                },
+                margin: 0.0,
+            },
+        ];
         let capsules = [
             LinkCapsule {
                 name: "a".into(),
@@ -332,10 +357,12 @@ mod tests {
             PathConstraint::Floor(floor::Floor { z: 0.1 }),
             PathConstraint::Orientation(orientation::OrientationWindow::new(0, &window, 0.0)),
         ];
-        for (c, capsule) in capsules.iter().enumerate() {
-            all.push(PathConstraint::Obstacle(obstacle::CapsuleClearance::new(
-                0, c, &obstacle, capsule, 0.0,
-            )));
+        for (o, obstacle) in obstacles.iter().enumerate() {
+            for (c, capsule) in capsules.iter().enumerate() {
+                all.push(PathConstraint::Obstacle(obstacle::CapsuleClearance::new(
+                    o, c, obstacle, capsule, 0.0,
+                )));
+            }
         }
         // Self-collision between two skew links (and a degenerate point capsule).
         let a = &capsules[0];
