@@ -634,3 +634,22 @@ fn iteration_limit_status_means_the_limit_was_reached() {
         assert_eq!(s["status"], "infeasible", "{}", s["status_message"]);
     }
 }
+
+#[test]
+fn table_box_problem_solves_with_self_collision_and_margins() {
+    let run = solve(&repo("problems/fr3v2_table_box.toml"), &["--quiet"]);
+    assert_exit(&run.output, 0);
+    let s = run.summary();
+    assert_eq!(s["verified"], true, "{}", s["status_message"]);
+    // The 1 cm collision margin is part of both checks: a passing value is ≤ 0 after it.
+    for check in ["obstacle:box", "self_collision"] {
+        assert_eq!(s["checks"][check]["passed"], true, "{check}");
+        assert!(s["checks"][check]["value"].as_f64().unwrap() <= 0.0);
+    }
+}
+
+#[test]
+fn reference_problem_checks_self_collision() {
+    let s = reference_run().summary();
+    assert_eq!(s["checks"]["self_collision"]["passed"], true);
+}
