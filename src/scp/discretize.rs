@@ -66,6 +66,8 @@ impl RowCoefficients {
 pub struct PathRow {
     pub interval: usize,
     pub constraint: usize,
+    /// Where in the interval the row sits (σ = t/h ∈ [0, 1]).
+    pub sigma: f64,
     /// The interval's maximum of g (≤ 0 satisfied).
     pub value: f64,
     pub coefficients: RowCoefficients,
@@ -229,6 +231,7 @@ impl<'a> Discretizer<'a> {
                 path.push(PathRow {
                     interval: k,
                     constraint: c,
+                    sigma: point.sigma,
                     value,
                     coefficients,
                 });

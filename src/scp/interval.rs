@@ -26,7 +26,7 @@ pub struct IntervalRef<'a> {
 /// The state at σ and its derivatives, per joint j:
 /// `∂q_j/∂(q₀_j, q̇₀_j, τ₀_j, τ₁_j) = (1, dq_dqd0, dq_dtau0[j], dq_dtau1[j])`, `∂q_j/∂h = dq_dh[j]`,
 /// `∂q̇_j/∂(q̇₀_j, τ₀_j, τ₁_j) = (1, dqd_dtau0[j], dqd_dtau1[j])`, `∂q̇_j/∂h = dqd_dh[j]`.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct IntervalPoint {
     pub sigma: f64,
     pub q: Vec<f64>,
@@ -44,33 +44,25 @@ pub struct IntervalPoint {
 impl IntervalRef<'_> {
     /// The state at σ ∈ [0, 1] with its derivatives.
     pub fn point(&self, sigma: f64) -> IntervalPoint {
-        let mut p = IntervalPoint::default();
-        self.point_into(sigma, &mut p);
-        p
-    }
-
-    /// [`IntervalRef::point`] into an existing buffer (no allocation once sized).
-    pub fn point_into(&self, sigma: f64, p: &mut IntervalPoint) {
         let n = self.q0.len();
+        let zeros = || vec![0.0; n];
+        let mut p = IntervalPoint {
+            sigma,
+            q: zeros(),
+            qd: zeros(),
+            tau: zeros(),
+            dq_dqd0: sigma * self.h,
+            dq_dtau0: zeros(),
+            dq_dtau1: zeros(),
+            dq_dh: zeros(),
+            dqd_dtau0: zeros(),
+            dqd_dtau1: zeros(),
+            dqd_dh: zeros(),
+        };
         let h = self.h;
         let (s2, s3) = (sigma * sigma, sigma * sigma * sigma);
         let (c0, c1) = (s2 / 2.0 - s3 / 6.0, s3 / 6.0);
         let (d0, d1) = (sigma - s2 / 2.0, s2 / 2.0);
-        for v in [
-            &mut p.q,
-            &mut p.qd,
-            &mut p.tau,
-            &mut p.dq_dtau0,
-            &mut p.dq_dtau1,
-            &mut p.dq_dh,
-        ] {
-            v.resize(n, 0.0);
-        }
-        for v in [&mut p.dqd_dtau0, &mut p.dqd_dtau1, &mut p.dqd_dh] {
-            v.resize(n, 0.0);
-        }
-        p.sigma = sigma;
-        p.dq_dqd0 = sigma * h;
         for j in 0..n {
             let m = self.inv_inertia[j];
             let push = c0 * self.tau0[j] + c1 * self.tau1[j];
@@ -85,6 +77,7 @@ impl IntervalRef<'_> {
             p.dqd_dtau1[j] = h * m * d1;
             p.dqd_dh[j] = m * kick;
         }
+        p
     }
 }
 

@@ -266,7 +266,13 @@ fn violations(
             let what = disc.constraints[row.constraint].describe(disc.problem);
             note(
                 row.value / s.tol_constraint,
-                format!("{what} on interval {} (by {:.3e})", row.interval, row.value),
+                format!(
+                    "{what} at t = {:.3} s (by {:.3e})",
+                    z[layout.t_final()]
+                        * ((0..row.interval).map(|k| z[layout.r(k)]).sum::<f64>()
+                            + row.sigma * z[layout.r(row.interval)]),
+                    row.value
+                ),
             );
         }
     }
