@@ -1,6 +1,10 @@
 //! The only file writer: every output file is written under a temporary name in its target
 //! directory, flushed to disk, then renamed into place, so a reader never sees a half-written
 //! file and a failure while writing leaves no partial output file behind.
+//!
+//! Names are plain file names (`summary.json`) or one of [`SUBDIRS`] followed by `/` and a plain
+//! file name (`plots/joints.svg`); the subdirectory is created with the files and its temporaries
+//! live in it, so every rename stays inside one directory.
 
 use std::fs::{self, File};
 use std::io::{self, Write};
@@ -21,24 +25,37 @@ fn temp_path(dir: &Path, name: &str) -> PathBuf {
     dir.join(format!(".{name}.tmp-{}-{n}", std::process::id()))
 }
 
+/// Subdirectories of the output directory that output names may use, one level deep.
+pub const SUBDIRS: &[&str] = &["plots"];
+
 /// A plain file name: no directory part, not `.`/`..`, not empty.
-fn check_name(dir: &Path, name: &str) -> io::Result<()> {
-    let plain = !name.is_empty()
+fn is_plain(name: &str) -> bool {
+    !name.is_empty()
         && name != "."
         && name != ".."
         && !name.contains(['/', '\\'])
-        && Path::new(name).file_name().is_some_and(|f| f == name);
-    if plain {
-        Ok(())
-    } else {
-        Err(io::Error::new(
+        && Path::new(name).file_name().is_some_and(|f| f == name)
+}
+
+/// Splits an output name into its subdirectory (one of [`SUBDIRS`], if any) and its plain file
+/// name; anything else is an error naming it.
+fn split_name<'n>(dir: &Path, name: &'n str) -> io::Result<(Option<&'n str>, &'n str)> {
+    let split = match name.split_once('/') {
+        Some((sub, file)) if SUBDIRS.contains(&sub) && is_plain(file) => Some((Some(sub), file)),
+        Some(_) => None,
+        None if is_plain(name) => Some((None, name)),
+        None => None,
+    };
+    split.ok_or_else(|| {
+        io::Error::new(
             io::ErrorKind::InvalidInput,
             format!(
-                "output file name '{name}' (in {}) must be a plain file name",
+                "output file name '{name}' (in {}) must be a plain file name, optionally in one of \
+                 the subdirectories {SUBDIRS:?}",
                 dir.display()
             ),
-        ))
-    }
+        )
+    })
 }
 
 fn write_temp(path: &Path, contents: &[u8]) -> io::Result<()> {
@@ -63,11 +80,27 @@ fn write_outputs_with<C: AsRef<[u8]>>(
     files: &[(&str, C)],
     write: impl Fn(&Path, &[u8]) -> io::Result<()>,
 ) -> io::Result<()> {
+    let mut split = Vec::with_capacity(files.len());
     for (name, _) in files {
-        check_name(dir, name)?;
+        split.push(split_name(dir, name)?);
     }
     fs::create_dir_all(dir).map_err(|e| at(dir, "cannot create directory", e))?;
-    // A directory in the way would make its rename fail after others succeeded: refuse first.
+    // Anything in the way would make a later step fail after others succeeded: refuse first.
+    let mut subdirs: Vec<&str> = split.iter().filter_map(|(sub, _)| *sub).collect();
+    subdirs.sort_unstable();
+    subdirs.dedup();
+    for sub in &subdirs {
+        let path = dir.join(sub);
+        if path.exists() && !path.is_dir() {
+            return Err(io::Error::new(
+                io::ErrorKind::AlreadyExists,
+                format!(
+                    "cannot write into {}: a file is in the way",
+                    path.display()
+                ),
+            ));
+        }
+    }
     for (name, _) in files {
         let target = dir.join(name);
         if target.is_dir() {
@@ -80,14 +113,28 @@ fn write_outputs_with<C: AsRef<[u8]>>(
             ));
         }
     }
+    // Subdirectories this call creates, removed again if a temporary write fails.
+    let mut created: Vec<PathBuf> = Vec::new();
+    for sub in &subdirs {
+        let path = dir.join(sub);
+        if !path.is_dir() {
+            if let Err(e) = fs::create_dir(&path) {
+                remove_dirs(&created);
+                return Err(at(&path, "cannot create directory", e));
+            }
+            created.push(path);
+        }
+    }
     let mut temps: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(files.len());
-    for (name, contents) in files {
-        let temp = temp_path(dir, name);
+    for ((sub, file), (_, contents)) in split.iter().zip(files) {
+        let parent = sub.map_or_else(|| dir.to_path_buf(), |s| dir.join(s));
+        let temp = temp_path(&parent, file);
         let result = write(&temp, contents.as_ref());
         // Record it before checking, so a partly written temporary is cleaned up too.
-        temps.push((temp, dir.join(name)));
+        temps.push((temp, parent.join(file)));
         if let Err(e) = result {
             remove_all(&temps);
+            remove_dirs(&created);
             return Err(e);
         }
     }
@@ -98,6 +145,13 @@ fn write_outputs_with<C: AsRef<[u8]>>(
         }
     }
     Ok(())
+}
+
+/// Removes directories this call created (best effort; only empty ones go).
+fn remove_dirs(dirs: &[PathBuf]) {
+    for d in dirs {
+        let _ = fs::remove_dir(d);
+    }
 }
 
 fn remove_all(temps: &[(PathBuf, PathBuf)]) {
@@ -172,6 +226,85 @@ mod tests {
         assert!(err.to_string().contains(".c.json.tmp-"), "{err}");
         assert_eq!(listing(dir), ["a.csv"]);
         assert_eq!(fs::read_to_string(dir.join("a.csv")).unwrap(), "old");
+    }
+
+    #[test]
+    fn one_plots_subdirectory_is_written_with_the_rest() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("run");
+        write_outputs(&dir, &[("a.csv", "1"), ("plots/p.svg", "<svg/>")]).unwrap();
+        assert_eq!(listing(&dir), ["a.csv", "plots"]);
+        assert_eq!(listing(&dir.join("plots")), ["p.svg"]);
+        assert_eq!(
+            fs::read_to_string(dir.join("plots/p.svg")).unwrap(),
+            "<svg/>"
+        );
+        // Again, into the existing subdirectory.
+        write_outputs(&dir, &[("plots/p.svg", "<svg></svg>"), ("plots/q.svg", "q")]).unwrap();
+        assert_eq!(listing(&dir.join("plots")), ["p.svg", "q.svg"]);
+        assert_eq!(
+            fs::read_to_string(dir.join("plots/p.svg")).unwrap(),
+            "<svg></svg>"
+        );
+    }
+
+    #[test]
+    fn other_subdirectories_and_deeper_names_are_refused() {
+        let tmp = tempfile::tempdir().unwrap();
+        for bad in [
+            "other/a.svg",
+            "plots/",
+            "plots/..",
+            "plots/sub/a.svg",
+            "plots\\a.svg",
+            "/plots/a.svg",
+            "./plots/a.svg",
+            "plots//a.svg",
+        ] {
+            let err = write_outputs(tmp.path(), &[("a.csv", "1"), (bad, "x")]).unwrap_err();
+            assert_eq!(err.kind(), io::ErrorKind::InvalidInput, "{bad}");
+            assert!(err.to_string().contains(bad), "{err}");
+        }
+        assert!(listing(tmp.path()).is_empty());
+    }
+
+    #[test]
+    fn a_file_in_place_of_the_subdirectory_is_refused_before_writing() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
+        fs::write(dir.join("plots"), "not a directory").unwrap();
+        let err = write_outputs(dir, &[("a.csv", "1"), ("plots/p.svg", "x")]).unwrap_err();
+        assert!(err.to_string().contains("plots"), "{err}");
+        assert_eq!(listing(dir), ["plots"]);
+    }
+
+    #[test]
+    fn a_failing_write_in_the_subdirectory_leaves_nothing_behind() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
+        let calls = std::cell::Cell::new(0);
+        let flaky = |path: &Path, contents: &[u8]| {
+            calls.set(calls.get() + 1);
+            if calls.get() == 3 {
+                fs::write(path, &contents[..1])?;
+                return Err(at(path, "cannot write", io::Error::other("disk full")));
+            }
+            write_temp(path, contents)
+        };
+        let files = [("a.csv", "a"), ("plots/p.svg", "p"), ("plots/q.svg", "q")];
+        let err = write_outputs_with(dir, &files, flaky).unwrap_err();
+        assert!(err.to_string().contains(".q.svg.tmp-"), "{err}");
+        // Neither outputs nor temporaries, and the subdirectory this call made is gone again.
+        assert!(listing(dir).is_empty(), "{:?}", listing(dir));
+
+        // An existing subdirectory and its files are left as they were.
+        fs::create_dir(dir.join("plots")).unwrap();
+        fs::write(dir.join("plots/p.svg"), "old").unwrap();
+        calls.set(0);
+        write_outputs_with(dir, &files, flaky).unwrap_err();
+        assert_eq!(listing(dir), ["plots"]);
+        assert_eq!(listing(&dir.join("plots")), ["p.svg"]);
+        assert_eq!(fs::read_to_string(dir.join("plots/p.svg")).unwrap(), "old");
     }
 
     #[test]
