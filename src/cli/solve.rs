@@ -1,5 +1,5 @@
-//! `trajopt solve PROBLEM… [-o DIR] [-j N] [--set KEY=VALUE]… [--json] [--quiet]`: solve, verify
-//! on the dense rollout, write the results. Exit 0 when every problem converged and passed every
+//! `trajopt solve PROBLEM… [-o DIR] [-j N] [--set KEY=VALUE]… [--json] [--quiet] [--no-mcap]
+//! [--no-plots]`: solve, verify on the dense rollout, write the results. Exit 0 when every problem converged and passed every
 //! dense check, 1 otherwise (results still written), 2 for bad input (nothing written for it).
 
 use std::collections::HashSet;
@@ -37,6 +37,22 @@ pub struct Args {
     /// No progress or report on stderr.
     #[arg(short, long)]
     quiet: bool,
+    /// Do not write trajectory.mcap.
+    #[arg(long)]
+    no_mcap: bool,
+    /// Do not write plots/*.svg.
+    #[arg(long)]
+    no_plots: bool,
+}
+
+impl Args {
+    /// The optional output files asked for.
+    fn extras(&self) -> output::Extras {
+        output::Extras {
+            mcap: !self.no_mcap,
+            plots: !self.no_plots,
+        }
+    }
 }
 
 /// One finished run.
@@ -55,7 +71,7 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
             .clone()
             .unwrap_or_else(|| Path::new("out").join(stem(problem)));
         let progress = Progress::new(args.quiet);
-        let run = solve_one(problem, &out, &args.set, &progress)?;
+        let run = solve_one(problem, &out, &args.set, &progress, args.extras())?;
         if args.json {
             println!("{}", pretty(&run.summary_line));
         }
@@ -77,19 +93,36 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
             Ok((p.clone(), base.join(name), args.set.clone()))
         })
         .collect::<Result<_, _>>()?;
-    Ok(run_batch(&jobs, args.jobs, args.json, args.quiet))
+    Ok(run_batch_with(
+        &jobs,
+        args.jobs,
+        args.json,
+        args.quiet,
+        args.extras(),
+    ))
 }
 
-/// Runs `(problem, output dir, overrides)` jobs on `threads` threads, printing results in input
-/// order; returns the worst outcome (bad input counts as such: exit code 2).
+/// [`run_batch_with`] writing every optional output file.
 pub fn run_batch(
     jobs: &[(PathBuf, PathBuf, Vec<String>)],
     threads: usize,
     json: bool,
     quiet: bool,
 ) -> Outcome {
+    run_batch_with(jobs, threads, json, quiet, output::Extras::default())
+}
+
+/// Runs `(problem, output dir, overrides)` jobs on `threads` threads, printing results in input
+/// order; returns the worst outcome (bad input counts as such: exit code 2).
+pub fn run_batch_with(
+    jobs: &[(PathBuf, PathBuf, Vec<String>)],
+    threads: usize,
+    json: bool,
+    quiet: bool,
+    extras: output::Extras,
+) -> Outcome {
     let results = parallel_map(jobs, threads.max(1), |(problem, out, set)| {
-        solve_one(problem, out, set, &Progress::new(true))
+        solve_one(problem, out, set, &Progress::new(true), extras)
     });
     let mut worst = Outcome::Success;
     for ((problem, _, _), result) in jobs.iter().zip(results) {
@@ -151,9 +184,15 @@ pub fn solve_one(
     out: &Path,
     set: &[String],
     progress: &Progress,
+    extras: output::Extras,
 ) -> Result<Run, String> {
     let clock = Instant::now();
     let parsed = resolve::read_with_overrides(problem_file, set).map_err(|e| e.to_string())?;
+    // The file was just read whole; its fingerprint (before any --set) goes into the MCAP
+    // metadata, the settings after the overrides.
+    let problem_hash = std::fs::read(problem_file)
+        .map(|bytes| output::fnv1a64(&bytes))
+        .map_err(|e| format!("cannot read {}: {e}", problem_file.display()))?;
     let model = resolve::load_model(&parsed).map_err(|e| e.to_string())?;
     let (problem, settings) = resolve::resolve(&parsed, &model).map_err(|e| e.to_string())?;
     let ms_parse = ms(clock);
@@ -183,11 +222,13 @@ pub fn solve_one(
             output: 0.0,
             total: 0.0,
         },
+        settings: &settings,
+        problem_hash,
     };
     // Output time covers the rollout and the checks; writing the files themselves is not in it.
     report.timings.output = ms(output_clock);
     report.timings.total = ms(clock);
-    output::write_run(out, &report)
+    output::write_run(out, &report, extras)
         .map_err(|e| format!("cannot write the results to {}: {e}", out.display()))?;
 
     let verified = solution.converged() && verification.passed;

@@ -94,10 +94,7 @@ fn write_outputs_with<C: AsRef<[u8]>>(
         if path.exists() && !path.is_dir() {
             return Err(io::Error::new(
                 io::ErrorKind::AlreadyExists,
-                format!(
-                    "cannot write into {}: a file is in the way",
-                    path.display()
-                ),
+                format!("cannot write into {}: a file is in the way", path.display()),
             ));
         }
     }
@@ -240,7 +237,11 @@ mod tests {
             "<svg/>"
         );
         // Again, into the existing subdirectory.
-        write_outputs(&dir, &[("plots/p.svg", "<svg></svg>"), ("plots/q.svg", "q")]).unwrap();
+        write_outputs(
+            &dir,
+            &[("plots/p.svg", "<svg></svg>"), ("plots/q.svg", "q")],
+        )
+        .unwrap();
         assert_eq!(listing(&dir.join("plots")), ["p.svg", "q.svg"]);
         assert_eq!(
             fs::read_to_string(dir.join("plots/p.svg")).unwrap(),

@@ -1,12 +1,15 @@
-//! Writing results: CSV, JSON, atomically.
+//! Writing results: CSV, JSON, MCAP and SVG plots, atomically.
 //!
-//! [`write_run`] writes the four result files of a run into one directory through
+//! [`write_run`] writes the result files of a run into one directory through
 //! [`atomic::write_outputs`], the only file writer: `trajectory.csv` (the dense rollout),
-//! `nodes.csv` (the solver's nodes), `iterations.csv` (one row per SCP iteration) and
-//! `summary.json`.
+//! `nodes.csv` (the solver's nodes), `iterations.csv` (one row per SCP iteration),
+//! `summary.json`, and unless turned off by [`Extras`] `trajectory.mcap` (for Foxglove and
+//! Rerun, see [`mod@mcap`]) and `plots/*.svg` (see [`plots`]).
 
 pub mod atomic;
 pub mod csv;
+pub mod mcap;
+pub mod plots;
 pub mod summary;
 
 use std::io;
@@ -16,13 +19,17 @@ pub use atomic::write_outputs;
 pub use summary::{Timings, summary_json};
 
 use crate::problem::Problem;
-use crate::scp::Solution;
+use crate::scp::{ScpSettings, Solution};
 use crate::verify::{DenseTrajectory, Verification};
 
 pub const TRAJECTORY_CSV: &str = "trajectory.csv";
 pub const NODES_CSV: &str = "nodes.csv";
 pub const ITERATIONS_CSV: &str = "iterations.csv";
 pub const SUMMARY_JSON: &str = "summary.json";
+pub const TRAJECTORY_MCAP: &str = "trajectory.mcap";
+pub const CONVERGENCE_SVG: &str = "plots/convergence.svg";
+pub const JOINTS_SVG: &str = "plots/joints.svg";
+pub const EE_PATH_SVG: &str = "plots/ee_path.svg";
 
 /// Everything the output files are made of.
 #[derive(Clone, Copy, Debug)]
@@ -38,26 +45,80 @@ pub struct Report<'a> {
     /// `verify::verify(problem, &solution.nodes, dense)`.
     pub verification: &'a Verification,
     pub timings: Timings,
+    /// The solver settings of the run (recorded in the MCAP metadata).
+    pub settings: &'a ScpSettings,
+    /// [`fnv1a64`] of the problem file's bytes (recorded in the MCAP metadata).
+    pub problem_hash: u64,
 }
 
-/// The four result files, (name, contents), in the order they are written.
-pub fn render(report: &Report) -> Vec<(&'static str, String)> {
+/// Which of the optional files [`render`] makes besides the CSV and JSON files.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Extras {
+    /// `trajectory.mcap`.
+    pub mcap: bool,
+    /// `plots/convergence.svg`, `plots/joints.svg`, `plots/ee_path.svg`.
+    pub plots: bool,
+}
+
+impl Default for Extras {
+    /// Everything.
+    fn default() -> Self {
+        Extras {
+            mcap: true,
+            plots: true,
+        }
+    }
+}
+
+/// FNV-1a, 64 bit: a stable fingerprint of a file's bytes (not a cryptographic hash).
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// The result files, (name, contents), in the order they are written: the four CSV/JSON files,
+/// then `trajectory.mcap` and the plots as `extras` asks.
+pub fn render(report: &Report, extras: Extras) -> io::Result<Vec<(&'static str, Vec<u8>)>> {
     let chain = &report.problem.chain;
-    vec![
-        (TRAJECTORY_CSV, csv::trajectory_csv(chain, report.dense)),
-        (NODES_CSV, csv::nodes_csv(chain, &report.solution.nodes)),
+    let mut files = vec![
+        (
+            TRAJECTORY_CSV,
+            csv::trajectory_csv(chain, report.dense).into_bytes(),
+        ),
+        (
+            NODES_CSV,
+            csv::nodes_csv(chain, &report.solution.nodes).into_bytes(),
+        ),
         (
             ITERATIONS_CSV,
-            csv::iterations_csv(&report.solution.iterations),
+            csv::iterations_csv(&report.solution.iterations).into_bytes(),
         ),
-        (SUMMARY_JSON, summary_json(report)),
-    ]
+        (SUMMARY_JSON, summary_json(report).into_bytes()),
+    ];
+    if extras.mcap {
+        files.push((TRAJECTORY_MCAP, mcap::trajectory_mcap(report)?));
+    }
+    if extras.plots {
+        files.push((
+            CONVERGENCE_SVG,
+            plots::convergence_svg(&report.solution.iterations)?.into_bytes(),
+        ));
+        files.push((
+            JOINTS_SVG,
+            plots::joints_svg(report.problem, report.dense)?.into_bytes(),
+        ));
+        files.push((
+            EE_PATH_SVG,
+            plots::ee_path_svg(report.problem, report.dense)?.into_bytes(),
+        ));
+    }
+    Ok(files)
 }
 
-/// Writes `trajectory.csv`, `nodes.csv`, `iterations.csv` and `summary.json` into `dir`
-/// (created if needed), atomically: all or none.
-pub fn write_run(dir: &Path, report: &Report) -> io::Result<()> {
-    write_outputs(dir, &render(report))
+/// Writes the files of [`render`] into `dir` (created if needed), atomically: all or none.
+pub fn write_run(dir: &Path, report: &Report, extras: Extras) -> io::Result<()> {
+    write_outputs(dir, &render(report, extras)?)
 }
 
 #[cfg(test)]
@@ -67,7 +128,7 @@ mod tests {
     use crate::verify::{rollout, test_problem, verify};
 
     #[test]
-    fn write_run_writes_the_four_files_and_nothing_else() {
+    fn write_run_writes_the_four_files_and_nothing_else_without_extras() {
         let (problem, nodes) = test_problem::passing_case();
         let dense = rollout(&problem, &nodes);
         let verification = verify(&problem, &nodes, &dense);
@@ -85,10 +146,16 @@ mod tests {
             dense: &dense,
             verification: &verification,
             timings: Timings::default(),
+            settings: &ScpSettings::default(),
+            problem_hash: 0,
         };
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path().join("run");
-        write_run(&dir, &report).unwrap();
+        let none = Extras {
+            mcap: false,
+            plots: false,
+        };
+        write_run(&dir, &report, none).unwrap();
         let mut names: Vec<String> = std::fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -112,5 +179,29 @@ mod tests {
         assert_eq!(iterations.lines().count(), 3);
         let trajectory = std::fs::read_to_string(dir.join(TRAJECTORY_CSV)).unwrap();
         assert_eq!(trajectory.lines().count(), 1 + dense.time.len());
+
+        // With the extras: the MCAP file and the plots, in the same write.
+        write_run(&dir, &report, Extras::default()).unwrap();
+        let mut names: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert_eq!(
+            names,
+            [
+                "iterations.csv",
+                "nodes.csv",
+                "plots",
+                "summary.json",
+                "trajectory.csv",
+                "trajectory.mcap"
+            ]
+        );
+        for plot in [CONVERGENCE_SVG, JOINTS_SVG, EE_PATH_SVG] {
+            let svg = std::fs::read_to_string(dir.join(plot)).unwrap();
+            assert!(svg.contains("<svg"), "{plot}");
+        }
+        assert!(!std::fs::read(dir.join(TRAJECTORY_MCAP)).unwrap().is_empty());
     }
 }

@@ -220,6 +220,8 @@ mod tests {
                 output: 0.5,
                 total: 10.0,
             },
+            settings: &crate::scp::ScpSettings::default(),
+            problem_hash: 0,
         };
         let text = summary_json(&report);
         assert!(!text.contains("NaN") && !text.contains("inf"));
