@@ -581,6 +581,61 @@ mod tests {
     }
 
     #[test]
+    fn robot_capsules_are_cylinders_between_their_keypoints_with_end_spheres() {
+        let (problem, nodes) = test_problem::passing_case();
+        let dense = rollout(&problem, &nodes);
+        let verification = verify(&problem, &nodes, &dense);
+        let solution = Solution {
+            status: ScpStatus::Converged,
+            nodes,
+            iterations: vec![],
+            ms_initial_guess: 0.0,
+        };
+        let settings = ScpSettings::default();
+        let report = Report {
+            problem: &problem,
+            problem_file: Path::new("p.toml"),
+            robot_model: Path::new("r.xml"),
+            solution: &solution,
+            dense: &dense,
+            verification: &verification,
+            timings: Timings::default(),
+            settings: &settings,
+            problem_hash: 0,
+        };
+        let chain = &problem.chain;
+        let i = dense.time.len() / 2;
+        let frames = Frames::new(chain, &dense.q[i]);
+        let scene = robot_scene(&report, &frames, 7);
+        assert_eq!(scene.entities.len(), problem.capsules.len());
+        let v = |p: &Vector3| nalgebra::Vector3::new(p.x, p.y, p.z);
+        for (e, c) in scene.entities.iter().zip(&problem.capsules) {
+            assert_eq!(e.id, format!("capsule:{}", c.name));
+            let p0 = keypoint_position(chain, &frames, c.from);
+            let p1 = keypoint_position(chain, &frames, c.to);
+            let cyl = &e.cylinders[0];
+            let pose = cyl.pose.unwrap();
+            let o = pose.orientation.unwrap();
+            let rot =
+                UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(o.w, o.x, o.y, o.z));
+            let size = cyl.size.unwrap();
+            let half = rot * nalgebra::Vector3::z() * (size.z / 2.0);
+            let mid = v(&pose.position.unwrap());
+            assert!((mid - half - p0).norm() < 1e-12 && (mid + half - p1).norm() < 1e-12);
+            assert_eq!((size.x, size.y), (2.0 * c.radius, 2.0 * c.radius));
+            let ends: Vec<_> = e
+                .spheres
+                .iter()
+                .map(|s| v(&s.pose.unwrap().position.unwrap()))
+                .collect();
+            assert!((ends[0] - p0).norm() < 1e-12 && (ends[1] - p1).norm() < 1e-12);
+        }
+        // The EE keypoint is where /tf puts the ee frame.
+        let ee = keypoint_position(chain, &frames, Keypoint::Ee);
+        assert!((ee - dense.ee[i].translation.vector).norm() < 1e-12);
+    }
+
+    #[test]
     fn a_failed_run_logs_its_failures_and_is_reproducible() {
         let (problem, nodes) = test_problem::passing_case();
         let dense = rollout(&problem, &nodes);
