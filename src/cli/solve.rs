@@ -1,6 +1,7 @@
 //! `trajopt solve PROBLEM… [-o DIR] [-j N] [--set KEY=VALUE]… [--json] [--quiet] [--no-mcap]
-//! [--no-plots]`: solve, verify on the dense rollout, write the results. Exit 0 when every problem converged and passed every
-//! dense check, 1 otherwise (results still written), 2 for bad input (nothing written for it).
+//! [--no-plots]`: solve, verify on the dense rollout, write the results (`trajectory.mcap` and
+//! `plots/*.svg` unless turned off). Exit 0 when every problem converged and passed every dense
+//! check, 1 otherwise (results still written), 2 for bad input (nothing written for it).
 
 use std::collections::HashSet;
 use std::io::IsTerminal;
