@@ -13,7 +13,7 @@
 //!
 //! | topic | schema | when | contents |
 //! |---|---|---|---|
-//! | `/world` | `foxglove.SceneUpdate` | once, t0 | obstacle spheres (alpha 0.5), waypoint markers with their tolerance spheres and labels, the EE path as a line strip, the floor as a thin cube — all in frame `world` |
+//! | `/world` | `foxglove.SceneUpdate` | once, t0 | obstacles (alpha 0.5: spheres; capsules as a cylinder and two spheres; boxes as cubes; half-spaces as a 2 m square slab on the boundary plane), waypoint markers with their tolerance spheres and labels, the EE path as a line strip, the floor as a thin cube — all in frame `world` |
 //! | `/log` | `foxglove.Log` | t0 | the final status (info when converged and verified, warning otherwise), then one error per failed check |
 //! | `/tf` | `foxglove.FrameTransforms` | every dense sample | `world` → every chain link (named as in the model) and `world` → `ee` |
 //! | `/robot` | `foxglove.SceneUpdate` | every dense sample | per problem capsule one entity `capsule:<name>` (a cylinder and two end spheres) in frame `world`, not frame-locked |
@@ -42,8 +42,8 @@ use foxglove::{Context, FoxgloveError, McapWriteOptions};
 use nalgebra::{Isometry3, UnitQuaternion};
 
 use super::Report;
-use crate::kinematics::{Chain, Frames};
-use crate::problem::Keypoint;
+use crate::kinematics::Frames;
+use crate::problem::{Obstacle, Shape};
 use crate::scp::IterationRecord;
 
 /// Log time of trajectory time 0: 2026-01-01T00:00:00Z in nanoseconds since the Unix epoch.
@@ -176,17 +176,6 @@ fn sphere(center: &nalgebra::Vector3<f64>, diameter: f64, c: Color) -> SpherePri
     }
 }
 
-/// World position of a keypoint (as the verifier computes it).
-fn keypoint_position(chain: &Chain, frames: &Frames, key: Keypoint) -> nalgebra::Vector3<f64> {
-    match key {
-        Keypoint::Base => nalgebra::Vector3::zeros(),
-        Keypoint::Joint(i) => {
-            (frames.prefix[i] * nalgebra::Point3::from(chain.joints()[i].anchor_home)).coords
-        }
-        Keypoint::Ee => frames.ee.translation.vector,
-    }
-}
-
 /// The rotation taking local z onto `d` (identity for a zero `d`).
 fn z_onto(d: &nalgebra::Vector3<f64>) -> UnitQuaternion<f64> {
     if d.norm() == 0.0 {
@@ -219,6 +208,84 @@ fn entity(ns: u64, id: String) -> SceneEntity {
     }
 }
 
+/// A capsule from `p0` to `p1`: a cylinder along the segment and a sphere at each end.
+fn capsule(
+    p0: &nalgebra::Vector3<f64>,
+    p1: &nalgebra::Vector3<f64>,
+    radius: f64,
+    c: Color,
+) -> (CylinderPrimitive, [SpherePrimitive; 2]) {
+    let d = p1 - p0;
+    let diameter = 2.0 * radius;
+    let cylinder = CylinderPrimitive {
+        pose: Some(pose(&((p0 + p1) / 2.0), &z_onto(&d))),
+        size: Some(Vector3 {
+            x: diameter,
+            y: diameter,
+            z: d.norm(),
+        }),
+        bottom_scale: 1.0,
+        top_scale: 1.0,
+        color: Some(c),
+    };
+    (cylinder, [sphere(p0, diameter, c), sphere(p1, diameter, c)])
+}
+
+/// Side of the square slab that shows a half-space (m) and its thickness.
+const HALF_SPACE_SIZE: f64 = 2.0;
+const SLAB_THICKNESS: f64 = 0.01;
+
+/// An obstacle in `world`: sphere, capsule (cylinder + spheres), box (cube), or half-space (a
+/// thin square slab whose free-side face lies on the boundary plane).
+fn obstacle_entity(o: &Obstacle, ns: u64) -> SceneEntity {
+    let red = color(0.9, 0.2, 0.2, 0.5);
+    let base = entity(ns, format!("obstacle:{}", o.name));
+    match &o.shape {
+        Shape::Sphere { center, radius } => SceneEntity {
+            spheres: vec![sphere(center, 2.0 * radius, red)],
+            ..base
+        },
+        Shape::Capsule { a, b, radius } => {
+            let (cylinder, spheres) = capsule(a, b, *radius, red);
+            SceneEntity {
+                cylinders: vec![cylinder],
+                spheres: spheres.to_vec(),
+                ..base
+            }
+        }
+        Shape::Box {
+            center,
+            half_extents,
+            rotation,
+        } => SceneEntity {
+            cubes: vec![CubePrimitive {
+                pose: Some(pose(
+                    center,
+                    &UnitQuaternion::from_rotation_matrix(rotation),
+                )),
+                size: Some(vector(&(2.0 * half_extents))),
+                color: Some(red),
+            }],
+            ..base
+        },
+        Shape::HalfSpace { point, normal } => SceneEntity {
+            cubes: vec![CubePrimitive {
+                pose: Some(pose(
+                    &(point - normal * (SLAB_THICKNESS / 2.0)),
+                    &z_onto(normal),
+                )),
+                size: Some(Vector3 {
+                    x: HALF_SPACE_SIZE,
+                    y: HALF_SPACE_SIZE,
+                    z: SLAB_THICKNESS,
+                }),
+                color: Some(color(0.9, 0.2, 0.2, 0.3)),
+            }],
+            ..base
+        },
+    }
+}
+
 const CAPSULE_COLOR: (f64, f64, f64, f64) = (0.55, 0.6, 0.7, 0.8);
 
 /// `/robot` at one sample: every capsule as a cylinder and two spheres in `world`.
@@ -230,27 +297,12 @@ fn robot_scene(report: &Report, frames: &Frames, ns: u64) -> SceneUpdate {
         .capsules
         .iter()
         .map(|c| {
-            let p0 = keypoint_position(chain, frames, c.from);
-            let p1 = keypoint_position(chain, frames, c.to);
-            let d = p1 - p0;
-            let mid = (p0 + p1) / 2.0;
-            let diameter = 2.0 * c.radius;
+            let p0 = c.from.position(chain, frames);
+            let p1 = c.to.position(chain, frames);
+            let (cylinder, spheres) = capsule(&p0, &p1, c.radius, color(r, g, b, a));
             SceneEntity {
-                cylinders: vec![CylinderPrimitive {
-                    pose: Some(pose(&mid, &z_onto(&d))),
-                    size: Some(Vector3 {
-                        x: diameter,
-                        y: diameter,
-                        z: d.norm(),
-                    }),
-                    bottom_scale: 1.0,
-                    top_scale: 1.0,
-                    color: Some(color(r, g, b, a)),
-                }],
-                spheres: vec![
-                    sphere(&p0, diameter, color(r, g, b, a)),
-                    sphere(&p1, diameter, color(r, g, b, a)),
-                ],
+                cylinders: vec![cylinder],
+                spheres: spheres.to_vec(),
                 ..entity(ns, format!("capsule:{}", c.name))
             }
         })
@@ -265,12 +317,7 @@ fn robot_scene(report: &Report, frames: &Frames, ns: u64) -> SceneUpdate {
 fn world_scene(report: &Report, ns: u64) -> SceneUpdate {
     let problem = report.problem;
     let mut entities = Vec::new();
-    for o in &problem.obstacles {
-        entities.push(SceneEntity {
-            spheres: vec![sphere(&o.center, 2.0 * o.radius, color(0.9, 0.2, 0.2, 0.5))],
-            ..entity(ns, format!("obstacle:{}", o.name))
-        });
-    }
+    entities.extend(problem.obstacles.iter().map(|o| obstacle_entity(o, ns)));
     for (k, w) in problem.waypoints.iter().enumerate() {
         let mut label = w.position;
         label.z += w.tolerance + 0.03;
@@ -316,14 +363,17 @@ fn world_scene(report: &Report, ns: u64) -> SceneUpdate {
         ..entity(ns, "ee_path".into())
     });
     if let Some(z) = problem.floor {
-        const THICKNESS: f64 = 0.01;
         entities.push(SceneEntity {
             cubes: vec![CubePrimitive {
-                pose: Some(at(&nalgebra::Vector3::new(0.0, 0.0, z - THICKNESS / 2.0))),
+                pose: Some(at(&nalgebra::Vector3::new(
+                    0.0,
+                    0.0,
+                    z - SLAB_THICKNESS / 2.0,
+                ))),
                 size: Some(Vector3 {
-                    x: 2.0,
-                    y: 2.0,
-                    z: THICKNESS,
+                    x: HALF_SPACE_SIZE,
+                    y: HALF_SPACE_SIZE,
+                    z: SLAB_THICKNESS,
                 }),
                 color: Some(color(0.5, 0.5, 0.5, 0.3)),
             }],
@@ -611,8 +661,8 @@ mod tests {
         let v = |p: &Vector3| nalgebra::Vector3::new(p.x, p.y, p.z);
         for (e, c) in scene.entities.iter().zip(&problem.capsules) {
             assert_eq!(e.id, format!("capsule:{}", c.name));
-            let p0 = keypoint_position(chain, &frames, c.from);
-            let p1 = keypoint_position(chain, &frames, c.to);
+            let p0 = c.from.position(chain, &frames);
+            let p1 = c.to.position(chain, &frames);
             let cyl = &e.cylinders[0];
             let pose = cyl.pose.unwrap();
             let o = pose.orientation.unwrap();
@@ -631,7 +681,7 @@ mod tests {
             assert!((ends[0] - p0).norm() < 1e-12 && (ends[1] - p1).norm() < 1e-12);
         }
         // The EE keypoint is where /tf puts the ee frame.
-        let ee = keypoint_position(chain, &frames, Keypoint::Ee);
+        let ee = crate::problem::Keypoint::Ee.position(chain, &frames);
         assert!((ee - dense.ee[i].translation.vector).norm() < 1e-12);
     }
 

@@ -6,8 +6,8 @@
 //! - `plots/joints.svg`: q, q̇ and τ against time for every joint, three panels, with the limits
 //!   as dashed lines in the joint's colour;
 //! - `plots/ee_path.svg`: the end-effector path from the top (x–y) and the side (x–z), with the
-//!   waypoints, their tolerance circles, the obstacles (circles of their true radius, equal axis
-//!   scales) and the floor.
+//!   waypoints, their tolerance circles, the obstacles (true-size outlines of their projections,
+//!   equal axis scales; half-spaces as their boundary line where it is seen edge-on) and the floor.
 //!
 //! Every plot is a pure function of its data, so the same run gives the same bytes.
 
@@ -17,7 +17,7 @@ use std::io;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::problem::Problem;
+use crate::problem::{Problem, Shape};
 use crate::scp::IterationRecord;
 use crate::verify::DenseTrajectory;
 
@@ -262,6 +262,108 @@ fn circle(cx: f64, cy: f64, radius: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// Convex hull of `points` (Andrew's monotone chain), closed (first point repeated).
+fn convex_hull(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    points.retain(|p| p.0.is_finite() && p.1.is_finite());
+    points.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.total_cmp(&q.1)));
+    points.dedup();
+    if points.len() < 3 {
+        return points;
+    }
+    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
+    let mut hull: Vec<(f64, f64)> = Vec::with_capacity(2 * points.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &(f64, f64)>> = if pass == 0 {
+            Box::new(points.iter())
+        } else {
+            Box::new(points.iter().rev())
+        };
+        for &p in iter {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull.push(hull[0]);
+    hull
+}
+
+/// The outline of a shape projected on world axes (a, b), closed; `None` for a half-space
+/// (unbounded: see [`boundary_in_rect`]).
+fn outline(shape: &Shape, a: usize, b: usize) -> Option<Vec<(f64, f64)>> {
+    match shape {
+        Shape::Sphere { center, radius } => Some(circle(center[a], center[b], *radius)),
+        Shape::Capsule { a: p, b: q, radius } => {
+            let mut points = circle(p[a], p[b], *radius);
+            points.extend(circle(q[a], q[b], *radius));
+            Some(convex_hull(points))
+        }
+        Shape::Box {
+            center,
+            half_extents,
+            rotation,
+        } => {
+            let corners = (0..8)
+                .map(|i| {
+                    let sign = |bit: usize| if i & (1 << bit) == 0 { -1.0 } else { 1.0 };
+                    let local = nalgebra::Vector3::new(
+                        sign(0) * half_extents.x,
+                        sign(1) * half_extents.y,
+                        sign(2) * half_extents.z,
+                    );
+                    let w = center + rotation * local;
+                    (w[a], w[b])
+                })
+                .collect();
+            Some(convex_hull(corners))
+        }
+        Shape::HalfSpace { .. } => None,
+    }
+}
+
+/// The part inside the rectangle (x0, x1, y0, y1) of the line n · (x − p) = 0, when the
+/// half-space's normal lies in the view plane (|n| ≈ `full`, the 3-D normal's length), so that
+/// its boundary is seen edge-on.
+fn boundary_in_rect(
+    p: (f64, f64),
+    n: (f64, f64),
+    full: f64,
+    (x0, x1, y0, y1): (f64, f64, f64, f64),
+) -> Option<Vec<(f64, f64)>> {
+    let len = n.0.hypot(n.1);
+    if !(len > 0.0 && (len - full).abs() <= 1e-9 * full.max(1.0)) {
+        return None;
+    }
+    let mut ends: Vec<(f64, f64)> = Vec::new();
+    let inside = |v: f64, lo: f64, hi: f64| v >= lo - 1e-12 && v <= hi + 1e-12;
+    if n.1 != 0.0 {
+        for x in [x0, x1] {
+            let y = p.1 - n.0 * (x - p.0) / n.1;
+            if inside(y, y0, y1) {
+                ends.push((x, y));
+            }
+        }
+    }
+    if n.0 != 0.0 {
+        for y in [y0, y1] {
+            let x = p.0 - n.1 * (y - p.1) / n.0;
+            if inside(x, x0, x1) {
+                ends.push((x, y));
+            }
+        }
+    }
+    ends.sort_by(|u, v| u.0.total_cmp(&v.0).then(u.1.total_cmp(&v.1)));
+    ends.dedup_by(|u, v| (u.0 - v.0).abs() < 1e-12 && (u.1 - v.1).abs() < 1e-12);
+    (ends.len() >= 2).then(|| vec![ends[0], ends[ends.len() - 1]])
+}
+
 /// Square ranges (equal scale) covering the (x, y) points.
 fn square_ranges(points: &[(f64, f64)]) -> ((f64, f64), (f64, f64)) {
     let (x0, x1) = range(points.iter().map(|p| p.0));
@@ -298,10 +400,12 @@ pub fn ee_path_svg(problem: &Problem, dense: &DenseTrajectory) -> io::Result<Str
                     (x + w.tolerance, y + w.tolerance),
                 ]);
             }
-            for o in &problem.obstacles {
-                let (x, y) = (o.center[a], o.center[b]);
-                extent.extend([(x - o.radius, y - o.radius), (x + o.radius, y + o.radius)]);
-            }
+            let outlines: Vec<Vec<(f64, f64)>> = problem
+                .obstacles
+                .iter()
+                .filter_map(|o| outline(&o.shape, a, b))
+                .collect();
+            extent.extend(outlines.iter().flatten().copied());
             if let (Some(z), 2) = (problem.floor, b) {
                 extent.push((path.first().map_or(0.0, |p| p[a]), z));
             }
@@ -329,19 +433,27 @@ pub fn ee_path_svg(problem: &Problem, dense: &DenseTrajectory) -> io::Result<Str
                     .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.mix(0.6)));
             }
             let red = RGBColor(214, 39, 40);
-            for (k, o) in problem.obstacles.iter().enumerate() {
+            for (k, points) in outlines.iter().enumerate() {
                 let s = chart.draw_series(std::iter::once(Polygon::new(
-                    circle(o.center[a], o.center[b], o.radius),
+                    points.clone(),
                     red.mix(0.25).filled(),
                 )))?;
                 if k == 0 {
                     s.label("obstacle")
                         .legend(move |(x, y)| Circle::new((x + 10, y), 5, red.mix(0.5).filled()));
                 }
-                chart.draw_series(LineSeries::new(
-                    circle(o.center[a], o.center[b], o.radius),
-                    red.stroke_width(1),
-                ))?;
+                chart.draw_series(LineSeries::new(points.clone(), red.stroke_width(1)))?;
+            }
+            // Half-spaces whose boundary is seen edge-on in this view: their boundary line.
+            for o in &problem.obstacles {
+                if let Shape::HalfSpace { point, normal } = &o.shape {
+                    let n = (normal[a], normal[b]);
+                    if let Some(ends) =
+                        boundary_in_rect((point[a], point[b]), n, normal.norm(), (x0, x1, y0, y1))
+                    {
+                        chart.draw_series(LineSeries::new(ends, red.stroke_width(3)))?;
+                    }
+                }
             }
             let green = RGBColor(44, 160, 44);
             for (k, w) in problem.waypoints.iter().enumerate() {
@@ -434,6 +546,52 @@ mod tests {
         // No iterations at all: still an (empty) chart.
         let empty = convergence_svg(&[]).unwrap();
         assert!(empty.contains("<svg") && empty.contains("SCP convergence"));
+    }
+
+    #[test]
+    fn obstacle_outlines_are_the_hulls_of_their_projections() {
+        let hull = convex_hull(vec![
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (0.5, 0.2),
+            (1.0, 1.0),
+            (0.0, 1.0),
+        ]);
+        assert_eq!(hull.len(), 5, "{hull:?}");
+        assert!(!hull.contains(&(0.5, 0.2)));
+        // A box turned 90° about z: its x–y outline swaps the extents.
+        let shape = Shape::Box {
+            center: nalgebra::Vector3::new(1.0, 2.0, 3.0),
+            half_extents: nalgebra::Vector3::new(0.3, 0.1, 0.2),
+            rotation: nalgebra::Rotation3::from_axis_angle(
+                &nalgebra::Vector3::z_axis(),
+                std::f64::consts::FRAC_PI_2,
+            ),
+        };
+        let top = outline(&shape, 0, 1).unwrap();
+        let (xs, ys): (Vec<f64>, Vec<f64>) = top.iter().copied().unzip();
+        let span = |v: &[f64]| {
+            v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - v.iter().copied().fold(f64::INFINITY, f64::min)
+        };
+        assert!((span(&xs) - 0.2).abs() < 1e-12 && (span(&ys) - 0.6).abs() < 1e-12);
+        // A capsule along x: as long as the segment plus both radii.
+        let shape = Shape::Capsule {
+            a: nalgebra::Vector3::zeros(),
+            b: nalgebra::Vector3::new(1.0, 0.0, 0.0),
+            radius: 0.1,
+        };
+        let side = outline(&shape, 0, 2).unwrap();
+        let xs: Vec<f64> = side.iter().map(|p| p.0).collect();
+        assert!((span(&xs) - 1.2).abs() < 1e-9);
+        // A table top z ≤ 0 is a line in the side view and nothing from the top.
+        let rect = (-1.0, 1.0, -1.0, 1.0);
+        assert_eq!(
+            boundary_in_rect((0.0, 0.0), (0.0, 1.0), 1.0, rect),
+            Some(vec![(-1.0, 0.0), (1.0, 0.0)])
+        );
+        assert_eq!(boundary_in_rect((0.0, 0.0), (0.0, 0.0), 1.0, rect), None);
+        assert_eq!(boundary_in_rect((0.0, 5.0), (0.0, 1.0), 1.0, rect), None);
     }
 
     #[test]
