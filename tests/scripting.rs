@@ -61,6 +61,16 @@ fn set_overrides_a_nested_value_and_is_type_checked() {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let s = summary(&out);
     assert_eq!(s["waypoints"][5]["tolerance"], 0.02);
+    // The summary says how the run differs from the file, and which file it was.
+    assert_eq!(
+        s["overrides"],
+        serde_json::json!(["obstacles.0.radius=0.06", "waypoints[5].tolerance=0.02"])
+    );
+    let hash = s["problem_file_fnv1a64"].as_str().expect("a hash");
+    assert!(
+        hash.len() == 16 && hash.chars().all(|c| c.is_ascii_hexdigit()),
+        "{hash}"
+    );
     // The obstacle grew: clearance is measured against the new radius and still holds.
     assert_eq!(s["checks"]["obstacle:ball"]["passed"], true);
 }

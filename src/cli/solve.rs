@@ -225,6 +225,7 @@ pub fn solve_one(
         },
         settings: &settings,
         problem_hash,
+        overrides: set,
     };
     // Output time covers the rollout and the checks; writing the files themselves is not in it.
     report.timings.output = ms(output_clock);

@@ -26,7 +26,8 @@
 //! `/scp/iterations.cost` (against `.iteration` in an XY plot) in Foxglove's Plot panel.
 //!
 //! File metadata record `trajopt`: `trajopt_version`, `problem`, `problem_file`,
-//! `problem_file_fnv1a64` (16 hex digits of [`super::fnv1a64`] of the file's bytes),
+//! `problem_file_fnv1a64` (16 hex digits of [`super::fnv1a64`] of the file's bytes), `overrides`
+//! (the `--set` overrides, space-separated),
 //! `robot_model`, `status`, `final_time`, `scp_settings` (the settings' `Debug` form) and one
 //! `scp.<field>` entry per setting.
 
@@ -536,6 +537,7 @@ fn metadata(report: &Report) -> BTreeMap<String, String> {
         "problem_file_fnv1a64".into(),
         format!("{:016x}", report.problem_hash),
     );
+    m.insert("overrides".into(), report.overrides.join(" "));
     m.insert(
         "robot_model".into(),
         report.robot_model.display().to_string(),
@@ -652,6 +654,7 @@ mod tests {
             timings: Timings::default(),
             settings: &settings,
             problem_hash: 0,
+            overrides: &[],
         };
         let chain = &problem.chain;
         let i = dense.time.len() / 2;
@@ -712,6 +715,7 @@ mod tests {
             timings: Timings::default(),
             settings: &settings,
             problem_hash: 42,
+            overrides: &[],
         };
         let bytes = trajectory_mcap(&report).unwrap();
         assert_eq!(bytes, trajectory_mcap(&report).unwrap(), "deterministic");

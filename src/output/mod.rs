@@ -47,8 +47,10 @@ pub struct Report<'a> {
     pub timings: Timings,
     /// The solver settings of the run (recorded in the MCAP metadata).
     pub settings: &'a ScpSettings,
-    /// [`fnv1a64`] of the problem file's bytes (recorded in the MCAP metadata).
+    /// [`fnv1a64`] of the problem file's bytes (in summary.json and the MCAP metadata).
     pub problem_hash: u64,
+    /// `--set KEY=VALUE` overrides applied on top of the file.
+    pub overrides: &'a [String],
 }
 
 /// Which of the optional files [`render`] makes besides the CSV and JSON files.
@@ -148,6 +150,7 @@ mod tests {
             timings: Timings::default(),
             settings: &ScpSettings::default(),
             problem_hash: 0,
+            overrides: &[],
         };
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path().join("run");

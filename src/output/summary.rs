@@ -98,6 +98,10 @@ struct CheckJson {
 struct Summary {
     problem: String,
     problem_file: String,
+    /// FNV-1a 64 of the problem file's bytes (16 hex digits), to trace results to their input.
+    problem_file_fnv1a64: String,
+    /// `--set` overrides applied on top of the file, as given.
+    overrides: Vec<String>,
     robot: Robot,
     trajopt_version: &'static str,
     status: &'static str,
@@ -118,6 +122,8 @@ fn summary(report: &Report) -> Summary {
     Summary {
         problem: report.problem.name.clone(),
         problem_file: report.problem_file.display().to_string(),
+        problem_file_fnv1a64: format!("{:016x}", report.problem_hash),
+        overrides: report.overrides.to_vec(),
         robot: Robot {
             model: report.robot_model.display().to_string(),
             ee: report.problem.chain.ee_name().to_string(),
@@ -222,6 +228,7 @@ mod tests {
             },
             settings: &crate::scp::ScpSettings::default(),
             problem_hash: 0,
+            overrides: &[],
         };
         let text = summary_json(&report);
         assert!(!text.contains("NaN") && !text.contains("inf"));
