@@ -4,6 +4,7 @@
 //! [`Chain`] is derived once from a [`crate::model::RobotModel`] and never changes; functions take
 //! it and a configuration (`fk(&chain, q)`), in the manner of Pinocchio's Model/Data split.
 
+pub mod capsules;
 mod chain;
 mod fk;
 pub mod geometry;
@@ -11,6 +12,7 @@ mod jacobian;
 pub mod se3;
 pub mod so3;
 
+pub use capsules::{LinkCapsuleGeom, link_capsules};
 pub use chain::{Chain, ChainJoint, ChainLink};
 pub use fk::{Frames, fk, self_test, tree_fk, tree_fk_ee};
 pub use jacobian::{angular_jacobian, point_jacobian, space_jacobian};

@@ -7,6 +7,7 @@
 //! [`crate::kinematics`].
 
 mod error;
+pub mod mesh;
 pub mod mjcf;
 mod syntax;
 pub mod urdf;

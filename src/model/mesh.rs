@@ -1,0 +1,178 @@
+//! Vertices of a mesh file, for fitting collision capsules: STL (ASCII and binary) and Wavefront
+//! OBJ (`v` lines). Only vertex positions are read; faces, normals and materials are ignored
+//! (a capsule that encloses every vertex encloses their convex hull, hence the mesh).
+
+use std::path::Path;
+
+use nalgebra::Vector3;
+
+/// Reads the vertex positions of an `.stl` or `.obj` file (chosen by extension, case-insensitive;
+/// an STL is binary when its size matches its triangle count, ASCII otherwise). `Err` says why
+/// the file cannot be used.
+pub fn read_vertices(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read the file: {e}"))?;
+    let vertices = match ext.as_deref() {
+        Some("stl") => stl(&bytes)?,
+        Some("obj") => obj(&String::from_utf8_lossy(&bytes))?,
+        _ => {
+            return Err(
+                "unsupported mesh format (trajopt reads .stl and .obj vertices only)".into(),
+            );
+        }
+    };
+    if vertices.is_empty() {
+        return Err("the mesh has no vertices".into());
+    }
+    if let Some(v) = vertices.iter().find(|v| !v.iter().all(|x| x.is_finite())) {
+        return Err(format!("non-finite vertex ({}, {}, {})", v.x, v.y, v.z));
+    }
+    Ok(vertices)
+}
+
+/// Binary STL: 80-byte header, u32 triangle count, 50 bytes per triangle (normal, 3 vertices as
+/// little-endian f32, u16 attribute). Anything else is read as ASCII.
+fn stl(bytes: &[u8]) -> Result<Vec<Vector3<f64>>, String> {
+    if bytes.len() >= 84 {
+        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
+        if n.checked_mul(50).and_then(|b| b.checked_add(84)) == Some(bytes.len()) {
+            let f32_at = |o: usize| {
+                f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]) as f64
+            };
+            let mut vertices = Vec::with_capacity(3 * n);
+            for t in 0..n {
+                let base = 84 + 50 * t + 12; // skip the normal
+                for k in 0..3 {
+                    let o = base + 12 * k;
+                    vertices.push(Vector3::new(f32_at(o), f32_at(o + 4), f32_at(o + 8)));
+                }
+            }
+            return Ok(vertices);
+        }
+    }
+    let text = String::from_utf8_lossy(bytes);
+    if !text.trim_start().starts_with("solid") {
+        return Err(
+            "neither a binary STL (size does not match the triangle count) nor an ASCII STL (no 'solid')"
+                .into(),
+        );
+    }
+    let mut vertices = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        if words.next() == Some("vertex") {
+            vertices.push(three_numbers(words, i + 1)?);
+        }
+    }
+    Ok(vertices)
+}
+
+/// OBJ: every `v x y z [w | r g b]` line.
+fn obj(text: &str) -> Result<Vec<Vector3<f64>>, String> {
+    let mut vertices = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        if words.next() == Some("v") {
+            vertices.push(three_numbers(words, i + 1)?);
+        }
+    }
+    Ok(vertices)
+}
+
+fn three_numbers<'a>(
+    mut words: impl Iterator<Item = &'a str>,
+    line: usize,
+) -> Result<Vector3<f64>, String> {
+    let mut v = Vector3::zeros();
+    for k in 0..3 {
+        let word = words
+            .next()
+            .ok_or_else(|| format!("line {line}: a vertex needs three coordinates"))?;
+        v[k] = word
+            .parse()
+            .map_err(|_| format!("line {line}: '{word}' is not a number"))?;
+    }
+    Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn binary_stl(triangles: &[[[f32; 3]; 3]]) -> Vec<u8> {
+        let mut bytes = vec![0u8; 80];
+        bytes.extend_from_slice(&(triangles.len() as u32).to_le_bytes());
+        for t in triangles {
+            bytes.extend_from_slice(&[0u8; 12]);
+            for v in t {
+                for x in v {
+                    bytes.extend_from_slice(&x.to_le_bytes());
+                }
+            }
+            bytes.extend_from_slice(&[0u8; 2]);
+        }
+        bytes
+    }
+
+    #[test]
+    fn reads_binary_and_ascii_stl_and_obj() {
+        let dir = tempfile::tempdir().unwrap();
+        let bin = dir.path().join("t.STL");
+        // A header starting with "solid" must not fool the reader.
+        let mut bytes = binary_stl(&[[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 2.0, 0.5]]]);
+        bytes[..5].copy_from_slice(b"solid");
+        std::fs::write(&bin, bytes).unwrap();
+        let v = read_vertices(&bin).unwrap();
+        assert_eq!(v.len(), 3);
+        assert_eq!(v[2], Vector3::new(0.0, 2.0, 0.5));
+
+        let ascii = dir.path().join("t.stl");
+        std::fs::write(
+            &ascii,
+            "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 0 1 -2.5e-1\n  endloop\n endfacet\nendsolid t\n",
+        )
+        .unwrap();
+        let v = read_vertices(&ascii).unwrap();
+        assert_eq!(
+            v,
+            vec![
+                Vector3::zeros(),
+                Vector3::x(),
+                Vector3::new(0.0, 1.0, -0.25)
+            ]
+        );
+
+        let obj = dir.path().join("t.obj");
+        std::fs::write(
+            &obj,
+            "# c\nv 1 2 3\nvn 0 0 1\nv 4 5 6 1.0\nvt 0 0\nf 1 2 2\n",
+        )
+        .unwrap();
+        let v = read_vertices(&obj).unwrap();
+        assert_eq!(
+            v,
+            vec![Vector3::new(1.0, 2.0, 3.0), Vector3::new(4.0, 5.0, 6.0)]
+        );
+    }
+
+    #[test]
+    fn bad_files_say_why() {
+        let dir = tempfile::tempdir().unwrap();
+        let missing = read_vertices(&dir.path().join("none.stl")).unwrap_err();
+        assert!(missing.contains("cannot read"), "{missing}");
+        let dae = dir.path().join("a.dae");
+        std::fs::write(&dae, "<COLLADA/>").unwrap();
+        assert!(read_vertices(&dae).unwrap_err().contains("unsupported"));
+        let obj = dir.path().join("a.obj");
+        std::fs::write(&obj, "v 1 x 3\n").unwrap();
+        assert!(read_vertices(&obj).unwrap_err().contains("line 1"));
+        std::fs::write(&obj, "f 1 2 3\n").unwrap();
+        assert!(read_vertices(&obj).unwrap_err().contains("no vertices"));
+        let stl = dir.path().join("a.stl");
+        std::fs::write(&stl, "garbage").unwrap();
+        assert!(read_vertices(&stl).unwrap_err().contains("STL"));
+    }
+}
