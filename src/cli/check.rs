@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use trajopt::kinematics::{self, Chain};
+use trajopt::kinematics::{self, Chain, Frames, capsules};
 use trajopt::model::{JointKind, RobotModel};
 
 use super::json::{self, matrix4};
@@ -128,6 +128,7 @@ fn report(model: &RobotModel, chain: &Chain, worst: f64) -> String {
             m[(i, 3)]
         );
     }
+    write_capsules(&mut out, model, chain);
     let verdict = if worst <= SELF_TEST_TOLERANCE {
         "ok"
     } else {
@@ -179,5 +180,95 @@ fn write_tree(out: &mut String, model: &RobotModel, chain: &Chain, body: usize, 
     }
     for child in (0..model.bodies.len()).filter(|&c| model.bodies[c].parent == Some(body)) {
         write_tree(out, model, chain, child, depth + 1);
+    }
+}
+
+/// The collision capsules of the chain's links (from the model's collision geoms) and the gaps of
+/// every pair on non-adjacent links at q = 0 and at each keyframe. Geoms that give no capsule
+/// (an unreadable mesh) are listed as notes: the rest of the report still stands.
+fn write_capsules(out: &mut String, model: &RobotModel, chain: &Chain) {
+    let (caps, errors) = capsules::link_capsules_lenient(model, chain);
+    let _ = writeln!(
+        out,
+        "\ncollision capsules (enclosing the model's collision geoms, fixed to links):"
+    );
+    if caps.is_empty() && errors.is_empty() {
+        let _ = writeln!(out, "  none: no collision geoms on the chain");
+    }
+    let width = caps.iter().map(|c| c.name.len()).max().unwrap_or(0);
+    for (link, l) in chain.links().iter().enumerate() {
+        let mine: Vec<_> = caps.iter().filter(|c| c.link == link).collect();
+        if mine.is_empty() {
+            continue;
+        }
+        let _ = writeln!(out, "  {}", l.name);
+        for c in mine {
+            let _ = writeln!(
+                out,
+                "    {:<width$}  length {:>6.1} mm  radius {:>5.1} mm",
+                c.name,
+                c.length() * 1e3,
+                c.radius * 1e3
+            );
+        }
+    }
+    for e in &errors {
+        let element = e
+            .element
+            .as_deref()
+            .map_or(String::new(), |el| format!("{el}: "));
+        let _ = writeln!(out, "  note: {element}{}", e.message);
+    }
+    if let Some(hint) = errors.first().and_then(|e| e.hint.as_deref()) {
+        let _ = writeln!(out, "  hint: {hint}");
+    }
+
+    let pairs = capsules::self_collision_pairs(chain, &caps);
+    let _ = writeln!(
+        out,
+        "\nself-collision distances (capsules on non-adjacent links; gap = segment distance − radii, mm; * = touching, gap ≤ 0):"
+    );
+    if pairs.is_empty() {
+        let _ = writeln!(out, "  none: no capsules on non-adjacent links");
+        return;
+    }
+    let mut configs: Vec<(String, Vec<f64>)> = vec![("q = 0".into(), vec![0.0; chain.dof()])];
+    for key in &model.keyframes {
+        let q = chain
+            .joints()
+            .iter()
+            .map(|j| {
+                key.qpos
+                    .iter()
+                    .find(|(name, _)| *name == j.name)
+                    .map_or(0.0, |(_, v)| *v)
+            })
+            .collect();
+        configs.push((key.name.clone(), q));
+    }
+    let frames: Vec<Frames> = configs.iter().map(|(_, q)| Frames::new(chain, q)).collect();
+    let labels: Vec<String> = pairs
+        .iter()
+        .map(|&(i, j)| format!("{} – {}", caps[i].name, caps[j].name))
+        .collect();
+    let label_width = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+    let widths: Vec<usize> = configs
+        .iter()
+        .map(|(name, _)| name.chars().count().max(8))
+        .collect();
+    let mut header = format!("  {:<label_width$}", "pair");
+    for ((name, _), w) in configs.iter().zip(&widths) {
+        let _ = write!(header, "  {name:>w$} ");
+    }
+    let _ = writeln!(out, "{}", header.trim_end());
+    for (label, &(i, j)) in labels.iter().zip(&pairs) {
+        let pad = label_width - label.chars().count();
+        let mut row = format!("  {label}{}", " ".repeat(pad));
+        for (f, w) in frames.iter().zip(&widths) {
+            let gap = capsules::capsule_gap(chain, f, &caps[i], &caps[j]);
+            let mark = if gap <= 0.0 { "*" } else { " " };
+            let _ = write!(row, "  {:>w$.1}{mark}", gap * 1e3);
+        }
+        let _ = writeln!(out, "{}", row.trim_end());
     }
 }

@@ -41,5 +41,6 @@
   </worldbody>
   <keyframe>
     <key name="folded" qpos="0 1.5 2.5"/>
+    <key name="crash" qpos="0 1.6 2.6"/>
   </keyframe>
 </mujoco>
