@@ -179,3 +179,34 @@ fn menagerie_panda_checks_with_notes_for_its_absent_meshes() {
             .any(|l| l.starts_with("self-test") && l.contains("(ok)"))
     );
 }
+
+#[test]
+fn ur5e_has_a_capsule_per_link_and_no_touching_pair_at_zero_or_home() {
+    let text = report(&["robots/ur5e.xml"]);
+    let caps = section(&text, "collision capsules");
+    for link in [
+        "base",
+        "shoulder_link",
+        "upper_arm_link",
+        "forearm_link",
+        "wrist_1_link",
+        "wrist_2_link",
+        "wrist_3_link",
+    ] {
+        assert!(
+            caps.iter().any(|l| l.trim() == link),
+            "{link} has no capsule:\n{text}"
+        );
+    }
+    let rows = section(&text, "self-collision distances");
+    assert_eq!(
+        rows[0].split_whitespace().collect::<Vec<_>>(),
+        ["pair", "q", "=", "0", "home"]
+    );
+    assert!(rows.len() > 10);
+    assert!(
+        !rows.iter().any(|r| r.contains('*')),
+        "touching pairs:\n{}",
+        rows.join("\n")
+    );
+}

@@ -256,7 +256,7 @@ fn fk_matches_mujoco_for_menagerie_arms() {
 /// The project's own robots (robots/*.xml).
 #[test]
 fn fk_matches_mujoco_for_project_robots() {
-    check_family("robots_", 1);
+    check_family("robots_", 2);
 }
 
 /// The hand-written MJCF feature models (tests/models/mjcf/*.xml).
@@ -355,4 +355,75 @@ fn fr3v2_matches_the_original_example() {
     for (got, want) in q.iter().zip(&expected_q) {
         assert!((got - want).abs() < 1e-15, "home qpos {q:?}");
     }
+}
+
+/// robots/ur5e.xml is UR's published standard DH table: its PoE forward kinematics equals the DH
+/// product Π Rz(θᵢ) Tz(dᵢ) Tx(aᵢ) Rx(αᵢ) at q = 0 and at pseudo-random configurations, to 1e-12,
+/// and it carries the published limits, efforts and masses.
+#[test]
+fn ur5e_matches_the_published_dh_table() {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+    use std::f64::consts::{FRAC_PI_2, PI};
+    // (a, d, alpha) per joint.
+    let dh = [
+        (0.0, 0.1625, FRAC_PI_2),
+        (-0.425, 0.0, 0.0),
+        (-0.3922, 0.0, 0.0),
+        (0.0, 0.1333, FRAC_PI_2),
+        (0.0, 0.0997, -FRAC_PI_2),
+        (0.0, 0.0996, 0.0),
+    ];
+    let dh_fk = |q: &[f64]| {
+        let mut t = Isometry3::identity();
+        for (&(a, d, alpha), &theta) in dh.iter().zip(q) {
+            t *=
+                Isometry3::from_parts(
+                    Translation3::identity(),
+                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta),
+                ) * Isometry3::from_parts(Translation3::new(a, 0.0, d), UnitQuaternion::identity())
+                    * Isometry3::from_parts(
+                        Translation3::identity(),
+                        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), alpha),
+                    );
+        }
+        t.to_homogeneous()
+    };
+    let path = manifest_dir().join("robots/ur5e.xml");
+    let model = model::load(&path).unwrap_or_else(|e| panic!("cannot load robots/ur5e.xml: {e}"));
+    let chain = Chain::from_model(&model, None).expect("the flange is the unique leaf");
+    assert_eq!(chain.ee_name(), "flange");
+    assert_eq!(chain.dof(), 6);
+    let mut state = 12345_u64;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut configs = vec![vec![0.0; 6]];
+    for _ in 0..20 {
+        configs.push((0..6).map(|_| (2.0 * next() - 1.0) * 2.0 * PI).collect());
+    }
+    for q in &configs {
+        let err = max_abs_diff4(&kinematics::fk(&chain, q).to_homogeneous(), &dh_fk(q));
+        assert!(err < 1e-12, "q {q:?}: PoE vs DH {err:.3e}");
+    }
+    let efforts: Vec<f64> = chain.joints().iter().map(|j| j.effort.unwrap()).collect();
+    assert_eq!(efforts, [150.0, 150.0, 150.0, 28.0, 28.0, 28.0]);
+    for j in chain.joints() {
+        let [lo, hi] = j.limits.unwrap();
+        assert!(
+            (lo + 2.0 * PI).abs() < 1e-12 && (hi - 2.0 * PI).abs() < 1e-12,
+            "{}",
+            j.name
+        );
+    }
+    let masses: Vec<f64> = chain
+        .links()
+        .iter()
+        .filter(|l| l.n_joints > 0 && l.mass > 0.0)
+        .map(|l| l.mass)
+        .collect();
+    assert_eq!(masses, [3.761, 8.058, 2.846, 1.37, 1.3, 0.365]);
+    assert!(model.keyframes.iter().any(|k| k.name == "home"));
 }
