@@ -11,7 +11,7 @@
 //! | cylinder | the smallest-volume capsule along the cylinder's axis that encloses it: radius r ≥ R, segment ±(h − √(r² − R²)), r chosen by a 1-D search (for a long cylinder r is a hair above R and the segment a little shorter than the cylinder, so the caps overhang its ends by less than R) |
 //! | box | the smallest-volume enclosing capsule along one of the box's axes (all three are tried, the longest first): for radius r ≥ ρ = half-diagonal of the other two half-extents, the segment is ±(e − √(r² − ρ²)); r by the same search (for a cube this is smaller than both its circumscribed sphere and the capsule of radius √2·e) |
 //! | ellipsoid | along the longest semi-axis a, radius the middle semi-axis b, segment ±(a − b): encloses it, and is the smallest-volume enclosing capsule along that axis |
-//! | mesh | read from its file (STL ascii/binary, OBJ) and scaled; for each principal axis of the vertices' covariance (largest first) the smallest-volume capsule along it enclosing every vertex, centred on the vertex mean; the smallest of the three. Enclosing the vertices encloses their convex hull, hence the mesh |
+//! | mesh | read from its file (STL ascii/binary, OBJ) and scaled; for each principal axis of the vertices' covariance (largest first) the smallest-volume capsule along it enclosing every vertex, its line through the centre of the smallest circle enclosing the vertices' projections across the axis; the smallest of the three. Enclosing the vertices encloses their convex hull, hence the mesh |
 //! | plane | skipped (not a link part) |
 //!
 //! Every fit is closed-form given the radius; only the radius of the box, cylinder and mesh fits
@@ -263,8 +263,8 @@ pub fn primitive_capsule(shape: &GeomShape) -> Option<Capsule> {
 }
 
 /// A capsule enclosing every point: along each principal axis of the points' covariance (largest
-/// variance first) the smallest-volume enclosing capsule centred on their mean, and of those the
-/// smallest. Panics on an empty slice.
+/// variance first, through the centre of the smallest circle enclosing the points projected
+/// across it) the smallest-volume enclosing capsule, and of those the smallest. Panics on an empty slice.
 pub fn fit_points(points: &[Vector3<f64>]) -> Capsule {
     assert!(!points.is_empty(), "fit_points needs at least one point");
     let n = points.len() as f64;
@@ -284,15 +284,23 @@ pub fn fit_points(points: &[Vector3<f64>]) -> Capsule {
         if !axis.iter().all(|x| x.is_finite()) {
             continue;
         }
+        // The line through the centre of the smallest circle enclosing the points' projections.
+        let (u, v) = plane_basis(&axis);
+        let flat: Vec<[f64; 2]> = points
+            .iter()
+            .map(|p| [(p - centre).dot(&u), (p - centre).dot(&v)])
+            .collect();
+        let (circle, _) = smallest_circle(&flat);
+        let through = centre + u * circle[0] + v * circle[1];
         let td: Vec<(f64, f64)> = points
             .iter()
             .map(|p| {
-                let d = p - centre;
+                let d = p - through;
                 let t = d.dot(&axis);
                 (t, (d - axis * t).norm())
             })
             .collect();
-        let c = fit_along(&centre, &axis, &td);
+        let c = fit_along(&through, &axis, &td);
         if best.is_none_or(|b| c.volume() < b.volume() * (1.0 - 1e-12)) {
             best = Some(c);
         }
@@ -305,6 +313,77 @@ pub fn fit_points(points: &[Vector3<f64>]) -> Capsule {
             .map(|p| (p - centre).norm())
             .fold(0.0, f64::max),
     })
+}
+
+/// Two unit vectors completing `axis` (unit) to an orthonormal basis.
+fn plane_basis(axis: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let helper = if axis.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let u = axis.cross(&helper).normalize();
+    (u, axis.cross(&u))
+}
+
+/// Smallest circle enclosing 2-D points (Welzl's algorithm, iterative, over a fixed
+/// pseudo-random order so it is deterministic): (centre, radius).
+fn smallest_circle(points: &[[f64; 2]]) -> ([f64; 2], f64) {
+    let mut pts = points.to_vec();
+    // Fisher–Yates with a fixed LCG: expected linear time, same answer every run.
+    let mut state = 0x2545_F491_4F6C_DD1D_u64;
+    for i in (1..pts.len()).rev() {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        pts.swap(i, (state >> 33) as usize % (i + 1));
+    }
+    let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+    let inside = |c: ([f64; 2], f64), p: [f64; 2]| dist(c.0, p) <= c.1 * (1.0 + 1e-12) + 1e-15;
+    let two = |a: [f64; 2], b: [f64; 2]| {
+        let c = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+        (c, dist(c, a))
+    };
+    let three = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
+        let (bx, by) = (b[0] - a[0], b[1] - a[1]);
+        let (cx, cy) = (c[0] - a[0], c[1] - a[1]);
+        let d = 2.0 * (bx * cy - by * cx);
+        if d.abs() < 1e-300 {
+            // Collinear: the circle on the two farthest apart.
+            let cands = [two(a, b), two(a, c), two(b, c)];
+            return cands
+                .into_iter()
+                .max_by(|x, y| x.1.total_cmp(&y.1))
+                .unwrap_or(two(a, b));
+        }
+        let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
+        let ux = (cy * b2 - by * c2) / d;
+        let uy = (bx * c2 - cx * b2) / d;
+        let centre = [a[0] + ux, a[1] + uy];
+        (centre, ux.hypot(uy))
+    };
+    let Some(&first) = pts.first() else {
+        return ([0.0, 0.0], 0.0);
+    };
+    let mut circle = (first, 0.0);
+    for i in 1..pts.len() {
+        if inside(circle, pts[i]) {
+            continue;
+        }
+        circle = (pts[i], 0.0);
+        for j in 0..i {
+            if inside(circle, pts[j]) {
+                continue;
+            }
+            circle = two(pts[i], pts[j]);
+            for k in 0..j {
+                if !inside(circle, pts[k]) {
+                    circle = three(pts[i], pts[j], pts[k]);
+                }
+            }
+        }
+    }
+    circle
 }
 
 fn unit(k: usize) -> Vector3<f64> {
@@ -622,6 +701,20 @@ mod tests {
     }
 
     #[test]
+    fn smallest_circle_is_exact_on_known_sets() {
+        let (c, r) = smallest_circle(&[[0.0, 0.0], [0.1, 0.0], [0.0, 0.08]]);
+        assert!((c[0] - 0.05).abs() < 1e-15 && (c[1] - 0.04).abs() < 1e-15);
+        assert!((r - 0.05f64.hypot(0.04)).abs() < 1e-15);
+        let square: Vec<[f64; 2]> = (0..100)
+            .map(|i| [(i % 10) as f64 / 9.0, (i / 10) as f64 / 9.0])
+            .collect();
+        let (c, r) = smallest_circle(&square);
+        assert!((c[0] - 0.5).abs() < 1e-12 && (c[1] - 0.5).abs() < 1e-12);
+        assert!((r - 0.5 * 2f64.sqrt()).abs() < 1e-12);
+        assert_eq!(smallest_circle(&[[1.0, 2.0]]), ([1.0, 2.0], 0.0));
+    }
+
+    #[test]
     fn fitted_capsules_enclose_point_clouds() {
         let mut rng = Rng(11);
         // A rotated, shifted, elongated cloud.
@@ -783,5 +876,42 @@ mod tests {
         let (caps, errors) = link_capsules_lenient(&model, &chain);
         assert_eq!(errors.len(), 1);
         assert_eq!(caps.len(), 2, "the other geoms still give capsules");
+    }
+
+    #[test]
+    fn urdf_mesh_paths_are_relative_to_the_urdf_and_package_paths_are_named() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("meshes")).unwrap();
+        let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/models/meshes/link.obj");
+        std::fs::copy(&src, dir.path().join("meshes/link.obj")).unwrap();
+        let urdf = |mesh: &str| {
+            format!(
+                r#"<robot name="r"><link name="base"/><link name="arm"><collision><geometry><mesh filename="{mesh}" scale="2 2 1"/></geometry></collision></link>
+<joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#
+            )
+        };
+        let path = dir.path().join("r.urdf");
+        std::fs::write(&path, urdf("meshes/link.obj")).unwrap();
+        let model = crate::model::load(&path).unwrap();
+        let chain = Chain::from_model(&model, None).unwrap();
+        let caps = link_capsules(&model, &chain).unwrap();
+        assert_eq!(caps.len(), 1);
+        let c = Capsule {
+            a: caps[0].a,
+            b: caps[0].b,
+            radius: caps[0].radius,
+        };
+        let scaled: Vec<Vector3<f64>> = mesh_vertices("link.obj")
+            .iter()
+            .map(|v| v.component_mul(&Vector3::new(2.0, 2.0, 1.0)))
+            .collect();
+        all_inside(&c, &scaled, "urdf mesh");
+        std::fs::write(&path, urdf("package://arm/meshes/link.obj")).unwrap();
+        let model = crate::model::load(&path).unwrap();
+        let err = link_capsules(&model, &chain).unwrap_err().to_string();
+        assert!(
+            err.contains("package://arm/meshes/link.obj") && err.contains(CAPSULE_HINT),
+            "{err}"
+        );
     }
 }
