@@ -653,3 +653,14 @@ fn reference_problem_checks_self_collision() {
     let s = reference_run().summary();
     assert_eq!(s["checks"]["self_collision"]["passed"], true);
 }
+
+#[test]
+fn ur5e_problem_solves_among_two_obstacles() {
+    let run = solve(&repo("problems/ur5e_pick_place.toml"), &["--quiet"]);
+    assert_exit(&run.output, 0);
+    let s = run.summary();
+    assert_eq!(s["verified"], true, "{}", s["status_message"]);
+    for check in ["obstacle:lamp", "obstacle:crate", "self_collision"] {
+        assert_eq!(s["checks"][check]["passed"], true, "{check}");
+    }
+}
