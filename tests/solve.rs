@@ -664,3 +664,16 @@ fn ur5e_problem_solves_among_two_obstacles() {
         assert_eq!(s["checks"][check]["passed"], true, "{check}");
     }
 }
+
+#[test]
+fn capsules_derived_from_the_model_solve_the_reference_problem() {
+    let run = solve(
+        &repo("tests/problems/fr3v2_model_capsules.toml"),
+        &["--quiet", "--no-mcap", "--no-plots"],
+    );
+    assert_exit(&run.output, 0);
+    let s = run.summary();
+    assert_eq!(s["verified"], true, "{}", s["status_message"]);
+    assert_eq!(s["checks"]["obstacle:ball"]["passed"], true);
+    assert_eq!(s["checks"]["self_collision"]["passed"], true);
+}

@@ -47,6 +47,9 @@ pub struct RobotSection {
     pub ik_seed: Option<JointValues>,
     /// Fixed start configuration (rad / m), one value per chain joint.
     pub start: Option<Vec<f64>>,
+    /// Where the link capsules come from: `"file"` (default: `[[capsules]]`) or `"model"` (one
+    /// enclosing capsule per collision geom of the model).
+    pub capsules: Option<String>,
 }
 
 /// `[limits]`

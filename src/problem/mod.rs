@@ -106,8 +106,9 @@ pub struct OrientationWindow {
     pub max_angle: f64,
 }
 
-/// A point of the chain that moves with it: the base, a joint anchor or the end-effector.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// A point of the chain that moves with it: the base, a joint anchor, the end-effector, or a
+/// point fixed in a link's frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Keypoint {
     /// The world origin (the robot base).
     Base,
@@ -115,6 +116,14 @@ pub enum Keypoint {
     Joint(usize),
     /// The end-effector origin.
     Ee,
+    /// A point fixed to chain link `link` (index into `Chain::links`), moved by its first
+    /// `n_joints` joints, at world position `home` at q = 0; the capsules derived from the
+    /// model's collision geoms end at such points.
+    Link {
+        link: usize,
+        n_joints: usize,
+        home: Vector3<f64>,
+    },
 }
 
 impl Keypoint {
@@ -127,6 +136,17 @@ impl Keypoint {
                 (frames.prefix[i] * nalgebra::Point3::from(chain.joints()[i].anchor_home)).coords
             }
             Keypoint::Ee => frames.ee.translation.vector,
+            Keypoint::Link { n_joints, home, .. } => {
+                (frames.prefix[n_joints] * nalgebra::Point3::from(home)).coords
+            }
+        }
+    }
+
+    /// The chain link a link-fixed keypoint belongs to.
+    pub fn link(&self) -> Option<usize> {
+        match *self {
+            Keypoint::Link { link, .. } => Some(link),
+            _ => None,
         }
     }
 }

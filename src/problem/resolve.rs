@@ -436,6 +436,18 @@ pub fn resolve(
             radius: c.radius,
         });
     }
+    match f.robot.capsules.as_deref() {
+        None | Some("file") => {}
+        Some("model") if !f.capsules.is_empty() => {
+            return Err(err("robot.capsules", "\"model\" takes the capsules from the robot model, but the file also lists [[capsules]]".into())
+                .with_hint("keep one source: drop the [[capsules]] entries or robot.capsules"));
+        }
+        Some("model") => capsules = model_capsules(parsed, model, &chain)?,
+        Some(other) => {
+            return Err(err("robot.capsules", format!("unknown source `{other}`"))
+                .with_hint("\"file\" (the [[capsules]] entries, the default) or \"model\" (one capsule per collision geom of the robot model)"));
+        }
+    }
 
     // Start and IK seed.
     let start = match &f.robot.start {
@@ -585,6 +597,52 @@ pub fn resolve(
     Ok((problem, scp))
 }
 
+/// The model's collision geoms as capsules between points fixed to their links.
+fn model_capsules(
+    parsed: &ParsedProblem,
+    model: &RobotModel,
+    chain: &Chain,
+) -> Result<Vec<LinkCapsule>, ProblemError> {
+    let geoms = crate::kinematics::link_capsules(model, chain).map_err(|e| {
+        parsed
+            .error(
+                "robot.capsules",
+                format!(
+                    "cannot derive capsules from the model: {}",
+                    model_error_text(&e)
+                ),
+            )
+            .with_hint(e.hint.clone().unwrap_or_else(|| {
+                "give the capsules in the problem file ([[capsules]]) instead".into()
+            }))
+    })?;
+    if geoms.is_empty() {
+        return Err(parsed
+            .error(
+                "robot.capsules",
+                "the model has no collision geoms on the chain",
+            )
+            .with_hint("give the capsules in the problem file ([[capsules]]) instead"));
+    }
+    Ok(geoms
+        .iter()
+        .map(|g| {
+            let link = &chain.links()[g.link];
+            let point = |p: &Vector3<f64>| Keypoint::Link {
+                link: g.link,
+                n_joints: link.n_joints,
+                home: (link.home * nalgebra::Point3::from(*p)).coords,
+            };
+            LinkCapsule {
+                name: g.name.clone(),
+                from: point(&g.a),
+                to: point(&g.b),
+                radius: g.radius,
+            }
+        })
+        .collect())
+}
+
 /// One `[[obstacles]]` entry: its shape from the keys that shape takes.
 fn obstacle(
     parsed: &ParsedProblem,
@@ -724,9 +782,14 @@ fn self_collision_pairs(
     for a in 0..capsules.len() {
         for b in a + 1..capsules.len() {
             let (ca, cb) = (&capsules[a], &capsules[b]);
-            let shared = [ca.from, ca.to]
-                .iter()
-                .any(|k| *k == cb.from || *k == cb.to);
+            // Capsules fixed to links are adjacent when their links are (joined by one joint,
+            // or welded); keypoint capsules when they share a keypoint.
+            let shared = match (ca.from.link(), cb.from.link()) {
+                (Some(la), Some(lb)) => crate::kinematics::capsules::links_adjacent(chain, la, lb),
+                _ => [ca.from, ca.to]
+                    .iter()
+                    .any(|k| *k == cb.from || *k == cb.to),
+            };
             let ((p0, p1), (q0, q1)) = (segment(ca), segment(cb));
             let gap = crate::kinematics::geometry::segment_distance(&p0, &p1, &q0, &q1)
                 - ca.radius

@@ -24,10 +24,11 @@ pub struct ScpSettings {
     /// Converged when feasible and the predicted reduction is below this fraction of the merit.
     /// Default 1e-3.
     pub tol_reduction: f64,
-    /// Feasibility tolerance on dynamics defects, scaled units. Default 1e-7.
+    /// Feasibility tolerance on dynamics defects, scaled units. Default 1e-6.
     pub tol_defect: f64,
     /// Feasibility tolerance on path and waypoint constraints (m, rad, rad/s), measured against
-    /// the solver's margined bounds (so well inside the problem's own). Default 1e-4.
+    /// the solver's margined bounds (so inside the problem's own: half the default margins).
+    /// Default 5e-4.
     pub tol_constraint: f64,
     /// CTCS budget: each interval's ∫ Σ max(0, g)² dt may be at most this (units²·s). Default 1e-10.
     pub ctcs_epsilon: f64,
@@ -63,8 +64,8 @@ impl Default for ScpSettings {
             trust_weight_bounds: [1e-3, 1e6],
             rho: [0.0, 0.1, 0.9],
             tol_reduction: 1e-3,
-            tol_defect: 1e-7,
-            tol_constraint: 1e-4,
+            tol_defect: 1e-6,
+            tol_constraint: 5e-4,
             ctcs_epsilon: 1e-10,
             margin_distance: 1e-3,
             margin_angle: 1e-3,

@@ -51,6 +51,9 @@ pub fn keypoint_position(chain: &Chain, frames: &Frames, keypoint: Keypoint) -> 
             (frames.prefix[i] * anchor).coords
         }
         Keypoint::Ee => frames.ee.translation.vector,
+        Keypoint::Link { n_joints, home, .. } => {
+            (frames.prefix[n_joints] * Point3::from(home)).coords
+        }
     }
 }
 

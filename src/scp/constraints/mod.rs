@@ -51,6 +51,10 @@ impl PointKinematics {
             Keypoint::Base => (self.keypoints[0], 0),
             Keypoint::Joint(i) => (self.keypoints[i + 1], i),
             Keypoint::Ee => (self.keypoints[n + 1], n),
+            Keypoint::Link { n_joints, home, .. } => (
+                (self.frames.prefix[n_joints] * Point3::from(home)).coords,
+                n_joints,
+            ),
         }
     }
 
