@@ -16,7 +16,7 @@
 //! | `/world` | `foxglove.SceneUpdate` | once, t0 | obstacles (alpha 0.5: spheres; capsules as a cylinder and two spheres; boxes as cubes; half-spaces as a 2 m square slab on the boundary plane), waypoint markers with their tolerance spheres and labels, the EE path as a line strip, the floor as a thin cube — all in frame `world` |
 //! | `/log` | `foxglove.Log` | t0 | the final status (info when converged and verified, warning otherwise), then one error per failed check |
 //! | `/tf` | `foxglove.FrameTransforms` | every dense sample | `world` → every chain link (named as in the model) and `world` → `ee` |
-//! | `/robot` | `foxglove.SceneUpdate` | every dense sample | per problem capsule one entity `capsule:<name>` (a cylinder and two end spheres) in frame `world`, not frame-locked |
+//! | `/robot` | `foxglove.SceneUpdate` | every dense sample | per problem capsule one entity `capsule:<name>` (a cylinder and two end spheres) in frame `world`, not frame-locked; and once at t0, when the model's mesh files exist, one frame-locked `mesh:<i>` model primitive per link mesh (`file://` URL) |
 //! | `/joint_states` | `foxglove.JointStates` | every dense sample | per joint: name, position, velocity, acceleration (τ / inertia), effort (τ) |
 //! | `/scp/iterations` | `scpiteration.ScpIteration` | per SCP iteration | the iterations.csv fields but the wall-clock `ms_*` timings (not reproducible) |
 //!
@@ -36,14 +36,15 @@ use std::io::{self, Cursor};
 
 use foxglove::messages::{
     Color, CubePrimitive, CylinderPrimitive, FrameTransform, FrameTransforms, JointState,
-    JointStates, LinePrimitive, Log, Point3, Pose, Quaternion, SceneEntity, SceneUpdate,
-    SpherePrimitive, TextPrimitive, Timestamp, Vector3, line_primitive, log,
+    JointStates, LinePrimitive, Log, ModelPrimitive, Point3, Pose, Quaternion, SceneEntity,
+    SceneUpdate, SpherePrimitive, TextPrimitive, Timestamp, Vector3, line_primitive, log,
 };
 use foxglove::{Context, FoxgloveError, McapWriteOptions};
 use nalgebra::{Isometry3, UnitQuaternion};
 
 use super::Report;
-use crate::kinematics::Frames;
+use crate::kinematics::{Chain, Frames};
+use crate::model::{GeomShape, RobotModel};
 use crate::problem::{Obstacle, Shape};
 use crate::scp::IterationRecord;
 
@@ -432,12 +433,99 @@ fn log_messages(report: &Report, ns: u64) -> Vec<Log> {
 }
 
 /// Every message of the recording with its log time, in writing order.
+/// A mesh of a chain link, for `/robot`: drawn as a model primitive locked to the link frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkMesh {
+    /// The link's frame name in `/tf`.
+    pub link: String,
+    /// Pose of the mesh in the link frame.
+    pub pose: Isometry3<f64>,
+    /// The mesh file (it exists).
+    pub file: std::path::PathBuf,
+    pub scale: nalgebra::Vector3<f64>,
+}
+
+/// The meshes of the chain's links whose files exist: the visual meshes of a body, or its
+/// collision meshes when it has no visual ones.
+pub fn link_meshes(model: &RobotModel, chain: &Chain) -> Vec<LinkMesh> {
+    let mut meshes = Vec::new();
+    for link in chain.links() {
+        let geoms = &model.bodies[link.body].geoms;
+        let has_visual = geoms
+            .iter()
+            .any(|g| !g.collision && matches!(g.shape, GeomShape::Mesh { .. }));
+        for g in geoms.iter().filter(|g| g.collision != has_visual) {
+            if let GeomShape::Mesh {
+                file: Some(file),
+                scale,
+            } = &g.shape
+                && file.is_file()
+            {
+                let file = file.canonicalize().unwrap_or_else(|_| file.clone());
+                meshes.push(LinkMesh {
+                    link: link.name.clone(),
+                    pose: g.frame,
+                    file,
+                    scale: *scale,
+                });
+            }
+        }
+    }
+    meshes
+}
+
+/// `/robot` once at t0: the link meshes, frame-locked to their links.
+fn mesh_scene(report: &Report, ns: u64) -> SceneUpdate {
+    let entities = report
+        .meshes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let media_type = match m
+                .file
+                .extension()
+                .and_then(|e| e.to_str())
+                .map(str::to_ascii_lowercase)
+                .as_deref()
+            {
+                Some("stl") => "model/stl",
+                Some("obj") => "model/obj",
+                Some("dae") => "model/vnd.collada+xml",
+                Some("glb") => "model/gltf-binary",
+                _ => "",
+            };
+            SceneEntity {
+                frame_id: m.link.clone(),
+                id: format!("mesh:{i}"),
+                frame_locked: true,
+                models: vec![ModelPrimitive {
+                    pose: Some(pose(&m.pose.translation.vector, &m.pose.rotation)),
+                    scale: Some(vector(&m.scale)),
+                    color: None,
+                    override_color: false,
+                    url: format!("file://{}", m.file.display()),
+                    media_type: media_type.into(),
+                    data: Default::default(),
+                }],
+                ..entity(ns, String::new())
+            }
+        })
+        .collect();
+    SceneUpdate {
+        deletions: vec![],
+        entities,
+    }
+}
+
 fn messages(report: &Report) -> Vec<(u64, Message)> {
     let problem = report.problem;
     let chain = &problem.chain;
     let dense = report.dense;
     let t0 = log_time(0.0);
     let mut out: Vec<(u64, Message)> = vec![(t0, Message::World(world_scene(report, t0)))];
+    if !report.meshes.is_empty() {
+        out.push((t0, Message::Robot(mesh_scene(report, t0))));
+    }
     out.extend(
         log_messages(report, t0)
             .into_iter()
@@ -597,6 +685,36 @@ mod tests {
     use std::path::Path;
 
     #[test]
+    fn existing_link_meshes_become_frame_locked_models() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/models/capsules");
+        let model = crate::model::load(&dir.join("mesh_arm.xml")).expect("test model");
+        let chain = Chain::from_model(&model, Some("tcp")).expect("chain");
+        let meshes = link_meshes(&model, &chain);
+        // The chain links' meshes that exist: ASCII STL, OBJ, binary STL.
+        let names: Vec<(&str, &str)> = meshes
+            .iter()
+            .map(|m| {
+                (
+                    m.link.as_str(),
+                    m.file.file_name().and_then(|f| f.to_str()).unwrap_or(""),
+                )
+            })
+            .collect();
+        assert_eq!(
+            names,
+            [
+                ("base", "cube.stl"),
+                ("link2", "link.obj"),
+                ("link3", "wedge_binary.stl")
+            ]
+        );
+        assert!((meshes[0].pose.translation.vector.z - 0.05).abs() < 1e-15);
+        let missing = crate::model::load(&dir.join("missing_mesh.xml")).expect("test model");
+        let chain_missing = Chain::from_model(&missing, None).expect("chain");
+        assert!(link_meshes(&missing, &chain_missing).is_empty());
+    }
+
+    #[test]
     fn fnv1a64_matches_the_reference_vectors() {
         assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
         assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
@@ -655,6 +773,7 @@ mod tests {
             settings: &settings,
             problem_hash: 0,
             overrides: &[],
+            meshes: &[],
         };
         let chain = &problem.chain;
         let i = dense.time.len() / 2;
@@ -716,6 +835,7 @@ mod tests {
             settings: &settings,
             problem_hash: 42,
             overrides: &[],
+            meshes: &[],
         };
         let bytes = trajectory_mcap(&report).unwrap();
         assert_eq!(bytes, trajectory_mcap(&report).unwrap(), "deterministic");

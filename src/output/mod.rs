@@ -51,6 +51,8 @@ pub struct Report<'a> {
     pub problem_hash: u64,
     /// `--set KEY=VALUE` overrides applied on top of the file.
     pub overrides: &'a [String],
+    /// Link meshes whose files exist (drawn in the MCAP's `/robot`).
+    pub meshes: &'a [mcap::LinkMesh],
 }
 
 /// Which of the optional files [`render`] makes besides the CSV and JSON files.
@@ -151,6 +153,7 @@ mod tests {
             settings: &ScpSettings::default(),
             problem_hash: 0,
             overrides: &[],
+            meshes: &[],
         };
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path().join("run");

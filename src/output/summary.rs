@@ -229,6 +229,7 @@ mod tests {
             settings: &crate::scp::ScpSettings::default(),
             problem_hash: 0,
             overrides: &[],
+            meshes: &[],
         };
         let text = summary_json(&report);
         assert!(!text.contains("NaN") && !text.contains("inf"));
