@@ -434,26 +434,8 @@ fn fit_along(centre: &Vector3<f64>, axis: &Vector3<f64>, td: &[(f64, f64)]) -> C
             .unwrap_or(0);
         r_best = r_at(k_best);
         // Golden section between the grid neighbours.
-        let (mut a, mut b) = (r_at(k_best.saturating_sub(1)), r_at((k_best + 1).min(GRID)));
-        let g = 0.5 * (5f64.sqrt() - 1.0);
-        let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
-        let (mut f1, mut f2) = (volume(x1), volume(x2));
-        for _ in 0..100 {
-            if f1 <= f2 {
-                b = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = b - g * (b - a);
-                f1 = volume(x1);
-            } else {
-                a = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = a + g * (b - a);
-                f2 = volume(x2);
-            }
-        }
-        let r_golden = if f1 <= f2 { x1 } else { x2 };
+        let (a, b) = (r_at(k_best.saturating_sub(1)), r_at((k_best + 1).min(GRID)));
+        let r_golden = super::geometry::golden_section(&volume, a, b, 100);
         if volume(r_golden) < volume(r_best) {
             r_best = r_golden;
         }

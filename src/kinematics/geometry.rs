@@ -237,11 +237,25 @@ fn box_signed_distance(u: &Vector3<f64>, e: &Vector3<f64>) -> (f64, Vector3<f64>
 
 /// The minimiser over [0, 1] of a convex function, by golden-section search with the ends.
 fn golden_minimum(f: &dyn Fn(f64) -> f64) -> f64 {
+    let mid = golden_section(f, 0.0, 1.0, 80);
+    [0.0, mid, 1.0]
+        .into_iter()
+        .min_by(|&p, &q| f(p).total_cmp(&f(q)))
+        .unwrap_or(mid)
+}
+
+/// Golden-section search for the minimiser of a unimodal `f` inside [lo, hi]; each iteration
+/// shrinks the bracket by 0.618.
+pub(crate) fn golden_section(
+    f: &dyn Fn(f64) -> f64,
+    mut lo: f64,
+    mut hi: f64,
+    iterations: usize,
+) -> f64 {
     let ratio = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut lo, mut hi) = (0.0, 1.0);
     let (mut x1, mut x2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
     let (mut f1, mut f2) = (f(x1), f(x2));
-    for _ in 0..80 {
+    for _ in 0..iterations {
         if f1 <= f2 {
             hi = x2;
             x2 = x1;
@@ -256,11 +270,7 @@ fn golden_minimum(f: &dyn Fn(f64) -> f64) -> f64 {
             f2 = f(x2);
         }
     }
-    let mid = 0.5 * (lo + hi);
-    [0.0, mid, 1.0]
-        .into_iter()
-        .min_by(|&p, &q| f(p).total_cmp(&f(q)))
-        .unwrap_or(mid)
+    if f1 <= f2 { x1 } else { x2 }
 }
 
 #[cfg(test)]
