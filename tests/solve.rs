@@ -652,6 +652,21 @@ fn table_box_problem_solves_with_self_collision_and_margins() {
 fn reference_problem_checks_self_collision() {
     let s = reference_run().summary();
     assert_eq!(s["checks"]["self_collision"]["passed"], true);
+    // Checked and skipped pairs are reported: 28 pairs of 8 capsules, 7 adjacent, 3 touching
+    // in the home pose.
+    assert_eq!(
+        s["self_collision"]["checked"].as_array().map(Vec::len),
+        Some(18)
+    );
+    let skipped = s["self_collision"]["skipped"]
+        .as_array()
+        .expect("skipped pairs");
+    assert_eq!(skipped.len(), 10);
+    assert!(
+        skipped
+            .iter()
+            .any(|p| p["reason"].as_str().is_some_and(|r| r.contains("touching")))
+    );
 }
 
 #[test]

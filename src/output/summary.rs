@@ -114,6 +114,21 @@ struct Summary {
     waypoints: Vec<WaypointJson>,
     checks: Ordered<CheckJson>,
     violations: Ordered<Option<f64>>,
+    /// Capsule pairs kept apart, and those skipped with the reason (like an SRDF's disabled
+    /// collisions).
+    self_collision: SelfCollisionJson,
+}
+
+#[derive(Serialize)]
+struct SelfCollisionJson {
+    checked: Vec<[String; 2]>,
+    skipped: Vec<SkippedPairJson>,
+}
+
+#[derive(Serialize)]
+struct SkippedPairJson {
+    pair: [String; 2],
+    reason: String,
 }
 
 fn summary(report: &Report) -> Summary {
@@ -170,6 +185,29 @@ fn summary(report: &Report) -> Summary {
                 })
                 .collect(),
         ),
+        self_collision: {
+            let names = |[a, b]: [usize; 2]| {
+                let capsules = &report.problem.capsules;
+                [capsules[a].name.clone(), capsules[b].name.clone()]
+            };
+            SelfCollisionJson {
+                checked: report
+                    .problem
+                    .self_collision
+                    .iter()
+                    .map(|&p| names(p))
+                    .collect(),
+                skipped: report
+                    .problem
+                    .self_collision_skipped
+                    .iter()
+                    .map(|(p, reason)| SkippedPairJson {
+                        pair: names(*p),
+                        reason: reason.clone(),
+                    })
+                    .collect(),
+            }
+        },
         violations: Ordered(
             v.violations()
                 .into_iter()
