@@ -19,7 +19,8 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Inspect a robot model: its tree, chain, screw axes, home pose and a PoE self-test.
+    /// Inspect a robot model: its tree, chain, screw axes, home pose, collision capsules and a PoE
+    /// self-test.
     Check(check::Args),
     /// End-effector pose for joint values.
     Fk(fk::Args),
