@@ -6,24 +6,15 @@
 //! hint, never a panic. Models read in place from `../shared/robots/menagerie` are skipped, with a
 //! message, when that folder is absent.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Output;
 
-use assert_cmd::Command;
+mod common;
+
+use common::{repo, stderr, stdout, trajopt};
 use serde_json::Value;
 
 const TOL: f64 = 1e-12;
-
-fn manifest_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The `trajopt` binary, run from the repository root so that model paths are relative to it.
-fn trajopt() -> Command {
-    let mut cmd = Command::cargo_bin("trajopt").expect("the trajopt binary is built");
-    cmd.current_dir(manifest_dir());
-    cmd
-}
 
 fn run_check(args: &[&str]) -> Output {
     trajopt()
@@ -31,14 +22,6 @@ fn run_check(args: &[&str]) -> Output {
         .args(args)
         .output()
         .expect("trajopt runs")
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
 /// `trajopt check ROBOT [extra…] --json`, which must succeed; its stdout parsed as one JSON value.
@@ -87,7 +70,7 @@ fn check_fails_at_line(file: &str, line: u32) -> String {
 /// A Menagerie model's path relative to the repo root, or `None` (with a message) when absent.
 fn menagerie(name: &str) -> Option<String> {
     let rel = format!("../shared/robots/menagerie/{name}");
-    if manifest_dir().join(&rel).is_file() {
+    if repo("").join(&rel).is_file() {
         Some(rel)
     } else {
         eprintln!("skipped: {rel} is absent");
@@ -497,6 +480,6 @@ fn bad_model_files_exist_where_the_tests_expect_them() {
         "tests/models/urdf/bad/missing_link.urdf",
         "tests/models/urdf/bad/revolute_no_limit.urdf",
     ] {
-        assert!(Path::new(&manifest_dir().join(file)).is_file(), "{file}");
+        assert!(Path::new(&repo("").join(file)).is_file(), "{file}");
     }
 }

@@ -5,25 +5,15 @@
 //! with code 2 and a message on stderr, never a panic.
 
 use std::io::Write as _;
-use std::path::PathBuf;
 use std::process::Output;
 
-use assert_cmd::Command;
+mod common;
+
+use common::{repo, stderr, stdout, trajopt};
 use serde_json::Value;
 
 const TOL: f64 = 1e-9;
 const FR3: &str = "robots/fr3v2.xml";
-
-fn manifest_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The `trajopt` binary, run from the repository root so that model paths are relative to it.
-fn trajopt() -> Command {
-    let mut cmd = Command::cargo_bin("trajopt").expect("the trajopt binary is built");
-    cmd.current_dir(manifest_dir());
-    cmd
-}
 
 fn run_fk(args: &[&str]) -> Output {
     trajopt()
@@ -31,14 +21,6 @@ fn run_fk(args: &[&str]) -> Output {
         .args(args)
         .output()
         .expect("trajopt runs")
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
 /// `trajopt fk ARGS… --json`, which must succeed; its stdout parsed as JSON.
@@ -93,7 +75,7 @@ struct Sample {
 
 /// The FR3 v2 reference: its random samples and its `home` keyframe.
 fn fr3_reference() -> (Vec<Sample>, Sample) {
-    let path = manifest_dir().join("tests/fixtures/fk/robots_fr3v2.json");
+    let path = repo("").join("tests/fixtures/fk/robots_fr3v2.json");
     let text = std::fs::read_to_string(&path).expect("fixture readable");
     let json: Value = serde_json::from_str(&text).expect("fixture is JSON");
     let sample = |v: &Value| Sample {

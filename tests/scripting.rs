@@ -1,27 +1,15 @@
 //! Scripting: `--set` overrides, several problems in one `solve` (in parallel with `-j`), JSON
 //! Lines, and `trajopt sweep`.
 
-use std::path::{Path, PathBuf};
-use std::process::Output;
+use std::path::Path;
 
-use assert_cmd::Command;
+mod common;
+
+use common::run;
 use serde_json::Value;
 
 const REFERENCE: &str = "problems/fr3v2_pick_place.toml";
 const ON_PATH: &str = "tests/problems/fr3v2_obstacle_on_path.toml";
-
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
-
-fn trajopt(args: &[&str]) -> Output {
-    Command::cargo_bin("trajopt")
-        .expect("the trajopt binary")
-        .current_dir(repo(""))
-        .args(args)
-        .output()
-        .expect("trajopt runs")
-}
 
 fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
@@ -47,7 +35,7 @@ fn deterministic_files(dir: &Path) -> Vec<Vec<u8>> {
 fn set_overrides_a_nested_value_and_is_type_checked() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("run");
-    let o = trajopt(&[
+    let o = run(&[
         "solve",
         REFERENCE,
         "-q",
@@ -89,7 +77,7 @@ fn bad_overrides_exit_2_naming_the_key_and_write_nothing() {
         ("obstacles.0.radius=big", "obstacles[0].radius"),
         ("scp.lam_vc", "KEY=VALUE"),
     ] {
-        let o = trajopt(&[
+        let o = run(&[
             "solve",
             REFERENCE,
             "-q",
@@ -114,7 +102,7 @@ fn parallel_batches_give_the_same_bytes_as_sequential_ones_in_input_order() {
     let tmp = tempfile::tempdir().unwrap();
     let (seq, par) = (tmp.path().join("seq"), tmp.path().join("par"));
     let lines = |dir: &Path, jobs: &str| {
-        let o = trajopt(&[
+        let o = run(&[
             "solve",
             REFERENCE,
             ON_PATH,
@@ -150,7 +138,7 @@ fn a_bad_problem_in_a_batch_is_reported_and_the_others_still_run() {
     let bad = tmp.path().join("bad.toml");
     std::fs::write(&bad, "name = 3\n").unwrap();
     let out = tmp.path().join("out");
-    let o = trajopt(&[
+    let o = run(&[
         "solve",
         ON_PATH,
         bad.to_str().unwrap(),
@@ -175,7 +163,7 @@ fn a_bad_problem_in_a_batch_is_reported_and_the_others_still_run() {
 fn sweep_runs_the_grid_product_into_numbered_folders() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("sweep");
-    let o = trajopt(&[
+    let o = run(&[
         "sweep",
         ON_PATH,
         "--grid",

@@ -9,32 +9,12 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 use std::sync::OnceLock;
 
-use assert_cmd::Command;
+mod common;
+
+use common::{repo, run, stderr, stdout};
 use serde_json::Value;
 
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
-
 const REFERENCE: &str = "problems/fr3v2_pick_place.toml";
-
-/// `trajopt <args>`, run from the repository root.
-fn trajopt(args: &[&str]) -> Output {
-    Command::cargo_bin("trajopt")
-        .expect("the trajopt binary")
-        .current_dir(repo(""))
-        .args(args)
-        .output()
-        .expect("trajopt runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// Exit code, with both streams in the message if it is not `expected`.
 fn assert_exit(o: &Output, expected: i32) {
@@ -92,7 +72,7 @@ fn solve_into(problem: &Path, dir: PathBuf, tmp: Option<tempfile::TempDir>, extr
         dir.to_str().unwrap(),
     ];
     args.extend_from_slice(extra);
-    let output = trajopt(&args);
+    let output = run(&args);
     Run {
         _tmp: tmp,
         dir,
@@ -318,7 +298,7 @@ fn reference_trajectory_rechecked_from_the_csv() {
     let tmp = tempfile::tempdir().unwrap();
     let q_file = tmp.path().join("q.txt");
     std::fs::write(&q_file, lines.join("\n") + "\n").unwrap();
-    let fk = trajopt(&[
+    let fk = common::run(&[
         "fk",
         "robots/fr3v2.xml",
         "--ee",
@@ -498,7 +478,7 @@ fn line_of(text: &str, needle: &str) -> usize {
 fn rejected(path: &Path, key: &str, line: Option<usize>, message: &str) -> String {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("out");
-    let o = trajopt(&["solve", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let o = run(&["solve", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert_exit(&o, 2);
     assert!(!out.exists(), "{} was created", out.display());
     let err = stderr(&o);
@@ -594,7 +574,7 @@ fn missing_problem_file_exits_2() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("absent.toml");
     let out = dir.path().join("out");
-    let o = trajopt(&["solve", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let o = run(&["solve", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert_exit(&o, 2);
     assert!(!out.exists());
     assert!(stderr(&o).contains("absent.toml"), "{}", stderr(&o));
