@@ -66,7 +66,7 @@ pub fn solve(
         subproblem.assemble(&disc, &z, &lin);
         record.ms_assemble = ms(t);
         let t = Instant::now();
-        let step = subproblem.solve(&z, &scales, &weights);
+        let step = subproblem.solve(&disc, &z, &lin, &scales, &weights);
         record.ms_clarabel = ms(t);
         record.clarabel_status = step.status.clone();
         record.clarabel_iterations = step.iterations;

@@ -49,6 +49,11 @@ pub struct ScpSettings {
     /// exactly through its node configurations before judging it (second-order correction).
     /// Default true.
     pub second_order_correction: bool,
+    /// Path and node rows whose constraint is further than this inside its bound (m, rad, rad/s;
+    /// cos-angle units for orientation windows) are left out of the subproblem, and brought
+    /// back as soon as a solution would violate their linearisation: it changes the size of
+    /// the subproblem, not its solution. Default 0.1.
+    pub screen_threshold: f64,
     /// Clarabel iteration limit per subproblem. Default 100.
     pub clarabel_max_iterations: u32,
 }
@@ -73,6 +78,7 @@ impl Default for ScpSettings {
             interior_samples: 0,
             quadrature_points: 8,
             second_order_correction: true,
+            screen_threshold: 0.1,
             clarabel_max_iterations: 100,
         }
     }
@@ -99,6 +105,7 @@ impl ScpSettings {
         for (name, value) in [
             ("margin_distance", self.margin_distance),
             ("margin_angle", self.margin_angle),
+            ("screen_threshold", self.screen_threshold),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(format!("scp.{name} = {value}: must be a finite number ≥ 0"));

@@ -11,7 +11,14 @@
 //!             box bounds on q, q̇, τ at nodes; h_min ≤ h ≤ h_max; Σ h ≤ T_max
 //! ```
 //!
-//! Rows and columns come in the same order every iteration, so the sparsity pattern is fixed.
+//! Most linearised path rows belong to constraints far from their bounds (link pairs tens of
+//! centimetres apart, joints far from their limits). They are screened out ([`Screen`]): a
+//! row is carried only while its constraint is within `screen_threshold` of its bound, and a
+//! solution that would violate the linearisation of a row left out is solved again with that
+//! row. The subproblem's solution is therefore the one of the full subproblem (a relaxation
+//! whose optimum satisfies every dropped row is optimal for the full one), from a KKT system a
+//! fraction of the size. Rows and columns come in the same order every time, so the sparsity
+//! pattern changes only when the screened set does.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -20,9 +27,13 @@ use clarabel::solver::{
 
 use super::ScpSettings;
 use super::constraints::PathConstraint;
-use super::discretize::{Discretizer, Linearization, RowCoefficients};
+use super::discretize::{Discretizer, Linearization, NodeRow, PathRow, RowCoefficients};
 use super::layout::Layout;
 use super::sparse::{Pattern, Triplets};
+
+/// How far (in the row's own units) a solution may violate the linearisation of a screened-out
+/// row before the row is brought back: well below every feasibility tolerance of the SCP loop.
+const SCREEN_TOLERANCE: f64 = 1e-7;
 
 /// An affine expression `constant + Σ coefficient · variable`, as (constant, [(variable, coefficient)]).
 type AffineTerm = (f64, Vec<(usize, f64)>);
@@ -59,27 +70,69 @@ pub struct Step {
     pub trust_step: f64,
     pub status: String,
     pub solved: bool,
+    /// Clarabel iterations, summed over the solves the screening needed.
     pub iterations: u32,
 }
 
-/// Builds and solves subproblems of one problem; keeps the fixed sparsity pattern.
+/// A velocity limit over one interval, enforced exactly by a cone (see
+/// [`Subproblem::velocity_polynomial`]).
+#[derive(Clone, Copy, Debug)]
+struct VelocityRow {
+    interval: usize,
+    joint: usize,
+    /// q̇_max (> 0).
+    limit: f64,
+    /// +1 for the upper limit, −1 for the lower.
+    side: f64,
+}
+
+/// Which path rows and node rows the subproblem carries (true) or leaves out (false).
+#[derive(Clone, Debug, Default)]
+struct Screen {
+    path: Vec<bool>,
+    nodes: Vec<bool>,
+}
+
+impl Screen {
+    /// Carries every row whose constraint is within `threshold` of its bound.
+    fn near_bounds(lin: &Linearization, threshold: f64) -> Self {
+        Screen {
+            path: lin.path.iter().map(|r| r.value > -threshold).collect(),
+            nodes: lin.nodes.iter().map(|r| r.value > -threshold).collect(),
+        }
+    }
+}
+
+/// Builds and solves subproblems of one problem.
 pub struct Subproblem {
     layout: Layout,
-    n_vars: usize,
+    /// Virtual controls ν⁺, ν⁻: two per interval and state component.
     vc_base: usize,
-    buffer_base: usize,
+    /// CTCS budget buffers, one per group and interval.
     ctcs_base: usize,
+    /// Waypoint buffers, one per waypoint.
     waypoint_base: usize,
-    /// First of the SOS multipliers t ≥ 0, one per velocity row.
+    /// Buffers of the carried path rows, then of the carried node rows.
+    buffer_base: usize,
+    /// The SOS multipliers t ≥ 0 of the carried velocity cones, after the buffers.
     sos_base: usize,
-    /// Velocity rows: (path row index, interval, joint, limit, side +1 upper / −1 lower).
-    velocity_rows: Vec<(usize, usize, usize, f64, f64)>,
+    n_vars: usize,
+    /// Per path row: the velocity limit it stands for, if it is one.
+    velocity: Vec<Option<VelocityRow>>,
     inv_inertia: Vec<f64>,
+    screen_threshold: f64,
+    screen: Screen,
+    /// Buffer variable of each carried path row / node row.
+    path_buffer: Vec<Option<usize>>,
+    node_buffer: Vec<Option<usize>>,
+    /// SOS multiplier of each carried velocity row, by path row.
+    sos_variable: Vec<Option<usize>>,
     a: Triplets,
     a_pattern: Option<Pattern>,
     b: Vec<f64>,
     n_zero: usize,
     n_nonneg: usize,
+    n_velocity_cones: usize,
     max_iterations: u32,
     epsilon: f64,
     margin: f64,
@@ -91,45 +144,55 @@ impl Subproblem {
     pub fn new(disc: &Discretizer, settings: &ScpSettings, start: &[f64]) -> Self {
         let layout = disc.layout;
         let vc_base = layout.n_trajectory();
-        let buffer_base = vc_base + 2 * layout.n_intervals() * 2 * layout.nq;
-        let ctcs_base = buffer_base + disc.instances.len() + disc.node_instances.len();
+        let ctcs_base = vc_base + 2 * layout.n_intervals() * 2 * layout.nq;
         let waypoint_base = ctcs_base + layout.n_groups * layout.n_intervals();
-        let sos_base = waypoint_base + disc.problem.waypoints.len();
+        let buffer_base = waypoint_base + disc.problem.waypoints.len();
         // Velocity limits get an exact cone instead of a worst-point row (see `velocity_cone`).
-        let velocity_rows: Vec<(usize, usize, usize, f64, f64)> = disc
+        let velocity = disc
             .instances
             .iter()
-            .enumerate()
-            .filter_map(|(r, &(k, c, _))| match disc.constraints[c] {
-                PathConstraint::VelocityUpper { joint, bound } => Some((r, k, joint, bound, 1.0)),
-                PathConstraint::VelocityLower { joint, bound } => Some((r, k, joint, -bound, -1.0)),
+            .map(|&(interval, c, _)| match disc.constraints[c] {
+                PathConstraint::VelocityUpper { joint, bound } => Some(VelocityRow {
+                    interval,
+                    joint,
+                    limit: bound,
+                    side: 1.0,
+                }),
+                PathConstraint::VelocityLower { joint, bound } => Some(VelocityRow {
+                    interval,
+                    joint,
+                    limit: -bound,
+                    side: -1.0,
+                }),
                 _ => None,
             })
             .collect();
         Subproblem {
             layout,
-            n_vars: sos_base + velocity_rows.len(),
-            sos_base,
-            velocity_rows,
             vc_base,
-            buffer_base,
             ctcs_base,
             waypoint_base,
+            buffer_base,
+            sos_base: buffer_base,
+            n_vars: buffer_base,
+            velocity,
+            inv_inertia: disc.problem.inertia.iter().map(|i| 1.0 / i).collect(),
+            screen_threshold: settings.screen_threshold,
+            screen: Screen::default(),
+            path_buffer: Vec::new(),
+            node_buffer: Vec::new(),
+            sos_variable: Vec::new(),
             a: Triplets::default(),
             a_pattern: None,
             b: Vec::new(),
             n_zero: 0,
             n_nonneg: 0,
+            n_velocity_cones: 0,
             max_iterations: settings.clarabel_max_iterations,
             epsilon: settings.ctcs_epsilon,
             margin: settings.margin_distance,
             start: start.to_vec(),
-            inv_inertia: disc.problem.inertia.iter().map(|i| 1.0 / i).collect(),
         }
-    }
-
-    fn layout_waypoints(&self) -> usize {
-        self.sos_base - self.waypoint_base
     }
 
     /// The CTCS budget ε per interval.
@@ -142,8 +205,27 @@ impl Subproblem {
         tolerance - self.margin.min(0.1 * tolerance)
     }
 
-    /// Fills A and b for the reference z̄ and its linearisation.
+    /// Screens the rows at the reference z̄ and fills A and b from its linearisation.
     pub fn assemble(&mut self, disc: &Discretizer, z: &[f64], lin: &Linearization) {
+        self.screen = Screen::near_bounds(lin, self.screen_threshold);
+        self.build(disc, z, lin);
+    }
+
+    /// Numbers the variables of the carried rows, then fills A and b.
+    fn build(&mut self, disc: &Discretizer, z: &[f64], lin: &Linearization) {
+        let mut next = self.buffer_base;
+        self.path_buffer = number(&self.screen.path, &mut next);
+        self.node_buffer = number(&self.screen.nodes, &mut next);
+        self.sos_base = next;
+        let cones: Vec<bool> = (self.velocity.iter().zip(&self.screen.path))
+            .map(|(v, &carried)| v.is_some() && carried)
+            .collect();
+        self.sos_variable = number(&cones, &mut next);
+        self.n_vars = next;
+        self.fill(disc, z, lin);
+    }
+
+    fn fill(&mut self, disc: &Discretizer, z: &[f64], lin: &Linearization) {
         let l = self.layout;
         let n = l.nq;
         let problem = disc.problem;
@@ -199,37 +281,23 @@ impl Subproblem {
         let fractions: Vec<(usize, f64)> = (0..l.n_intervals()).map(|k| (l.r(k), 1.0)).collect();
         self.row(&fractions, 1.0);
         self.n_zero = self.b.len();
-        // Inequalities Ax ≤ b: path rows, CTCS increments, boxes, non-negative slacks.
+        // Inequalities Ax ≤ b: carried path and node rows, CTCS increments, boxes, slacks ≥ 0.
         for (r, row) in lin.path.iter().enumerate() {
-            if matches!(
-                disc.constraints[row.constraint],
-                PathConstraint::VelocityUpper { .. } | PathConstraint::VelocityLower { .. }
-            ) {
+            let Some(buffer) = self.path_buffer[r].filter(|_| self.velocity[r].is_none()) else {
                 continue;
-            }
-            let mut cols = Vec::with_capacity(4 * n + 2);
-            match disc.constraints[row.constraint].single_joint() {
-                Some(j) => cols.extend(single_joint_coefficients(
-                    &l,
-                    row.interval,
-                    j,
-                    &row.coefficients,
-                )),
-                None => push_coefficients(&mut cols, &l, row.interval, &row.coefficients),
-            }
+            };
+            let mut cols = path_row_terms(disc, row);
             let linear_at_reference: f64 = cols.iter().map(|&(c, v)| v * z[c]).sum();
-            cols.push((self.buffer_base + r, -1.0));
+            cols.push((buffer, -1.0));
             self.row(&cols, linear_at_reference - row.value);
         }
         for (r, row) in lin.nodes.iter().enumerate() {
-            let mut cols = Vec::with_capacity(2 * n + 1);
-            for j in 0..n {
-                cols.push((l.q(row.node, j), row.grad_q[j]));
-                cols.push((l.w(row.node, j), row.grad_w[j]));
-            }
-            cols.push((l.t_final(), row.grad_t));
+            let Some(buffer) = self.node_buffer[r] else {
+                continue;
+            };
+            let mut cols = node_row_terms(&l, row);
             let linear_at_reference: f64 = cols.iter().map(|&(c, v)| v * z[c]).sum();
-            cols.push((self.buffer_base + lin.path.len() + r, -1.0));
+            cols.push((buffer, -1.0));
             self.row(&cols, linear_at_reference - row.value);
         }
         for g in 0..l.n_groups {
@@ -288,27 +356,28 @@ impl Subproblem {
                 self.row(&cols, at.position[axis] - jq - waypoint.position[axis]);
             }
         }
-        for i in 0..self.velocity_rows.len() {
-            self.velocity_cone(i, z);
+        self.n_velocity_cones = 0;
+        for r in 0..self.velocity.len() {
+            if let (Some(velocity), Some(t), Some(buffer)) =
+                (self.velocity[r], self.sos_variable[r], self.path_buffer[r])
+            {
+                self.velocity_cone(velocity, t, buffer, z);
+                self.n_velocity_cones += 1;
+            }
         }
     }
 
     /// Velocity limit over a whole interval, exactly. With first-order-hold torque the scaled
     /// velocity w(σ) = w₀ + r I⁻¹ (a₀ σ + (a₁ − a₀) σ²/2) is a quadratic, so
-    /// `p(σ) = T q̇_max − s·w(σ) = α + βσ + γσ²` (s = ±1 the side) must be ≥ 0 on [0, 1]. By
-    /// Lukács' theorem that holds iff `p = [1 σ] X [1 σ]ᵀ + t σ(1 − σ)` with X ⪰ 0 and t ≥ 0,
-    /// i.e. X₁₁ = α, 2X₁₂ = β − t, X₂₂ = γ + t: one 3-dimensional second-order cone
-    /// `‖(2X₁₂, X₁₁ − X₂₂)‖ ≤ X₁₁ + X₂₂`. The buffer b relaxes α (in units of w, so a violation
-    /// of q̇ costs T times as much), and the products r·a are linearised at the reference.
-    fn velocity_cone(&mut self, i: usize, z: &[f64]) {
+    /// `p(σ) = T q̇_max − s·w(σ) = α + βσ + γσ²` (s = ±1 the side) must be ≥ 0 on [0, 1];
+    /// returns α, β, γ, with the products r·a linearised at the reference.
+    fn velocity_polynomial(&self, v: VelocityRow, z: &[f64]) -> [AffineTerm; 3] {
         let l = self.layout;
-        let (row, k, j, limit, side) = self.velocity_rows[i];
+        let (k, j, side) = (v.interval, v.joint, v.side);
         let m = self.inv_inertia[j];
-        let (w0, a0, a1, r, t_final) = (l.w(k, j), l.a(k, j), l.a(k + 1, j), l.r(k), l.t_final());
+        let (w0, a0, a1, r) = (l.w(k, j), l.a(k, j), l.a(k + 1, j), l.r(k));
         let (r_ref, a0_ref, a1_ref) = (z[r], z[a0], z[a1]);
-        let (buffer, t) = (self.buffer_base + row, self.sos_base + i);
-        // Each cone entry as (constant, [(variable, coefficient)]).
-        let alpha = (0.0, vec![(t_final, limit), (w0, -side), (buffer, 1.0)]);
+        let alpha = (0.0, vec![(l.t_final(), v.limit), (w0, -side)]);
         // β = −s m (r̄ a₀ + ā₀ (r − r̄))
         let beta = (
             side * m * a0_ref * r_ref,
@@ -324,6 +393,16 @@ impl Subproblem {
                 (r, -side * 0.5 * m * da),
             ],
         );
+        [alpha, beta, gamma]
+    }
+
+    /// By Lukács' theorem p ≥ 0 on [0, 1] iff `p = [1 σ] X [1 σ]ᵀ + t σ(1 − σ)` with X ⪰ 0 and
+    /// t ≥ 0, i.e. X₁₁ = α, 2X₁₂ = β − t, X₂₂ = γ + t: one 3-dimensional second-order cone
+    /// `‖(2X₁₂, X₁₁ − X₂₂)‖ ≤ X₁₁ + X₂₂`. The buffer b relaxes α (in units of w, so a violation
+    /// of q̇ costs T times as much).
+    fn velocity_cone(&mut self, v: VelocityRow, t: usize, buffer: usize, z: &[f64]) {
+        let [mut alpha, beta, gamma] = self.velocity_polynomial(v, z);
+        alpha.1.push((buffer, 1.0));
         // s₀ = α + γ + t, s₁ = β − t, s₂ = α − γ − t; Clarabel wants s = rhs − A x.
         let combine = |parts: &[(&AffineTerm, f64)], t_coef: f64| {
             let constant: f64 = parts.iter().map(|(p, w)| p.0 * w).sum();
@@ -370,8 +449,83 @@ impl Subproblem {
         self.b.push(rhs);
     }
 
-    /// Solves the assembled subproblem around z̄.
-    pub fn solve(&mut self, z: &[f64], scales: &Scales, weights: &Weights) -> Step {
+    /// Brings back every screened-out row whose linearisation `x` violates; true if any.
+    fn carry_violated(
+        &mut self,
+        disc: &Discretizer,
+        z: &[f64],
+        lin: &Linearization,
+        x: &[f64],
+    ) -> bool {
+        let change =
+            |terms: &[(usize, f64)]| -> f64 { terms.iter().map(|&(c, v)| v * (x[c] - z[c])).sum() };
+        let mut added = false;
+        for (r, row) in lin.path.iter().enumerate() {
+            if self.screen.path[r] {
+                continue;
+            }
+            let violated = match self.velocity[r] {
+                Some(v) => {
+                    let [alpha, beta, gamma] =
+                        self.velocity_polynomial(v, z).map(|(constant, terms)| {
+                            constant + terms.iter().map(|&(c, v)| v * x[c]).sum::<f64>()
+                        });
+                    minimum_on_unit_interval(alpha, beta, gamma) < -SCREEN_TOLERANCE
+                }
+                None => row.value + change(&path_row_terms(disc, row)) > SCREEN_TOLERANCE,
+            };
+            if violated {
+                self.screen.path[r] = true;
+                added = true;
+            }
+        }
+        for (r, row) in lin.nodes.iter().enumerate() {
+            if !self.screen.nodes[r]
+                && row.value + change(&node_row_terms(&self.layout, row)) > SCREEN_TOLERANCE
+            {
+                self.screen.nodes[r] = true;
+                added = true;
+            }
+        }
+        added
+    }
+
+    /// Solves the assembled subproblem around z̄, bringing back screened-out rows the solution
+    /// violates until it violates none.
+    pub fn solve(
+        &mut self,
+        disc: &Discretizer,
+        z: &[f64],
+        lin: &Linearization,
+        scales: &Scales,
+        weights: &Weights,
+    ) -> Step {
+        let mut iterations = 0;
+        loop {
+            let solved = self.solve_carried(z, scales, weights);
+            iterations += solved.iterations;
+            let Some(x) = solved.x else {
+                return Step {
+                    z: z.to_vec(),
+                    model_merit: f64::INFINITY,
+                    virtual_control: 0.0,
+                    buffer: 0.0,
+                    trust_step: 0.0,
+                    status: solved.status,
+                    solved: false,
+                    iterations,
+                };
+            };
+            if self.carry_violated(disc, z, lin, &x) {
+                self.build(disc, z, lin);
+                continue;
+            }
+            return self.step(z, &x, scales, weights, solved.status, iterations);
+        }
+    }
+
+    /// One Clarabel solve of the rows carried now.
+    fn solve_carried(&mut self, z: &[f64], scales: &Scales, weights: &Weights) -> Solved {
         let l = self.layout;
         let n_rows = self.b.len();
         if self.a_pattern.as_ref().is_none_or(|p| !p.matches(&self.a)) {
@@ -399,7 +553,7 @@ impl Subproblem {
                 c[vc + 1] = weights.virtual_control / scales.state[i];
             }
         }
-        for v in c.iter_mut().take(self.sos_base).skip(self.buffer_base) {
+        for v in c.iter_mut().take(self.sos_base).skip(self.ctcs_base) {
             *v = weights.buffer;
         }
         let p = diagonal(&p_diag);
@@ -407,14 +561,13 @@ impl Subproblem {
             SupportedConeT::ZeroConeT(self.n_zero),
             SupportedConeT::NonnegativeConeT(self.n_nonneg),
         ];
-        let n_soc = self.layout_waypoints();
         cones.extend(std::iter::repeat_n(
             SupportedConeT::SecondOrderConeT(4),
-            n_soc,
+            self.buffer_base - self.waypoint_base,
         ));
         cones.extend(std::iter::repeat_n(
             SupportedConeT::SecondOrderConeT(3),
-            self.velocity_rows.len(),
+            self.n_velocity_cones,
         ));
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
@@ -423,14 +576,9 @@ impl Subproblem {
             // Refinement doubled the time per solve without changing a single SCP step here.
             .iterative_refinement_enable(false)
             .build();
-        let failed = |status: &str| Step {
-            z: z.to_vec(),
-            model_merit: f64::INFINITY,
-            virtual_control: 0.0,
-            buffer: 0.0,
-            trust_step: 0.0,
+        let failed = |status: &str| Solved {
+            x: None,
             status: status.to_string(),
-            solved: false,
             iterations: 0,
         };
         let Ok(settings) = settings else {
@@ -441,17 +589,28 @@ impl Subproblem {
         };
         solver.solve();
         let solution = &solver.solution;
-        let status = format!("{:?}", solution.status);
         let solved = matches!(
             solution.status,
             SolverStatus::Solved | SolverStatus::AlmostSolved
         );
-        if !solved {
-            let mut step = failed(&status);
-            step.iterations = solution.iterations;
-            return step;
+        Solved {
+            x: solved.then(|| solution.x.clone()),
+            status: format!("{:?}", solution.status),
+            iterations: solution.iterations,
         }
-        let x = &solution.x;
+    }
+
+    /// The step to the solution `x` of the subproblem around `z`.
+    fn step(
+        &self,
+        z: &[f64],
+        x: &[f64],
+        scales: &Scales,
+        weights: &Weights,
+        status: String,
+        iterations: u32,
+    ) -> Step {
+        let l = self.layout;
         let candidate = x[..l.n_trajectory()].to_vec();
         let mut virtual_control = 0.0;
         for k in 0..l.n_intervals() {
@@ -460,7 +619,7 @@ impl Subproblem {
                 virtual_control += (x[vc].max(0.0) + x[vc + 1].max(0.0)) / scales.state[i];
             }
         }
-        let buffer: f64 = x[self.buffer_base..self.sos_base]
+        let buffer: f64 = x[self.ctcs_base..self.sos_base]
             .iter()
             .map(|b| b.max(0.0))
             .sum();
@@ -483,9 +642,64 @@ impl Subproblem {
             trust_step,
             status,
             solved: true,
-            iterations: solution.iterations,
+            iterations,
         }
     }
+}
+
+/// One Clarabel solve: the primal solution if it solved.
+struct Solved {
+    x: Option<Vec<f64>>,
+    status: String,
+    iterations: u32,
+}
+
+/// Consecutive variable indices from `next` on for the carried entries.
+fn number(carried: &[bool], next: &mut usize) -> Vec<Option<usize>> {
+    carried
+        .iter()
+        .map(|&c| {
+            c.then(|| {
+                *next += 1;
+                *next - 1
+            })
+        })
+        .collect()
+}
+
+/// min over σ ∈ [0, 1] of α + βσ + γσ².
+fn minimum_on_unit_interval(alpha: f64, beta: f64, gamma: f64) -> f64 {
+    let ends = alpha.min(alpha + beta + gamma);
+    let vertex = -beta / (2.0 * gamma);
+    if gamma > 0.0 && vertex > 0.0 && vertex < 1.0 {
+        ends.min(alpha + 0.5 * beta * vertex)
+    } else {
+        ends
+    }
+}
+
+/// The linearisation `∂g/∂x` of a path row on its interval's variables.
+fn path_row_terms(disc: &Discretizer, row: &PathRow) -> Vec<(usize, f64)> {
+    let l = &disc.layout;
+    match disc.constraints[row.constraint].single_joint() {
+        Some(j) => single_joint_coefficients(l, row.interval, j, &row.coefficients).to_vec(),
+        None => {
+            let mut cols = Vec::with_capacity(4 * l.nq + 3);
+            push_coefficients(&mut cols, l, row.interval, &row.coefficients);
+            cols
+        }
+    }
+}
+
+/// The linearisation of a node row on its node's q, w and the final time.
+fn node_row_terms(l: &Layout, row: &NodeRow) -> Vec<(usize, f64)> {
+    let mut cols = Vec::with_capacity(2 * l.nq + 2);
+    for j in 0..l.nq {
+        cols.push((l.q(row.node, j), row.grad_q[j]));
+        cols.push((l.w(row.node, j), row.grad_w[j]));
+    }
+    cols.push((l.t_final(), row.grad_t));
+    cols
 }
 
 /// The entries of a full row on interval k's variables.
@@ -521,4 +735,97 @@ fn single_joint_coefficients(
 fn diagonal(values: &[f64]) -> CscMatrix<f64> {
     let n = values.len();
     CscMatrix::new(n, n, (0..=n).collect(), (0..n).collect(), values.to_vec())
+}
+
+#[cfg(test)]
+mod tests {
+    //! The screened subproblem against the full one, on the reference problem at its initial
+    //! guess (where many rows are violated or close) and after one step.
+
+    use std::path::Path;
+
+    use super::*;
+    use crate::problem::Problem;
+
+    fn reference() -> (Problem, ScpSettings) {
+        crate::problem::load(Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/problems/fr3v2_pick_place.toml"
+        )))
+        .unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// The step from z with rows screened at `threshold`, and the rows of its last solve.
+    fn step_at(
+        problem: &Problem,
+        settings: &ScpSettings,
+        z: &[f64],
+        threshold: f64,
+    ) -> (Step, usize) {
+        let settings = ScpSettings {
+            screen_threshold: threshold,
+            ..settings.clone()
+        };
+        let disc = Discretizer::new(problem, &settings);
+        let lin = disc.linearize(z);
+        let start: Vec<f64> = z[disc.layout.node(0)][..disc.layout.nq].to_vec();
+        let mut sub = Subproblem::new(&disc, &settings, &start);
+        let scales = super::super::scales(problem, &disc.layout, z);
+        let weights = Weights {
+            cost: settings.lam_cost,
+            virtual_control: settings.lam_vc,
+            buffer: settings.lam_vb,
+            trust: settings.trust_weight,
+        };
+        sub.assemble(&disc, z, &lin);
+        let step = sub.solve(&disc, z, &lin, &scales, &weights);
+        assert!(step.solved, "{}", step.status);
+        (step, sub.b.len())
+    }
+
+    #[test]
+    fn screening_changes_the_size_not_the_solution() {
+        let (problem, settings) = reference();
+        let disc = Discretizer::new(&problem, &settings);
+        let guess = super::super::init::initial_guess(&problem, &disc.layout);
+        let (full, full_rows) = step_at(&problem, &settings, &guess.z, 1e9);
+        let (stepped, _) = step_at(&problem, &settings, &guess.z, settings.screen_threshold);
+        // Twice: from the guess, and from the first step (a trajectory with other rows near).
+        for z in [guess.z.clone(), stepped.z.clone()] {
+            let (full, full_rows) = if z == guess.z {
+                (full.clone(), full_rows)
+            } else {
+                step_at(&problem, &settings, &z, 1e9)
+            };
+            // The default screen, only the violated rows, and none at first: then every row that
+            // binds has to be brought back by the check.
+            for threshold in [settings.screen_threshold, 0.0, -1e9] {
+                let (screened, rows) = step_at(&problem, &settings, &z, threshold);
+                assert!(rows < full_rows / 2, "{rows} of {full_rows} rows carried");
+                // In the trust region's units (a = T² τ is in the hundreds).
+                let scales = super::super::scales(&problem, &disc.layout, &z);
+                let worst = (screened.z.iter().zip(&full.z).zip(&scales.trajectory))
+                    .map(|((a, b), s)| (a - b).abs() / s.max(1.0))
+                    .fold(0.0, f64::max);
+                assert!(
+                    worst < 1e-6,
+                    "threshold {threshold}: z differs by {worst:.2e}"
+                );
+                // The full problem's hundreds of extra buffers each sit a solver tolerance above 0.
+                let merit = (screened.model_merit - full.model_merit).abs();
+                assert!(
+                    merit < 1e-5 * full.model_merit,
+                    "model merit differs by {merit:.2e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_velocity_polynomial_minimum_is_found_inside_and_at_the_ends() {
+        assert_eq!(minimum_on_unit_interval(1.0, -4.0, 4.0), 0.0);
+        assert_eq!(minimum_on_unit_interval(1.0, 1.0, 1.0), 1.0);
+        assert_eq!(minimum_on_unit_interval(1.0, -3.0, 1.0), -1.0);
+        assert_eq!(minimum_on_unit_interval(2.0, 1.0, -4.0), -1.0);
+    }
 }
