@@ -10,15 +10,14 @@ use nalgebra::{DMatrix, DVector};
 use super::layout::Layout;
 
 /// Replaces w and a of z by the consistent motion through z's node configurations for z's time
-/// fractions, clipped to the node boxes |w| ≤ T q̇_max, |a| ≤ T² τ_max. A joint whose system is
-/// singular keeps its values.
-pub fn make_consistent(
-    layout: &Layout,
-    z: &mut [f64],
-    inv_inertia: &[f64],
-    qd_max: &[f64],
-    tau_max: &[f64],
-) {
+/// fractions, with the torques clipped to the node boxes |a| ≤ T² τ_max. The velocities are not
+/// clipped: a velocity slightly over its limit is a path-constraint violation the merit weighs
+/// (the velocity rows cover the nodes), whereas clipping it would break the dynamics at two
+/// intervals and charge the small overshoot as virtual control, a hundred times dearer — it
+/// held the time-optimal descent, which rides the velocity limits, to half its steps. Torques
+/// have no path rows (they are linear between nodes), so their boxes stay exact. A joint whose
+/// system is singular keeps its values.
+pub fn make_consistent(layout: &Layout, z: &mut [f64], inv_inertia: &[f64], tau_max: &[f64]) {
     let t_final = z[layout.t_final()];
     let fractions: Vec<f64> = (0..layout.n_intervals()).map(|k| z[layout.r(k)]).collect();
     for j in 0..layout.nq {
@@ -26,9 +25,9 @@ pub fn make_consistent(
         let Some((w, a)) = consistent_motion(&q, &fractions, inv_inertia[j]) else {
             continue;
         };
-        let (w_max, a_max) = (qd_max[j] * t_final, tau_max[j] * t_final * t_final);
+        let a_max = tau_max[j] * t_final * t_final;
         for k in 0..layout.n_nodes {
-            z[layout.w(k, j)] = w[k].clamp(-w_max, w_max);
+            z[layout.w(k, j)] = w[k];
             z[layout.a(k, j)] = a[k].clamp(-a_max, a_max);
         }
     }

@@ -81,13 +81,11 @@ pub fn solve(
         let t = Instant::now();
         let mut candidate = step.z.clone();
         if settings.second_order_correction {
-            let limits = &problem.limits;
             correction::make_consistent(
                 &layout,
                 &mut candidate,
                 &inv_inertia,
-                &limits.qd_max,
-                &limits.tau_max,
+                &problem.limits.tau_max,
             );
         }
         let candidate_lin = disc.linearize(&candidate);

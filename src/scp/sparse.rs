@@ -1,5 +1,5 @@
-//! Sparse matrices with a fixed pattern: built from triplets in the same order every iteration,
-//! so the compressed-column structure is computed once and only the values change.
+//! Sparse matrices from triplets pushed in a deterministic order: the compressed-column
+//! structure is recomputed only when the triplets' coordinates change.
 
 use clarabel::algebra::CscMatrix;
 

@@ -17,8 +17,9 @@
 //! solution that would violate the linearisation of a row left out is solved again with that
 //! row. The subproblem's solution is therefore the one of the full subproblem (a relaxation
 //! whose optimum satisfies every dropped row is optimal for the full one), from a KKT system a
-//! fraction of the size. Rows and columns come in the same order every time, so the sparsity
-//! pattern changes only when the screened set does.
+//! fraction of the size. Exact zeros are left out of A as well (a constraint on a link does not
+//! involve the joints beyond it; where a CTCS integrand is zero, so is its gradient), so the
+//! sparsity pattern follows the trajectory, in a deterministic row and column order.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -441,10 +442,13 @@ impl Subproblem {
         self.row(&entries, flow - linear);
     }
 
+    /// Appends the row `Σ entries ≤ rhs` (or `=`, by its cone), without its zero entries.
     fn row(&mut self, entries: &[(usize, f64)], rhs: f64) {
         let r = self.b.len();
         for &(c, v) in entries {
-            self.a.push(r, c, v);
+            if v != 0.0 {
+                self.a.push(r, c, v);
+            }
         }
         self.b.push(rhs);
     }
@@ -731,7 +735,7 @@ fn single_joint_coefficients(
     ]
 }
 
-/// An upper-triangular (diagonal) CSC matrix; zero entries are kept so the pattern is fixed.
+/// The diagonal P as an upper-triangular CSC matrix.
 fn diagonal(values: &[f64]) -> CscMatrix<f64> {
     let n = values.len();
     CscMatrix::new(n, n, (0..=n).collect(), (0..n).collect(), values.to_vec())
