@@ -11,9 +11,9 @@
 //!             box bounds on q, q̇, τ at nodes; h_min ≤ h ≤ h_max; Σ h ≤ T_max
 //! ```
 //!
-//! Most linearised path rows belong to constraints far from their bounds (link pairs tens of
-//! centimetres apart, joints far from their limits). They are screened out ([`Screen`]): a
-//! row is carried only while its constraint is within `screen_threshold` of its bound, and a
+//! Most linearised path rows and node boxes belong to constraints far from their bounds (link
+//! pairs tens of centimetres apart, joints and torques far from their limits). They are
+//! screened out ([`Screen`]): a row is carried only while its constraint is within `screen_threshold` of its bound, and a
 //! solution that would violate the linearisation of a row left out is solved again with that
 //! row. The subproblem's solution is therefore the one of the full subproblem (a relaxation
 //! whose optimum satisfies every dropped row is optimal for the full one), from a KKT system a
@@ -31,6 +31,7 @@ use super::constraints::PathConstraint;
 use super::discretize::{Discretizer, Linearization, NodeRow, PathRow, RowCoefficients};
 use super::layout::Layout;
 use super::sparse::{Pattern, Triplets};
+use crate::problem::JointLimits;
 
 /// How far (in the row's own units) a solution may violate the linearisation of a screened-out
 /// row before the row is brought back: well below every feasibility tolerance of the SCP loop.
@@ -87,19 +88,113 @@ struct VelocityRow {
     side: f64,
 }
 
-/// Which path rows and node rows the subproblem carries (true) or leaves out (false).
+/// Which path rows, node rows and node boxes the subproblem carries (true) or leaves out.
 #[derive(Clone, Debug, Default)]
 struct Screen {
     path: Vec<bool>,
     nodes: Vec<bool>,
+    /// In [`NodeBox::all`] order.
+    boxes: Vec<bool>,
+}
+
+/// One side of a node's bound on q, q̇ or τ of one joint.
+#[derive(Clone, Copy, Debug)]
+struct NodeBox {
+    node: usize,
+    joint: usize,
+    quantity: BoxedQuantity,
+    /// +1 for the upper bound, −1 for the lower.
+    side: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum BoxedQuantity {
+    Position,
+    Velocity,
+    Torque,
+}
+
+impl NodeBox {
+    /// Every node box, node by node, joint by joint.
+    fn all(l: &Layout) -> Vec<NodeBox> {
+        let mut out = Vec::with_capacity(6 * l.n_nodes * l.nq);
+        for node in 0..l.n_nodes {
+            for joint in 0..l.nq {
+                for quantity in [
+                    BoxedQuantity::Position,
+                    BoxedQuantity::Velocity,
+                    BoxedQuantity::Torque,
+                ] {
+                    for side in [1.0, -1.0] {
+                        out.push(NodeBox {
+                            node,
+                            joint,
+                            quantity,
+                            side,
+                        });
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The row `Σ cols ≤ rhs` at the reference z̄. |q̇| ≤ q̇_max is |w| ≤ T q̇_max (linear);
+    /// |τ| ≤ τ_max is |a| ≤ T² τ_max, kept convex by the tangent T² ≥ 2T̄T − T̄² (exact at
+    /// T = T̄, inside otherwise).
+    fn row(&self, l: &Layout, limits: &JointLimits, z: &[f64]) -> ([(usize, f64); 2], f64) {
+        let (k, j, side) = (self.node, self.joint, self.side);
+        let t_ref = z[l.t_final()];
+        match self.quantity {
+            BoxedQuantity::Position => {
+                let bound = if side > 0.0 {
+                    limits.q_max[j]
+                } else {
+                    -limits.q_min[j]
+                };
+                ([(l.q(k, j), side), (l.t_final(), 0.0)], bound)
+            }
+            BoxedQuantity::Velocity => ([(l.w(k, j), side), (l.t_final(), -limits.qd_max[j])], 0.0),
+            BoxedQuantity::Torque => {
+                let tau = limits.tau_max[j];
+                (
+                    [(l.a(k, j), side), (l.t_final(), -2.0 * t_ref * tau)],
+                    -t_ref * t_ref * tau,
+                )
+            }
+        }
+    }
+
+    /// How far inside its bound z̄ is, in the bound's own units (rad, rad/s, N·m).
+    fn value(&self, l: &Layout, limits: &JointLimits, z: &[f64]) -> f64 {
+        let (cols, rhs) = self.row(l, limits, z);
+        let excess = cols.iter().map(|&(c, v)| v * z[c]).sum::<f64>() - rhs;
+        let t_ref = z[l.t_final()];
+        match self.quantity {
+            BoxedQuantity::Position => excess,
+            BoxedQuantity::Velocity => excess / t_ref,
+            BoxedQuantity::Torque => excess / (t_ref * t_ref),
+        }
+    }
 }
 
 impl Screen {
-    /// Carries every row whose constraint is within `threshold` of its bound.
-    fn near_bounds(lin: &Linearization, threshold: f64) -> Self {
+    /// Carries every row whose constraint is within `threshold` of its bound at z̄.
+    fn near_bounds(
+        lin: &Linearization,
+        boxes: &[NodeBox],
+        l: &Layout,
+        limits: &JointLimits,
+        z: &[f64],
+        threshold: f64,
+    ) -> Self {
         Screen {
             path: lin.path.iter().map(|r| r.value > -threshold).collect(),
             nodes: lin.nodes.iter().map(|r| r.value > -threshold).collect(),
+            boxes: boxes
+                .iter()
+                .map(|b| b.value(l, limits, z) > -threshold)
+                .collect(),
         }
     }
 }
@@ -120,6 +215,7 @@ pub struct Subproblem {
     n_vars: usize,
     /// Per path row: the velocity limit it stands for, if it is one.
     velocity: Vec<Option<VelocityRow>>,
+    boxes: Vec<NodeBox>,
     inv_inertia: Vec<f64>,
     screen_threshold: f64,
     screen: Screen,
@@ -177,6 +273,7 @@ impl Subproblem {
             sos_base: buffer_base,
             n_vars: buffer_base,
             velocity,
+            boxes: NodeBox::all(&layout),
             inv_inertia: disc.problem.inertia.iter().map(|i| 1.0 / i).collect(),
             screen_threshold: settings.screen_threshold,
             screen: Screen::default(),
@@ -208,7 +305,14 @@ impl Subproblem {
 
     /// Screens the rows at the reference z̄ and fills A and b from its linearisation.
     pub fn assemble(&mut self, disc: &Discretizer, z: &[f64], lin: &Linearization) {
-        self.screen = Screen::near_bounds(lin, self.screen_threshold);
+        self.screen = Screen::near_bounds(
+            lin,
+            &self.boxes,
+            &self.layout,
+            &disc.problem.limits,
+            z,
+            self.screen_threshold,
+        );
         self.build(disc, z, lin);
     }
 
@@ -310,24 +414,13 @@ impl Subproblem {
                 );
             }
         }
-        // Node boxes. |q̇| ≤ q̇_max is |w| ≤ T q̇_max (linear); |τ| ≤ τ_max is |a| ≤ T² τ_max,
-        // kept convex by the tangent T² ≥ 2T̄T − T̄² (exact at T = T̄, inside otherwise).
-        let limits = &problem.limits;
-        let t_ref = z[l.t_final()];
-        for k in 0..l.n_nodes {
-            for j in 0..n {
-                self.row(&[(l.q(k, j), 1.0)], limits.q_max[j]);
-                self.row(&[(l.q(k, j), -1.0)], -limits.q_min[j]);
-                for side in [1.0, -1.0] {
-                    self.row(&[(l.w(k, j), side), (l.t_final(), -limits.qd_max[j])], 0.0);
-                    let tau = limits.tau_max[j];
-                    self.row(
-                        &[(l.a(k, j), side), (l.t_final(), -2.0 * t_ref * tau)],
-                        -t_ref * t_ref * tau,
-                    );
-                }
+        for i in 0..self.boxes.len() {
+            if self.screen.boxes[i] {
+                let (cols, rhs) = self.boxes[i].row(&l, &problem.limits, z);
+                self.row(&cols, rhs);
             }
         }
+        let t_ref = z[l.t_final()];
         // Interval durations h = T r within bounds, linearised at (T̄, r̄).
         let [h_min, h_max] = problem.interval_bounds();
         for k in 0..l.n_intervals() {
@@ -488,6 +581,15 @@ impl Subproblem {
                 && row.value + change(&node_row_terms(&self.layout, row)) > SCREEN_TOLERANCE
             {
                 self.screen.nodes[r] = true;
+                added = true;
+            }
+        }
+        for (i, node_box) in self.boxes.iter().enumerate() {
+            let (cols, rhs) = node_box.row(&self.layout, &disc.problem.limits, z);
+            if !self.screen.boxes[i]
+                && cols.iter().map(|&(c, v)| v * x[c]).sum::<f64>() - rhs > SCREEN_TOLERANCE
+            {
+                self.screen.boxes[i] = true;
                 added = true;
             }
         }
@@ -792,33 +894,38 @@ mod tests {
         let (problem, settings) = reference();
         let disc = Discretizer::new(&problem, &settings);
         let guess = super::super::init::initial_guess(&problem, &disc.layout);
-        let (full, full_rows) = step_at(&problem, &settings, &guess.z, 1e9);
         let (stepped, _) = step_at(&problem, &settings, &guess.z, settings.screen_threshold);
-        // Twice: from the guess, and from the first step (a trajectory with other rows near).
-        for z in [guess.z.clone(), stepped.z.clone()] {
-            let (full, full_rows) = if z == guess.z {
-                (full.clone(), full_rows)
-            } else {
-                step_at(&problem, &settings, &z, 1e9)
-            };
+        // The same guess for motors a hundredth as strong: its torques are then past their limits,
+        // so the torque boxes bind.
+        let mut weak = problem.clone();
+        weak.limits.tau_max.iter_mut().for_each(|t| *t *= 0.01);
+        // From the guess, from its first step (other rows near), and the weak motors.
+        for (problem, z) in [
+            (&problem, guess.z.clone()),
+            (&problem, stepped.z.clone()),
+            (&weak, guess.z.clone()),
+        ] {
+            let (full, full_rows) = step_at(problem, &settings, &z, 1e9);
             // The default screen, only the violated rows, and none at first: then every row that
             // binds has to be brought back by the check.
             for threshold in [settings.screen_threshold, 0.0, -1e9] {
-                let (screened, rows) = step_at(&problem, &settings, &z, threshold);
+                let (screened, rows) = step_at(problem, &settings, &z, threshold);
                 assert!(rows < full_rows / 2, "{rows} of {full_rows} rows carried");
-                // In the trust region's units (a = T² τ is in the hundreds).
-                let scales = super::super::scales(&problem, &disc.layout, &z);
+                // In the trust region's units (a = T² τ is in the hundreds). Clarabel's 1e-8 gap
+                // leaves directions the trust term barely curves known to ~1e-5; a binding row
+                // left out moves the step by 1e-2 and more (by 1 for the weak motors).
+                let scales = super::super::scales(problem, &disc.layout, &z);
                 let worst = (screened.z.iter().zip(&full.z).zip(&scales.trajectory))
                     .map(|((a, b), s)| (a - b).abs() / s.max(1.0))
                     .fold(0.0, f64::max);
                 assert!(
-                    worst < 1e-6,
+                    worst < 1e-4,
                     "threshold {threshold}: z differs by {worst:.2e}"
                 );
                 // The full problem's hundreds of extra buffers each sit a solver tolerance above 0.
                 let merit = (screened.model_merit - full.model_merit).abs();
                 assert!(
-                    merit < 1e-5 * full.model_merit,
+                    merit < 1e-4 * full.model_merit,
                     "model merit differs by {merit:.2e}"
                 );
             }
