@@ -133,7 +133,7 @@ fn row(rows: &[Vec<f64>], k: usize) -> &[f64] {
 }
 
 /// Header of `iterations.csv`: the [`IterationRecord`] field names, in declaration order.
-pub const ITERATION_COLUMNS: [&str; 14] = [
+pub const ITERATION_COLUMNS: [&str; 15] = [
     "iteration",
     "cost",
     "trust_step",
@@ -142,6 +142,7 @@ pub const ITERATION_COLUMNS: [&str; 14] = [
     "predicted_reduction",
     "actual_reduction",
     "accepted",
+    "step_scale",
     "trust_weight",
     "clarabel_status",
     "clarabel_iterations",
@@ -166,6 +167,7 @@ pub fn iterations_csv(records: &[IterationRecord]) -> String {
             predicted_reduction,
             actual_reduction,
             accepted,
+            step_scale,
             trust_weight,
             clarabel_status,
             clarabel_iterations,
@@ -176,7 +178,7 @@ pub fn iterations_csv(records: &[IterationRecord]) -> String {
         let mut row = String::new();
         let _ = write!(
             row,
-            "{iteration},{},{},{},{},{},{},{},{},{},{clarabel_iterations},{},{},{}",
+            "{iteration},{},{},{},{},{},{},{},{},{},{},{clarabel_iterations},{},{},{}",
             number(*cost),
             number(*trust_step),
             number(*virtual_control),
@@ -184,6 +186,7 @@ pub fn iterations_csv(records: &[IterationRecord]) -> String {
             number(*predicted_reduction),
             number(*actual_reduction),
             u8::from(*accepted),
+            number(*step_scale),
             number(*trust_weight),
             text(clarabel_status),
             number(*ms_discretize),
@@ -324,11 +327,11 @@ mod tests {
         let (header, rows) = parse(&csv);
         assert_eq!(header, ITERATION_COLUMNS);
         assert_eq!(rows.len(), 2);
-        assert!(rows.iter().all(|r| r.len() == 14));
+        assert!(rows.iter().all(|r| r.len() == 15));
         assert_eq!(rows[0][7], "1");
         assert_eq!(rows[1][7], "0");
-        assert_eq!(rows[0][9], "Solved");
-        assert_eq!(rows[0][10], "12");
+        assert_eq!(rows[0][10], "Solved");
+        assert_eq!(rows[0][11], "12");
         assert_eq!(rows[1][6], "0");
         assert_eq!(
             iterations_csv(&[]),

@@ -69,6 +69,7 @@ pub struct ScpIteration {
     pub predicted_reduction: f64,
     pub actual_reduction: f64,
     pub accepted: bool,
+    pub step_scale: f64,
     pub trust_weight: f64,
     pub clarabel_status: String,
     pub clarabel_iterations: u32,
@@ -85,6 +86,7 @@ impl From<&IterationRecord> for ScpIteration {
             predicted_reduction: r.predicted_reduction,
             actual_reduction: r.actual_reduction,
             accepted: r.accepted,
+            step_scale: r.step_scale,
             trust_weight: r.trust_weight,
             clarabel_status: r.clarabel_status.clone(),
             clarabel_iterations: r.clarabel_iterations,
@@ -728,7 +730,7 @@ mod tests {
         assert_eq!(get("max_iterations"), Some("200"));
         assert_eq!(get("trust_weight_bounds"), Some("[0.001, 1000000.0]"));
         assert_eq!(get("second_order_correction"), Some("true"));
-        assert_eq!(fields.len(), 19);
+        assert_eq!(fields.len(), 20);
         assert!(debug_fields("not a struct").is_empty());
     }
 

@@ -184,6 +184,7 @@ pub struct ScpSection {
     pub interior_samples: Option<usize>,
     pub quadrature_points: Option<usize>,
     pub second_order_correction: Option<bool>,
+    pub step_doublings: Option<usize>,
     pub screen_threshold: Option<f64>,
     pub clarabel_max_iterations: Option<u32>,
 }

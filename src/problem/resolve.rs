@@ -1133,6 +1133,7 @@ fn scp_settings(parsed: &ParsedProblem) -> Result<ScpSettings, ProblemError> {
             interior_samples,
             quadrature_points,
             second_order_correction,
+            step_doublings,
             screen_threshold,
             clarabel_max_iterations
         );

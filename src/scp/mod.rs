@@ -79,41 +79,39 @@ pub fn solve(
             break;
         }
         let t = Instant::now();
-        let mut candidate = step.z.clone();
-        if settings.second_order_correction {
-            correction::make_consistent(
-                &layout,
-                &mut candidate,
-                &inv_inertia,
-                &problem.limits.tau_max,
-            );
-        }
-        let candidate_lin = disc.linearize(&candidate);
-        disc.integrate_ctcs(&candidate_lin, &mut candidate);
+        let judged = Judged {
+            disc: &disc,
+            sub: &subproblem,
+            scales: &scales,
+            weights: &weights,
+            settings,
+            inv_inertia: &inv_inertia,
+        };
+        let candidate = judged.candidate(step.z.clone());
         record.ms_discretize = ms(t);
-        let candidate_merit = self::merit(
-            &disc,
-            &subproblem,
-            &candidate_lin,
-            &step.z,
-            &scales,
-            &weights,
-        );
         let predicted = merit - step.model_merit;
-        let actual = merit - candidate_merit;
-        record.cost = total_time(&layout, &step.z);
+        let actual = merit - candidate.merit;
+        record.cost = total_time(&layout, &candidate.z);
         record.trust_step = step.trust_step;
         record.virtual_control = step.virtual_control;
         record.buffer = step.buffer;
         record.predicted_reduction = predicted;
         record.actual_reduction = actual;
+        record.step_scale = 1.0;
         // Stationary for the penalised problem: done if feasible, else weigh violations more.
         let stationary = predicted.abs() <= settings.tol_reduction * merit.abs().max(1.0);
         let (verdict, next_trust) = trust_region::judge(settings, predicted, actual, weights.trust);
         record.accepted = verdict == Verdict::Accept;
         if record.accepted {
-            z = candidate;
-            lin = candidate_lin;
+            let mut taken = candidate;
+            if actual > settings.rho[1] * predicted {
+                let t = Instant::now();
+                record.step_scale = judged.extend(&z, &step.z, &mut taken);
+                record.ms_discretize += ms(t);
+                record.cost = total_time(&layout, &taken.z);
+            }
+            z = taken.z;
+            lin = taken.lin;
         }
         observe(&record);
         records.push(record);
@@ -151,6 +149,69 @@ pub fn solve(
         nodes: node_trajectory(&layout, &z),
         iterations: records,
         ms_initial_guess,
+    }
+}
+
+/// A judged candidate: corrected, linearised, with its merit.
+struct Candidate {
+    z: Vec<f64>,
+    lin: Linearization,
+    merit: f64,
+}
+
+/// What judging candidates of one iteration needs.
+struct Judged<'a> {
+    disc: &'a Discretizer<'a>,
+    sub: &'a Subproblem,
+    scales: &'a Scales,
+    weights: &'a Weights,
+    settings: &'a ScpSettings,
+    inv_inertia: &'a [f64],
+}
+
+impl Judged<'_> {
+    /// The trajectory `z` after the second-order correction, with its CTCS states and merit.
+    fn candidate(&self, mut z: Vec<f64>) -> Candidate {
+        let problem = self.disc.problem;
+        if self.settings.second_order_correction {
+            correction::make_consistent(
+                &self.disc.layout,
+                &mut z,
+                self.inv_inertia,
+                &problem.limits.tau_max,
+            );
+        }
+        let lin = self.disc.linearize(&z);
+        self.disc.integrate_ctcs(&lin, &mut z);
+        let merit = self::merit(self.disc, self.sub, &lin, &z, self.scales, self.weights);
+        Candidate { z, lin, merit }
+    }
+
+    /// Doubles an accepted, well-predicted step from `z` to `end` while the merit keeps
+    /// falling, at most `step_doublings` times, and returns the scale taken (1: none). The trust
+    /// weight that keeps the model honest also holds the long descent along the limits to
+    /// steps the dynamics would allow twice or four times over; a doubled step costs one
+    /// linearisation, where a subproblem costs a few dozen Clarabel iterations.
+    fn extend(&self, z: &[f64], end: &[f64], taken: &mut Candidate) -> f64 {
+        let layout = &self.disc.layout;
+        let mut scale = 1.0;
+        for _ in 0..self.settings.step_doublings {
+            let trial: Vec<f64> = z
+                .iter()
+                .zip(end)
+                .map(|(a, b)| a + 2.0 * scale * (b - a))
+                .collect();
+            if (0..layout.n_intervals()).any(|k| trial[layout.r(k)] <= 0.0) {
+                break;
+            }
+            let trial = self.candidate(trial);
+            if trial.merit >= taken.merit {
+                break;
+            }
+            *taken = trial;
+            scale *= 2.0;
+        }
+        scale
     }
 }
 

@@ -49,6 +49,10 @@ pub struct ScpSettings {
     /// exactly through its node configurations before judging it (second-order correction).
     /// Default true.
     pub second_order_correction: bool,
+    /// After an accepted step whose ρ exceeds `rho[1]`, the step is doubled up to this many
+    /// times while the merit keeps falling (each try costs one linearisation, no subproblem).
+    /// Default 2.
+    pub step_doublings: usize,
     /// Path and node rows whose constraint is further than this inside its bound (m, rad, rad/s;
     /// cos-angle units for orientation windows) are left out of the subproblem, and brought
     /// back as soon as a solution would violate their linearisation: it changes the size of
@@ -78,6 +82,7 @@ impl Default for ScpSettings {
             interior_samples: 0,
             quadrature_points: 8,
             second_order_correction: true,
+            step_doublings: 2,
             screen_threshold: 0.1,
             clarabel_max_iterations: 100,
         }

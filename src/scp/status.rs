@@ -58,7 +58,7 @@ impl ScpStatus {
 #[derive(Clone, Debug, Default)]
 pub struct IterationRecord {
     pub iteration: usize,
-    /// Final time of the candidate (s).
+    /// Final time of the candidate (s), after any step extension.
     pub cost: f64,
     /// Trust-region step norm ‖δz‖₂ in scaled units.
     pub trust_step: f64,
@@ -69,6 +69,9 @@ pub struct IterationRecord {
     pub predicted_reduction: f64,
     pub actual_reduction: f64,
     pub accepted: bool,
+    /// How far along the subproblem's step the accepted trajectory lies: 1, or 2, 4, … when
+    /// the doubled step lowered the merit further (`step_doublings`).
+    pub step_scale: f64,
     /// Trust-region weight used for this iteration.
     pub trust_weight: f64,
     pub clarabel_status: String,
