@@ -22,19 +22,38 @@ pub struct Frames {
 impl Frames {
     /// Evaluates the chain at joint values `q` (radians / metres, one per chain joint).
     pub fn new(chain: &Chain, q: &[f64]) -> Frames {
+        let mut frames = Frames::unevaluated(chain);
+        frames.update(chain, q, chain.dof());
+        frames
+    }
+
+    /// Storage for [`Self::update`] to fill: sized for `chain`, holding no configuration yet.
+    pub fn unevaluated(chain: &Chain) -> Frames {
+        let n = chain.dof();
+        Frames {
+            prefix: vec![Isometry3::identity(); n + 1],
+            twists: vec![Vector6::zeros(); n],
+            ee: *chain.home(),
+        }
+    }
+
+    /// Re-evaluates in place (no allocation), through the first `joints` joints only:
+    /// `prefix[..=joints]` and `twists[..joints]`, and `ee` when that is the whole chain. The
+    /// rest is left as it was, so callers that stop short must read nothing beyond.
+    pub fn update(&mut self, chain: &Chain, q: &[f64], joints: usize) {
         let n = chain.dof();
         debug_assert_eq!(q.len(), n, "one joint value per chain joint");
-        let mut prefix = Vec::with_capacity(n + 1);
-        let mut twists = Vec::with_capacity(n);
+        debug_assert!(joints <= n);
         let mut product = Isometry3::identity();
-        prefix.push(product);
-        for (xi, &qi) in chain.screw_axes().iter().zip(q) {
-            twists.push(se3::adjoint(&product, xi));
+        self.prefix[0] = product;
+        for (i, (xi, &qi)) in chain.screw_axes().iter().zip(q).take(joints).enumerate() {
+            self.twists[i] = se3::adjoint(&product, xi);
             product *= se3::exp(xi, qi);
-            prefix.push(product);
+            self.prefix[i + 1] = product;
         }
-        let ee = product * chain.home();
-        Frames { prefix, twists, ee }
+        if joints == n {
+            self.ee = product * chain.home();
+        }
     }
 
     /// World pose of chain link `link` (index into [`Chain::links`]).

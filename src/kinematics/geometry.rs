@@ -162,19 +162,40 @@ pub fn segment_shape_distance(
     b: &Vector3<f64>,
     shape: &Shape,
 ) -> (f64, f64, Vector3<f64>) {
-    let along = |s: f64| a + (b - a) * s;
-    let direction = |v: Vector3<f64>| {
-        if v.norm() > 1e-12 {
-            v.normalize()
-        } else {
-            Vector3::z()
+    let (d, s, away) = nearest_to_shape(a, b, shape);
+    (d, s, away.unit())
+}
+
+/// The signed distance of [`segment_shape_distance`] alone, without normalising a direction.
+pub fn segment_shape_signed_distance(a: &Vector3<f64>, b: &Vector3<f64>, shape: &Shape) -> f64 {
+    nearest_to_shape(a, b, shape).0
+}
+
+/// The direction in which the segment's nearest point moves away from a shape.
+enum Away {
+    /// From the shape's nearest point to the segment's: of any length, zero on contact.
+    Offset(Vector3<f64>),
+    Unit(Vector3<f64>),
+}
+
+impl Away {
+    fn unit(self) -> Vector3<f64> {
+        match self {
+            Away::Offset(v) if v.norm() > 1e-12 => v.normalize(),
+            Away::Offset(_) => Vector3::z(),
+            Away::Unit(n) => n,
         }
-    };
+    }
+}
+
+/// [`segment_shape_distance`] with the direction left unnormalised.
+fn nearest_to_shape(a: &Vector3<f64>, b: &Vector3<f64>, shape: &Shape) -> (f64, f64, Away) {
+    let along = |s: f64| a + (b - a) * s;
     match shape {
         Shape::Sphere { center, radius } => {
             let s = closest_parameter(a, b, center);
             let offset = along(s) - center;
-            (offset.norm() - radius, s, direction(offset))
+            (offset.norm() - radius, s, Away::Offset(offset))
         }
         Shape::Capsule {
             a: c0,
@@ -183,14 +204,14 @@ pub fn segment_shape_distance(
         } => {
             let (s, t) = closest_segment_parameters(a, b, c0, c1);
             let offset = along(s) - (c0 + (c1 - c0) * t);
-            (offset.norm() - radius, s, direction(offset))
+            (offset.norm() - radius, s, Away::Offset(offset))
         }
         Shape::HalfSpace { point, normal } => {
             let (da, db) = (normal.dot(&(a - point)), normal.dot(&(b - point)));
             if da <= db {
-                (da, 0.0, *normal)
+                (da, 0.0, Away::Unit(*normal))
             } else {
-                (db, 1.0, *normal)
+                (db, 1.0, Away::Unit(*normal))
             }
         }
         Shape::Box {
@@ -204,7 +225,7 @@ pub fn segment_shape_distance(
             let sd = |s: f64| box_signed_distance(&local(s), half_extents).0;
             let s = golden_minimum(&sd);
             let (d, n_local) = box_signed_distance(&local(s), half_extents);
-            (d, s, rotation * n_local)
+            (d, s, Away::Unit(rotation * n_local))
         }
     }
 }

@@ -16,14 +16,18 @@ pub fn space_jacobian(frames: &Frames) -> Matrix6xX<f64> {
 /// The 3×n Jacobian of world point `p` fixed to a link moved by the first `n_joints` joints:
 /// `ṗ = J q̇`. Columns of joints beyond `n_joints` are zero.
 pub fn point_jacobian(frames: &Frames, n_joints: usize, p: &Vector3<f64>) -> Matrix3xX<f64> {
-    let n = frames.twists.len();
-    let mut jac = Matrix3xX::zeros(n);
-    for (i, twist) in frames.twists.iter().enumerate().take(n_joints) {
-        let v = twist.fixed_rows::<3>(0);
-        let w = twist.fixed_rows::<3>(3);
-        jac.set_column(i, &(v + w.cross(p)));
+    let mut jac = Matrix3xX::zeros(frames.twists.len());
+    for i in 0..n_joints {
+        jac.set_column(i, &point_jacobian_column(frames, i, p));
     }
     jac
+}
+
+/// Column `joint` of [`point_jacobian`] for a point that joint moves, `vᵢ + ωᵢ × p`, without
+/// building the matrix (gradients in the solver's inner loop need one column at a time).
+pub fn point_jacobian_column(frames: &Frames, joint: usize, p: &Vector3<f64>) -> Vector3<f64> {
+    let twist = &frames.twists[joint];
+    twist.fixed_rows::<3>(0) + twist.fixed_rows::<3>(3).cross(p)
 }
 
 /// The 3×n Jacobian of the end-effector's angular velocity (space frame).

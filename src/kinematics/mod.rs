@@ -15,7 +15,7 @@ pub mod so3;
 pub use capsules::{LinkCapsuleGeom, link_capsules};
 pub use chain::{Chain, ChainJoint, ChainLink};
 pub use fk::{Frames, fk, self_test, tree_fk, tree_fk_ee};
-pub use jacobian::{angular_jacobian, point_jacobian, space_jacobian};
+pub use jacobian::{angular_jacobian, point_jacobian, point_jacobian_column, space_jacobian};
 
 pub mod ik;
 #[cfg(test)]

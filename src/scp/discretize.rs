@@ -11,6 +11,9 @@
 //!   its gradient; the integrator y_g accumulates it.
 //! - Waypoints: the end-effector position and its Jacobian at each waypoint's node.
 
+use std::borrow::Cow;
+use std::cell::Cell;
+
 use nalgebra::{Matrix3xX, Vector3};
 
 use super::ScpSettings;
@@ -129,6 +132,9 @@ pub struct Discretizer<'a> {
     inv_inertia: Vec<f64>,
     scan: usize,
     quadrature: Vec<(f64, f64)>,
+    /// Storage for a refined worst point, handed back after its row so that refining does not
+    /// allocate: rows are made one at a time, so one is enough.
+    spare: Cell<Option<(IntervalPoint, PointKinematics)>>,
 }
 
 impl<'a> Discretizer<'a> {
@@ -175,6 +181,7 @@ impl<'a> Discretizer<'a> {
             inv_inertia: problem.inertia.iter().map(|i| 1.0 / i).collect(),
             scan: settings.scan_points,
             quadrature: gauss_legendre(settings.quadrature_points),
+            spare: Cell::new(None),
         }
     }
 
@@ -205,13 +212,16 @@ impl<'a> Discretizer<'a> {
         let mut grad = Gradient::zeros(n);
         let mut instance = self.instances.iter().peekable();
         let t_final = z[l.t_final()];
+        // Evaluated in place, interval after interval: the scan samples, the quadrature point.
+        let mut samples: Vec<_> = (0..=self.scan).map(|_| self.unevaluated()).collect();
+        let mut quadrature_point = self.unevaluated();
         for k in 0..l.n_intervals() {
             let iv = self.interval(z, k);
             flows.push(iv.point(1.0));
             // Scan, then refine each constraint's worst point.
-            let samples: Vec<(IntervalPoint, PointKinematics)> = (0..=self.scan)
-                .map(|i| self.evaluate(&iv, i as f64 / self.scan as f64, t_final))
-                .collect();
+            for (i, sample) in samples.iter_mut().enumerate() {
+                self.evaluate_into(&iv, i as f64 / self.scan as f64, t_final, n, sample);
+            }
             while let Some(&&(ki, c, sample)) = instance.peek() {
                 if ki != k {
                     break;
@@ -222,7 +232,11 @@ impl<'a> Discretizer<'a> {
                     None => self.worst_point(&iv, constraint, &samples, t_final),
                     Some(i) => {
                         let (point, at) = &samples[i];
-                        (point.clone(), at.clone(), constraint.value(at))
+                        (
+                            Cow::Borrowed(point),
+                            Cow::Borrowed(at),
+                            constraint.value(at),
+                        )
                     }
                 };
                 let mut coefficients = RowCoefficients::zeros(n);
@@ -235,16 +249,20 @@ impl<'a> Discretizer<'a> {
                     value,
                     coefficients,
                 });
+                if let (Cow::Owned(point), Cow::Owned(at)) = (point, at) {
+                    self.spare.set(Some((point, at)));
+                }
             }
             // CTCS quadrature.
             for &(sigma, weight) in &self.quadrature {
-                let (point, at) = self.evaluate(&iv, sigma, t_final);
+                self.evaluate_into(&iv, sigma, t_final, n, &mut quadrature_point);
+                let (point, at) = &quadrature_point;
                 for constraint in self
                     .constraints
                     .iter()
                     .filter(|c| c.applies_on(self.problem, k))
                 {
-                    let g = constraint.value(&at);
+                    let g = constraint.value(at);
                     if g <= 0.0 {
                         continue;
                     }
@@ -255,8 +273,8 @@ impl<'a> Discretizer<'a> {
                     *delta += t_final * r * weight * g * g;
                     coefficients.r += t_final * weight * g * g;
                     coefficients.t += r * weight * g * g;
-                    constraint.gradient(&at, &mut grad);
-                    coefficients.add_chain(&point, &grad, t_final * r * weight * 2.0 * g, t_final);
+                    constraint.gradient(at, &mut grad);
+                    coefficients.add_chain(point, &grad, t_final * r * weight * 2.0 * g, t_final);
                 }
             }
         }
@@ -270,25 +288,24 @@ impl<'a> Discretizer<'a> {
             }
         }
         let mut nodes = Vec::with_capacity(self.node_instances.len());
-        let mut cached: Option<(usize, PointKinematics)> = None;
+        let mut at = PointKinematics::unevaluated(chain);
+        let mut at_node = None;
         for &(k, c) in &self.node_instances {
-            if cached.as_ref().is_none_or(|(node, _)| *node != k) {
+            if at_node != Some(k) {
                 let x = &z[l.node(k)];
-                let velocity: Vec<f64> = x[n..2 * n].iter().map(|w| w / t_final).collect();
-                cached = Some((k, PointKinematics::new(chain, &x[..n], &velocity)));
+                at.update(chain, &x[..n], x[n..2 * n].iter().map(|w| w / t_final), n);
+                at_node = Some(k);
             }
-            if let Some((_, at)) = &cached {
-                let constraint = &self.constraints[c];
-                constraint.gradient(at, &mut grad);
-                nodes.push(NodeRow {
-                    node: k,
-                    constraint: c,
-                    value: constraint.value(at),
-                    grad_q: grad.q.clone(),
-                    grad_w: grad.qd.iter().map(|g| g / t_final).collect(),
-                    grad_t: -grad.qd.iter().zip(&at.qd).map(|(g, v)| g * v).sum::<f64>() / t_final,
-                });
-            }
+            let constraint = &self.constraints[c];
+            constraint.gradient(&at, &mut grad);
+            nodes.push(NodeRow {
+                node: k,
+                constraint: c,
+                value: constraint.value(&at),
+                grad_q: grad.q.clone(),
+                grad_w: grad.qd.iter().map(|g| g / t_final).collect(),
+                grad_t: -grad.qd.iter().zip(&at.qd).map(|(g, v)| g * v).sum::<f64>() / t_final,
+            });
         }
         let waypoints = self
             .problem
@@ -325,29 +342,54 @@ impl<'a> Discretizer<'a> {
         }
     }
 
-    /// The scaled interval point at σ and the kinematics of its physical state.
+    /// The scaled interval point at σ and the kinematics of its physical state (the tests'
+    /// reference; the solver evaluates in place).
+    #[cfg(test)]
     fn evaluate(
         &self,
         iv: &IntervalRef,
         sigma: f64,
         t_final: f64,
     ) -> (IntervalPoint, PointKinematics) {
-        let point = iv.point(sigma);
-        let velocity: Vec<f64> = point.qd.iter().map(|w| w / t_final).collect();
-        let at = PointKinematics::new(&self.problem.chain, &point.q, &velocity);
-        (point, at)
+        let mut out = self.unevaluated();
+        self.evaluate_into(iv, sigma, t_final, self.layout.nq, &mut out);
+        out
+    }
+
+    /// [`Self::evaluate`] into `out`, with the kinematics of the first `joints` joints only.
+    fn evaluate_into(
+        &self,
+        iv: &IntervalRef,
+        sigma: f64,
+        t_final: f64,
+        joints: usize,
+        out: &mut (IntervalPoint, PointKinematics),
+    ) {
+        let (point, at) = out;
+        iv.point_into(sigma, point);
+        let velocity = point.qd.iter().map(|w| w / t_final);
+        at.update(&self.problem.chain, &point.q, velocity, joints);
+    }
+
+    /// Storage for [`Self::evaluate_into`].
+    fn unevaluated(&self) -> (IntervalPoint, PointKinematics) {
+        (
+            IntervalPoint::zeros(self.layout.nq),
+            PointKinematics::unevaluated(&self.problem.chain),
+        )
     }
 
     /// The scan's largest value of `constraint`, refined by the vertex of the parabola through it
     /// and its neighbours when that is larger still. Constraints with node rows are searched
-    /// between the nodes only, so that the interval's row holds a third place.
-    fn worst_point(
+    /// between the nodes only, so that the interval's row holds a third place. A refined point
+    /// is evaluated for `constraint` alone (see [`PathConstraint::joints`]).
+    fn worst_point<'s>(
         &self,
         iv: &IntervalRef,
         constraint: &PathConstraint,
-        samples: &[(IntervalPoint, PointKinematics)],
+        samples: &'s [(IntervalPoint, PointKinematics)],
         t_final: f64,
-    ) -> (IntervalPoint, PointKinematics, f64) {
+    ) -> (Cow<'s, IntervalPoint>, Cow<'s, PointKinematics>, f64) {
         let values: Vec<f64> = samples.iter().map(|(_, at)| constraint.value(at)).collect();
         let range = if constraint.single_joint().is_some() {
             0..values.len()
@@ -357,21 +399,25 @@ impl<'a> Discretizer<'a> {
         let best = range
             .max_by(|&a, &b| values[a].total_cmp(&values[b]))
             .unwrap_or(0);
-        let (point, at) = &samples[best];
         if best > 0 && best + 1 < values.len() {
             let (a, b, c) = (values[best - 1], values[best], values[best + 1]);
             let curvature = a - 2.0 * b + c;
             if curvature < 0.0 {
                 let offset = 0.5 * (a - c) / curvature;
                 let sigma = (best as f64 + offset.clamp(-1.0, 1.0)) / self.scan as f64;
-                let (p, k) = self.evaluate(iv, sigma, t_final);
-                let v = constraint.value(&k);
+                let mut refined = self.spare.take().unwrap_or_else(|| self.unevaluated());
+                let joints = constraint.joints(self.layout.nq);
+                self.evaluate_into(iv, sigma, t_final, joints, &mut refined);
+                let v = constraint.value(&refined.1);
                 if v > b {
-                    return (p, k, v);
+                    let (p, k) = refined;
+                    return (Cow::Owned(p), Cow::Owned(k), v);
                 }
+                self.spare.set(Some(refined));
             }
         }
-        (point.clone(), at.clone(), values[best])
+        let (point, at) = &samples[best];
+        (Cow::Borrowed(point), Cow::Borrowed(at), values[best])
     }
 }
 

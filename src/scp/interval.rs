@@ -41,29 +41,43 @@ pub struct IntervalPoint {
     pub dqd_dh: Vec<f64>,
 }
 
-impl IntervalRef<'_> {
-    /// The state at σ ∈ [0, 1] with its derivatives.
-    pub fn point(&self, sigma: f64) -> IntervalPoint {
-        let n = self.q0.len();
+impl IntervalPoint {
+    /// A point of an `n`-joint interval, to be filled by [`IntervalRef::point_into`].
+    pub fn zeros(n: usize) -> Self {
         let zeros = || vec![0.0; n];
-        let mut p = IntervalPoint {
-            sigma,
+        IntervalPoint {
+            sigma: 0.0,
             q: zeros(),
             qd: zeros(),
             tau: zeros(),
-            dq_dqd0: sigma * self.h,
+            dq_dqd0: 0.0,
             dq_dtau0: zeros(),
             dq_dtau1: zeros(),
             dq_dh: zeros(),
             dqd_dtau0: zeros(),
             dqd_dtau1: zeros(),
             dqd_dh: zeros(),
-        };
+        }
+    }
+}
+
+impl IntervalRef<'_> {
+    /// The state at σ ∈ [0, 1] with its derivatives.
+    pub fn point(&self, sigma: f64) -> IntervalPoint {
+        let mut p = IntervalPoint::zeros(self.q0.len());
+        self.point_into(sigma, &mut p);
+        p
+    }
+
+    /// [`Self::point`] into `p` (of the same joint count), without allocating.
+    pub fn point_into(&self, sigma: f64, p: &mut IntervalPoint) {
         let h = self.h;
+        p.sigma = sigma;
+        p.dq_dqd0 = sigma * h;
         let (s2, s3) = (sigma * sigma, sigma * sigma * sigma);
         let (c0, c1) = (s2 / 2.0 - s3 / 6.0, s3 / 6.0);
         let (d0, d1) = (sigma - s2 / 2.0, s2 / 2.0);
-        for j in 0..n {
+        for j in 0..self.q0.len() {
             let m = self.inv_inertia[j];
             let push = c0 * self.tau0[j] + c1 * self.tau1[j];
             let kick = d0 * self.tau0[j] + d1 * self.tau1[j];
@@ -77,7 +91,6 @@ impl IntervalRef<'_> {
             p.dqd_dtau1[j] = h * m * d1;
             p.dqd_dh[j] = m * kick;
         }
-        p
     }
 }
 

@@ -1,7 +1,5 @@
 //! Floor: the end-effector stays above a height, `z ≥ floor` ⇒ `g = floor − z_ee`.
 
-use crate::kinematics::point_jacobian;
-
 use super::PointKinematics;
 
 /// `g = z − z_ee(q)` with `z` the floor height plus the solver's margin (m).
@@ -17,9 +15,9 @@ impl Floor {
 
     pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {
         let p = at.frames.ee.translation.vector;
-        let jac = point_jacobian(&at.frames, grad_q.len(), &p);
+        let n = grad_q.len();
         for (j, g) in grad_q.iter_mut().enumerate() {
-            *g = -jac[(2, j)];
+            *g = -at.jacobian_column(j, n, &p).z;
         }
     }
 }

@@ -11,7 +11,7 @@ mod self_collision;
 
 use nalgebra::{Matrix3, Point3, Vector3};
 
-use crate::kinematics::{Chain, Frames};
+use crate::kinematics::{Chain, Frames, point_jacobian_column};
 use crate::problem::{Keypoint, Problem};
 
 use super::ScpSettings;
@@ -24,43 +24,99 @@ pub struct PointKinematics {
     pub frames: Frames,
     /// World positions of the base, each joint anchor and the end-effector.
     keypoints: Vec<Vector3<f64>>,
+    /// How many leading joints `frames` and `keypoints` hold (the chain's dof unless evaluated
+    /// for one constraint, see [`PathConstraint::joints`]).
+    joints: usize,
 }
 
 impl PointKinematics {
+    #[cfg(test)]
     pub fn new(chain: &Chain, q: &[f64], qd: &[f64]) -> Self {
-        let frames = Frames::new(chain, q);
-        let mut keypoints = Vec::with_capacity(chain.dof() + 2);
-        keypoints.push(Vector3::zeros());
-        for (i, joint) in chain.joints().iter().enumerate() {
-            // A point on joint i's axis moves with the joints before it only.
-            keypoints.push((frames.prefix[i] * Point3::from(joint.anchor_home)).coords);
-        }
-        keypoints.push(frames.ee.translation.vector);
+        let mut at = PointKinematics::unevaluated(chain);
+        at.update(chain, q, qd.iter().copied(), chain.dof());
+        at
+    }
+
+    /// Storage for [`Self::update`] to fill, holding no point yet.
+    pub fn unevaluated(chain: &Chain) -> Self {
+        let n = chain.dof();
         PointKinematics {
-            q: q.to_vec(),
-            qd: qd.to_vec(),
-            frames,
-            keypoints,
+            q: Vec::with_capacity(n),
+            qd: Vec::with_capacity(n),
+            frames: Frames::unevaluated(chain),
+            keypoints: vec![Vector3::zeros(); n + 2],
+            joints: 0,
+        }
+    }
+
+    /// Re-evaluates in place at (q, q̇), with the kinematics of the first `joints` joints only:
+    /// enough for the constraints whose [`PathConstraint::joints`] is at most that.
+    pub fn update(
+        &mut self,
+        chain: &Chain,
+        q: &[f64],
+        qd: impl IntoIterator<Item = f64>,
+        joints: usize,
+    ) {
+        let n = chain.dof();
+        self.q.clear();
+        self.q.extend_from_slice(q);
+        self.qd.clear();
+        self.qd.extend(qd);
+        self.frames.update(chain, q, joints);
+        self.joints = joints;
+        for (i, joint) in chain.joints().iter().enumerate().take(joints + 1) {
+            // A point on joint i's axis moves with the joints before it only.
+            self.keypoints[i + 1] =
+                (self.frames.prefix[i] * Point3::from(joint.anchor_home)).coords;
+        }
+        if joints == n {
+            self.keypoints[n + 1] = self.frames.ee.translation.vector;
         }
     }
 
     /// World position of a keypoint and the number of joints that move it.
     fn keypoint(&self, key: Keypoint) -> (Vector3<f64>, usize) {
-        let n = self.q.len();
-        match key {
-            Keypoint::Base => (self.keypoints[0], 0),
-            Keypoint::Joint(i) => (self.keypoints[i + 1], i),
-            Keypoint::Ee => (self.keypoints[n + 1], n),
-            Keypoint::Link { n_joints, home, .. } => (
-                (self.frames.prefix[n_joints] * Point3::from(home)).coords,
-                n_joints,
-            ),
+        let moved_by = joints_moving(key, self.q.len());
+        debug_assert!(
+            moved_by <= self.joints,
+            "{key:?} beyond the evaluated joints"
+        );
+        let position = match key {
+            Keypoint::Base => self.keypoints[0],
+            Keypoint::Joint(i) => self.keypoints[i + 1],
+            Keypoint::Ee => self.keypoints[self.q.len() + 1],
+            Keypoint::Link { n_joints, home, .. } => {
+                (self.frames.prefix[n_joints] * Point3::from(home)).coords
+            }
+        };
+        (position, moved_by)
+    }
+
+    /// Column j of the Jacobian of a keypoint at `p` moved by the first `moved_by` joints (zero
+    /// for the joints after those).
+    fn jacobian_column(&self, j: usize, moved_by: usize, p: &Vector3<f64>) -> Vector3<f64> {
+        if j < moved_by {
+            point_jacobian_column(&self.frames, j, p)
+        } else {
+            Vector3::zeros()
         }
     }
 
     /// End-effector rotation matrix.
     fn ee_rotation(&self) -> Matrix3<f64> {
+        debug_assert_eq!(self.joints, self.q.len(), "end-effector not evaluated");
         self.frames.ee.rotation.to_rotation_matrix().into_inner()
+    }
+}
+
+/// The number of leading joints (of `n`) that move a keypoint.
+fn joints_moving(key: Keypoint, n: usize) -> usize {
+    match key {
+        Keypoint::Base => 0,
+        Keypoint::Joint(i) => i,
+        Keypoint::Ee => n,
+        Keypoint::Link { n_joints, .. } => n_joints,
     }
 }
 
@@ -204,6 +260,20 @@ impl PathConstraint {
             PathConstraint::Orientation(c) => c.gradient(at, &mut grad.q),
             PathConstraint::Obstacle(c) => c.gradient(at, &mut grad.q),
             PathConstraint::SelfCollision(c) => c.gradient(at, &mut grad.q),
+        }
+    }
+
+    /// The number of leading joints of an `n`-joint chain whose kinematics the value and
+    /// gradient read: a point evaluated for this constraint alone needs no more.
+    pub fn joints(&self, n: usize) -> usize {
+        match self {
+            PathConstraint::JointUpper { .. }
+            | PathConstraint::JointLower { .. }
+            | PathConstraint::VelocityUpper { .. }
+            | PathConstraint::VelocityLower { .. } => 0,
+            PathConstraint::Floor(_) | PathConstraint::Orientation(_) => n,
+            PathConstraint::Obstacle(c) => c.joints(n),
+            PathConstraint::SelfCollision(c) => c.joints(n),
         }
     }
 

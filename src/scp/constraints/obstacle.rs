@@ -6,11 +6,10 @@
 //! Gradient: with s the parameter of the segment's nearest point and n the direction that
 //! increases the distance there ([`segment_shape_distance`]), `∂d = n · ((1 − s) ∂a + s ∂b)`.
 
-use crate::kinematics::geometry::{Shape, segment_shape_distance};
-use crate::kinematics::point_jacobian;
+use crate::kinematics::geometry::{Shape, segment_shape_distance, segment_shape_signed_distance};
 use crate::problem::{Keypoint, LinkCapsule, Obstacle};
 
-use super::PointKinematics;
+use super::{PointKinematics, joints_moving};
 
 #[derive(Clone, Debug)]
 pub struct CapsuleClearance {
@@ -44,18 +43,21 @@ impl CapsuleClearance {
     pub fn value(&self, at: &PointKinematics) -> f64 {
         let (a, _) = at.keypoint(self.from);
         let (b, _) = at.keypoint(self.to);
-        self.reach - segment_shape_distance(&a, &b, &self.shape).0
+        self.reach - segment_shape_signed_distance(&a, &b, &self.shape)
     }
 
     pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {
         let (a, na) = at.keypoint(self.from);
         let (b, nb) = at.keypoint(self.to);
         let (_, s, normal) = segment_shape_distance(&a, &b, &self.shape);
-        let ja = point_jacobian(&at.frames, na, &a);
-        let jb = point_jacobian(&at.frames, nb, &b);
         for (j, g) in grad_q.iter_mut().enumerate() {
-            let dx = ja.column(j) * (1.0 - s) + jb.column(j) * s;
+            let dx = at.jacobian_column(j, na, &a) * (1.0 - s) + at.jacobian_column(j, nb, &b) * s;
             *g = -normal.dot(&dx);
         }
+    }
+
+    /// See [`super::PathConstraint::joints`].
+    pub fn joints(&self, n: usize) -> usize {
+        joints_moving(self.from, n).max(joints_moving(self.to, n))
     }
 }

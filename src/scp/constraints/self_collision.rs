@@ -3,13 +3,12 @@
 //! `g = margin + r_a + r_b − |P − Q|` and `∂|P − Q| = n · ((1 − s)∂p₀ + s ∂p₁ − (1 − t)∂q₀ − t ∂q₁)`
 //! (s, t held: they are optimal, or clamped at an end).
 
-use nalgebra::Matrix3xX;
+use nalgebra::Vector3;
 
-use crate::kinematics::geometry::closest_segment_parameters;
-use crate::kinematics::point_jacobian;
+use crate::kinematics::geometry::{closest_segment_parameters, segment_distance};
 use crate::problem::{Keypoint, LinkCapsule};
 
-use super::PointKinematics;
+use super::{PointKinematics, joints_moving};
 
 #[derive(Clone, Debug)]
 pub struct CapsulePair {
@@ -30,9 +29,9 @@ impl CapsulePair {
     }
 
     pub fn value(&self, at: &PointKinematics) -> f64 {
-        let [[p0, p1], [q0, q1]] = self.ends.map(|e| e.map(|k| at.keypoint(k).0));
-        let (s, t) = closest_segment_parameters(&p0, &p1, &q0, &q1);
-        self.reach - ((p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t)).norm()
+        let [[p0, p1], [q0, q1]] = self.ends;
+        let point = |k| at.keypoint(k).0;
+        self.reach - segment_distance(&point(p0), &point(p1), &point(q0), &point(q1))
     }
 
     pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {
@@ -46,16 +45,28 @@ impl CapsulePair {
             return; // the axes cross: no direction to push (never at a feasible point)
         }
         let normal = offset / distance;
-        let jac = |p, n| -> Matrix3xX<f64> { point_jacobian(&at.frames, n, p) };
         let parts = [
-            (jac(&p0, np0), 1.0 - s),
-            (jac(&p1, np1), s),
-            (jac(&q0, nq0), -(1.0 - t)),
-            (jac(&q1, nq1), -t),
+            (p0, np0, 1.0 - s),
+            (p1, np1, s),
+            (q0, nq0, -(1.0 - t)),
+            (q1, nq1, -t),
         ];
         for (j, g) in grad_q.iter_mut().enumerate() {
-            let dx: nalgebra::Vector3<f64> = parts.iter().map(|(m, w)| m.column(j) * *w).sum();
+            let dx: Vector3<f64> = parts
+                .iter()
+                .map(|(p, moved_by, w)| at.jacobian_column(j, *moved_by, p) * *w)
+                .sum();
             *g = -normal.dot(&dx);
         }
+    }
+
+    /// See [`super::PathConstraint::joints`].
+    pub fn joints(&self, n: usize) -> usize {
+        self.ends
+            .iter()
+            .flatten()
+            .map(|&k| joints_moving(k, n))
+            .max()
+            .unwrap_or(0)
     }
 }
