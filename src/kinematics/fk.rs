@@ -1,11 +1,11 @@
 //! Forward kinematics: PoE poses of the end-effector and every link, and an independent tree walk
 //! over the model's body transforms to check them against.
 
-use nalgebra::{Isometry3, Vector6};
+use nalgebra::{Isometry3, Point3, Quaternion, UnitQuaternion, Vector3, Vector6};
 
 use super::chain::{Chain, joint_motion, path_from_root};
 use super::se3;
-use crate::model::RobotModel;
+use crate::model::{JointKind, RobotModel};
 
 /// The PoE products of one configuration, from which poses and Jacobians are read.
 ///
@@ -15,6 +15,9 @@ use crate::model::RobotModel;
 pub struct Frames {
     pub prefix: Vec<Isometry3<f64>>,
     pub twists: Vec<Vector6<f64>>,
+    /// World position of each joint's anchor, `prefix[i] · anchor_homeᵢ` (it stays on the axis,
+    /// so joint i itself does not move it).
+    pub anchors: Vec<Vector3<f64>>,
     /// End-effector pose `prefix[n] · T_home`.
     pub ee: Isometry3<f64>,
 }
@@ -33,25 +36,52 @@ impl Frames {
         Frames {
             prefix: vec![Isometry3::identity(); n + 1],
             twists: vec![Vector6::zeros(); n],
+            anchors: vec![Vector3::zeros(); n],
             ee: *chain.home(),
         }
     }
 
     /// Re-evaluates in place (no allocation), through the first `joints` joints only:
-    /// `prefix[..=joints]` and `twists[..joints]`, and `ee` when that is the whole chain. The
-    /// rest is left as it was, so callers that stop short must read nothing beyond.
+    /// `prefix[..=joints]`, `twists[..joints]`, `anchors[..=joints]`, and `ee` when that is the
+    /// whole chain. The rest is left as it was, so callers that stop short must read nothing
+    /// beyond.
+    ///
+    /// Each joint is applied by its own form rather than by the general twist exponential (this
+    /// is the solver's inner loop): with a′ = prefix · a its anchor and ω′ = R ω its axis in the
+    /// world, a turn by θ gives `R ← R · (cos θ/2, sin θ/2 ω)`, `p ← a′ − R a` and the twist
+    /// `(a′ × ω′, ω′)`; a slide along v gives `p ← p + θ R v` and the twist `(R v, 0)`.
     pub fn update(&mut self, chain: &Chain, q: &[f64], joints: usize) {
         let n = chain.dof();
         debug_assert_eq!(q.len(), n, "one joint value per chain joint");
         debug_assert!(joints <= n);
         let mut product = Isometry3::identity();
         self.prefix[0] = product;
-        for (i, (xi, &qi)) in chain.screw_axes().iter().zip(q).take(joints).enumerate() {
-            self.twists[i] = se3::adjoint(&product, xi);
-            product *= se3::exp(xi, qi);
+        let joint_data = chain.joints().iter().zip(chain.screw_axes()).zip(q);
+        for (i, ((joint, xi), &theta)) in joint_data.take(joints).enumerate() {
+            let anchor = (product * Point3::from(joint.anchor_home)).coords;
+            let (v, w) = se3::split(xi);
+            match joint.kind {
+                JointKind::Prismatic => {
+                    let slide = product.rotation * v;
+                    self.twists[i] = se3::join(&slide, &Vector3::zeros());
+                    product.translation.vector += slide * theta;
+                }
+                _ => {
+                    let axis = product.rotation * w;
+                    self.twists[i] = se3::join(&anchor.cross(&axis), &axis);
+                    let (sin, cos) = (0.5 * theta).sin_cos();
+                    let turn = UnitQuaternion::new_unchecked(Quaternion::from_parts(cos, w * sin));
+                    product.rotation *= turn;
+                    product.translation.vector = anchor - product.rotation * joint.anchor_home;
+                }
+            }
+            self.anchors[i] = anchor;
             self.prefix[i + 1] = product;
         }
-        if joints == n {
+        if joints < n {
+            self.anchors[joints] =
+                (product * Point3::from(chain.joints()[joints].anchor_home)).coords;
+        } else {
             self.ee = product * chain.home();
         }
     }
@@ -158,6 +188,28 @@ mod tests {
         .abs()
         .max();
         assert!(err < 1e-14);
+    }
+
+    #[test]
+    fn twists_and_anchors_are_the_moved_screw_axes_and_anchors() {
+        let (model, q) = test_chain::skewed_arm();
+        let chain = Chain::from_model(&model, None).expect("test chain");
+        let frames = Frames::new(&chain, &q);
+        let mut product = Isometry3::identity();
+        for (i, (joint, xi)) in chain.joints().iter().zip(chain.screw_axes()).enumerate() {
+            let twist = se3::adjoint(&frames.prefix[i], xi);
+            assert!((frames.twists[i] - twist).norm() < 1e-14, "twist {i}");
+            let anchor = frames.prefix[i] * Point3::from(joint.anchor_home);
+            assert!(
+                (frames.anchors[i] - anchor.coords).norm() < 1e-14,
+                "anchor {i}"
+            );
+            product *= se3::exp(xi, q[i]);
+            let err = (frames.prefix[i + 1].to_homogeneous() - product.to_homogeneous())
+                .abs()
+                .max();
+            assert!(err < 1e-14, "prefix {}: {err}", i + 1);
+        }
     }
 
     #[test]

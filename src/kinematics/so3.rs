@@ -15,48 +15,15 @@ pub fn hat(w: &Vector3<f64>) -> Matrix3<f64> {
 
 /// `exp([φ]×)`: the rotation by |φ| about φ/|φ| (Rodrigues' formula).
 pub fn exp(phi: &Vector3<f64>) -> Matrix3<f64> {
-    Rodrigues::new(phi).rotation()
-}
-
-/// The pieces of Rodrigues' formula for φ, shared by [`exp`] and the SE(3) left Jacobian (one
-/// sine, cosine and [φ]×² for both: the inner loop of forward kinematics).
-pub(crate) struct Rodrigues {
-    /// θ² = |φ|².
-    pub theta2: f64,
-    pub theta: f64,
-    pub sin: f64,
-    pub cos: f64,
-    /// [φ]×.
-    pub k: Matrix3<f64>,
-    /// [φ]×².
-    pub k2: Matrix3<f64>,
-}
-
-impl Rodrigues {
-    pub fn new(phi: &Vector3<f64>) -> Self {
-        let theta2 = phi.norm_squared();
-        let theta = theta2.sqrt();
-        let (sin, cos) = theta.sin_cos();
-        let k = hat(phi);
-        Rodrigues {
-            theta2,
-            theta,
-            sin,
-            cos,
-            k,
-            k2: k * k,
-        }
-    }
-
-    /// `exp([φ]×)`.
-    pub fn rotation(&self) -> Matrix3<f64> {
-        let (a, b) = if self.theta < SMALL_ANGLE {
-            (1.0 - self.theta2 / 6.0, 0.5 - self.theta2 / 24.0)
-        } else {
-            (self.sin / self.theta, (1.0 - self.cos) / self.theta2)
-        };
-        Matrix3::identity() + self.k * a + self.k2 * b
-    }
+    let theta2 = phi.norm_squared();
+    let theta = theta2.sqrt();
+    let (a, b) = if theta < SMALL_ANGLE {
+        (1.0 - theta2 / 6.0, 0.5 - theta2 / 24.0)
+    } else {
+        (theta.sin() / theta, (1.0 - theta.cos()) / theta2)
+    };
+    let k = hat(phi);
+    Matrix3::identity() + k * a + k * k * b
 }
 
 /// `log(R)`: the rotation vector φ with `exp([φ]×) = R`, |φ| ∈ [0, π].

@@ -22,10 +22,8 @@ pub struct PointKinematics {
     pub q: Vec<f64>,
     pub qd: Vec<f64>,
     pub frames: Frames,
-    /// World positions of the base, each joint anchor and the end-effector.
-    keypoints: Vec<Vector3<f64>>,
-    /// How many leading joints `frames` and `keypoints` hold (the chain's dof unless evaluated
-    /// for one constraint, see [`PathConstraint::joints`]).
+    /// How many leading joints `frames` holds (the chain's dof unless evaluated for one
+    /// constraint, see [`PathConstraint::joints`]).
     joints: usize,
 }
 
@@ -44,7 +42,6 @@ impl PointKinematics {
             q: Vec::with_capacity(n),
             qd: Vec::with_capacity(n),
             frames: Frames::unevaluated(chain),
-            keypoints: vec![Vector3::zeros(); n + 2],
             joints: 0,
         }
     }
@@ -58,21 +55,12 @@ impl PointKinematics {
         qd: impl IntoIterator<Item = f64>,
         joints: usize,
     ) {
-        let n = chain.dof();
         self.q.clear();
         self.q.extend_from_slice(q);
         self.qd.clear();
         self.qd.extend(qd);
         self.frames.update(chain, q, joints);
         self.joints = joints;
-        for (i, joint) in chain.joints().iter().enumerate().take(joints + 1) {
-            // A point on joint i's axis moves with the joints before it only.
-            self.keypoints[i + 1] =
-                (self.frames.prefix[i] * Point3::from(joint.anchor_home)).coords;
-        }
-        if joints == n {
-            self.keypoints[n + 1] = self.frames.ee.translation.vector;
-        }
     }
 
     /// World position of a keypoint and the number of joints that move it.
@@ -83,9 +71,9 @@ impl PointKinematics {
             "{key:?} beyond the evaluated joints"
         );
         let position = match key {
-            Keypoint::Base => self.keypoints[0],
-            Keypoint::Joint(i) => self.keypoints[i + 1],
-            Keypoint::Ee => self.keypoints[self.q.len() + 1],
+            Keypoint::Base => Vector3::zeros(),
+            Keypoint::Joint(i) => self.frames.anchors[i],
+            Keypoint::Ee => self.frames.ee.translation.vector,
             Keypoint::Link { n_joints, home, .. } => {
                 (self.frames.prefix[n_joints] * Point3::from(home)).coords
             }
