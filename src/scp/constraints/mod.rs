@@ -63,22 +63,25 @@ impl PointKinematics {
         self.joints = joints;
     }
 
-    /// World position of a keypoint and the number of joints that move it.
-    fn keypoint(&self, key: Keypoint) -> (Vector3<f64>, usize) {
-        let moved_by = joints_moving(key, self.q.len());
+    /// World position of a keypoint.
+    fn position(&self, key: Keypoint) -> Vector3<f64> {
         debug_assert!(
-            moved_by <= self.joints,
+            joints_moving(key, self.q.len()) <= self.joints,
             "{key:?} beyond the evaluated joints"
         );
-        let position = match key {
+        match key {
             Keypoint::Base => Vector3::zeros(),
             Keypoint::Joint(i) => self.frames.anchors[i],
             Keypoint::Ee => self.frames.ee.translation.vector,
             Keypoint::Link { n_joints, home, .. } => {
                 (self.frames.prefix[n_joints] * Point3::from(home)).coords
             }
-        };
-        (position, moved_by)
+        }
+    }
+
+    /// World position of a keypoint and the number of joints that move it.
+    fn keypoint(&self, key: Keypoint) -> (Vector3<f64>, usize) {
+        (self.position(key), joints_moving(key, self.q.len()))
     }
 
     /// Column j of the Jacobian of a keypoint at `p` moved by the first `moved_by` joints (zero

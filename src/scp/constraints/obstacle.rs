@@ -41,8 +41,7 @@ impl CapsuleClearance {
     }
 
     pub fn value(&self, at: &PointKinematics) -> f64 {
-        let (a, _) = at.keypoint(self.from);
-        let (b, _) = at.keypoint(self.to);
+        let (a, b) = (at.position(self.from), at.position(self.to));
         self.reach - segment_shape_signed_distance(&a, &b, &self.shape)
     }
 

@@ -30,7 +30,7 @@ impl CapsulePair {
 
     pub fn value(&self, at: &PointKinematics) -> f64 {
         let [[p0, p1], [q0, q1]] = self.ends;
-        let point = |k| at.keypoint(k).0;
+        let point = |k| at.position(k);
         self.reach - segment_distance(&point(p0), &point(p1), &point(q0), &point(q1))
     }
 
