@@ -153,6 +153,65 @@ pub enum Shape {
     },
 }
 
+impl Shape {
+    /// An axis-aligned box containing the shape (`None` for a half-space).
+    pub fn bounds(&self) -> Option<Aabb> {
+        match self {
+            Shape::Sphere { center, radius } => Some(Aabb::of_point(center).grown(*radius)),
+            Shape::Capsule { a, b, radius } => Some(Aabb::of_segment(a, b).grown(*radius)),
+            Shape::Box {
+                center,
+                half_extents,
+                rotation,
+            } => {
+                let extent = rotation.matrix().abs() * half_extents;
+                Some(Aabb {
+                    lo: center - extent,
+                    hi: center + extent,
+                })
+            }
+            Shape::HalfSpace { .. } => None,
+        }
+    }
+}
+
+/// An axis-aligned box, for distance bounds far cheaper than the distances themselves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    pub lo: Vector3<f64>,
+    pub hi: Vector3<f64>,
+}
+
+impl Aabb {
+    pub fn of_point(p: &Vector3<f64>) -> Self {
+        Aabb { lo: *p, hi: *p }
+    }
+
+    pub fn of_segment(a: &Vector3<f64>, b: &Vector3<f64>) -> Self {
+        Aabb {
+            lo: a.inf(b),
+            hi: a.sup(b),
+        }
+    }
+
+    /// The box grown by `r` on every side.
+    pub fn grown(&self, r: f64) -> Self {
+        Aabb {
+            lo: self.lo.add_scalar(-r),
+            hi: self.hi.add_scalar(r),
+        }
+    }
+
+    /// The squared distance between two boxes (0 if they overlap), at most the squared distance
+    /// between anything inside one and anything inside the other.
+    pub fn gap_squared(&self, other: &Aabb) -> f64 {
+        (other.lo - self.hi)
+            .sup(&(self.lo - other.hi))
+            .sup(&Vector3::zeros())
+            .norm_squared()
+    }
+}
+
 /// The signed distance between segment [a, b] and a shape (negative: penetration), the segment
 /// parameter s of the segment's nearest point, and the unit direction n along which moving that
 /// point increases the distance: `∂d = n · ((1 − s) ∂a + s ∂b)` (a subgradient where the
@@ -340,6 +399,37 @@ mod shape_tests {
                 rotation: Rotation3::from_euler_angles(0.3, -0.2, 0.7),
             },
         ]
+    }
+
+    #[test]
+    fn box_gaps_bound_the_distances() {
+        let v = Vector3::new;
+        let segments = [
+            (v(-0.2, -0.3, 0.4), v(0.6, 0.4, 0.1)),
+            (v(0.9, 0.8, 0.6), v(1.1, 0.9, 0.9)),
+            (v(-0.6, 0.1, -0.2), v(-0.5, -0.4, 0.1)),
+            (v(0.1, 0.2, 0.3), v(0.1, 0.2, 0.3)),
+        ];
+        let mut separated = 0;
+        for shape in shapes() {
+            for (a, b) in &segments {
+                let Some(bounds) = shape.bounds() else {
+                    continue;
+                };
+                let gap2 = Aabb::of_segment(a, b).gap_squared(&bounds);
+                let d = segment_shape_distance(a, b, &shape).0;
+                assert!(
+                    gap2 <= d.max(0.0).powi(2) + 1e-15,
+                    "{shape:?}: {gap2} vs {d}²"
+                );
+                separated += usize::from(gap2 > 0.0);
+            }
+        }
+        assert!(separated >= 3, "only {separated} separated boxes");
+        for ((p0, p1), (q0, q1)) in segments.iter().zip(segments.iter().skip(1)) {
+            let gap2 = Aabb::of_segment(p0, p1).gap_squared(&Aabb::of_segment(q0, q1));
+            assert!(gap2 <= segment_distance(p0, p1, q0, q1).powi(2) + 1e-15);
+        }
     }
 
     #[test]

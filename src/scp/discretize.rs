@@ -52,6 +52,11 @@ impl RowCoefficients {
     /// `point` (whose `qd` is w(σ)) and the physical velocity q̇ = w / T.
     fn add_chain(&mut self, point: &IntervalPoint, grad: &Gradient, scale: f64, t_final: f64) {
         for j in 0..self.q0.len() {
+            // Most entries are zero (every joint but one for a limit, the joints after a
+            // keypoint's for a clearance) and would add exact zeros.
+            if grad.q[j] == 0.0 && grad.qd[j] == 0.0 {
+                continue;
+            }
             let (gq, gw) = (grad.q[j] * scale, grad.qd[j] * scale / t_final);
             self.q0[j] += gq;
             self.w0[j] += gq * point.dq_dqd0 + gw;
@@ -262,6 +267,10 @@ impl<'a> Discretizer<'a> {
                     .iter()
                     .filter(|c| c.applies_on(self.problem, k))
                 {
+                    // Only violations count: most capsules are clear by their boxes alone.
+                    if constraint.clearly_satisfied(at) {
+                        continue;
+                    }
                     let g = constraint.value(at);
                     if g <= 0.0 {
                         continue;

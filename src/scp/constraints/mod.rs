@@ -101,6 +101,13 @@ impl PointKinematics {
     }
 }
 
+/// Whether boxes `gap_squared` apart keep shapes in them further than `reach` apart, with a
+/// slack (m) far above the rounding of either distance.
+fn clears(gap_squared: f64, reach: f64) -> bool {
+    const SLACK: f64 = 1e-9;
+    gap_squared > (reach.max(0.0) + SLACK).powi(2)
+}
+
 /// The number of leading joints (of `n`) that move a keypoint.
 fn joints_moving(key: Keypoint, n: usize) -> usize {
     match key {
@@ -235,6 +242,16 @@ impl PathConstraint {
             PathConstraint::Orientation(c) => c.value(at),
             PathConstraint::Obstacle(c) => c.value(at),
             PathConstraint::SelfCollision(c) => c.value(at),
+        }
+    }
+
+    /// Whether g < 0 at `at` follows from axis-aligned boxes alone, far cheaper than g: true only
+    /// where g is negative, false says nothing (CTCS needs g only where it is positive).
+    pub fn clearly_satisfied(&self, at: &PointKinematics) -> bool {
+        match self {
+            PathConstraint::Obstacle(c) => c.clearly_satisfied(at),
+            PathConstraint::SelfCollision(c) => c.clearly_satisfied(at),
+            _ => false,
         }
     }
 

@@ -6,16 +6,19 @@
 //! Gradient: with s the parameter of the segment's nearest point and n the direction that
 //! increases the distance there ([`segment_shape_distance`]), `∂d = n · ((1 − s) ∂a + s ∂b)`.
 
-use crate::kinematics::geometry::{Shape, segment_shape_distance, segment_shape_signed_distance};
+use crate::kinematics::geometry::{
+    Aabb, Shape, segment_shape_distance, segment_shape_signed_distance,
+};
 use crate::problem::{Keypoint, LinkCapsule, Obstacle};
 
-use super::{PointKinematics, joints_moving};
+use super::{PointKinematics, clears, joints_moving};
 
 #[derive(Clone, Debug)]
 pub struct CapsuleClearance {
     pub obstacle: usize,
     pub capsule: usize,
     shape: Shape,
+    bounds: Option<Aabb>,
     from: Keypoint,
     to: Keypoint,
     /// Capsule radius + obstacle margin + solver margin (m).
@@ -34,6 +37,7 @@ impl CapsuleClearance {
             obstacle,
             capsule,
             shape: shape.shape.clone(),
+            bounds: shape.shape.bounds(),
             from: link.from,
             to: link.to,
             reach: link.radius + shape.margin + margin,
@@ -43,6 +47,14 @@ impl CapsuleClearance {
     pub fn value(&self, at: &PointKinematics) -> f64 {
         let (a, b) = (at.position(self.from), at.position(self.to));
         self.reach - segment_shape_signed_distance(&a, &b, &self.shape)
+    }
+
+    /// See [`super::PathConstraint::clearly_satisfied`].
+    pub fn clearly_satisfied(&self, at: &PointKinematics) -> bool {
+        self.bounds.is_some_and(|bounds| {
+            let segment = Aabb::of_segment(&at.position(self.from), &at.position(self.to));
+            clears(segment.gap_squared(&bounds), self.reach)
+        })
     }
 
     pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {

@@ -5,10 +5,10 @@
 
 use nalgebra::Vector3;
 
-use crate::kinematics::geometry::{closest_segment_parameters, segment_distance};
+use crate::kinematics::geometry::{Aabb, closest_segment_parameters, segment_distance};
 use crate::problem::{Keypoint, LinkCapsule};
 
-use super::{PointKinematics, joints_moving};
+use super::{PointKinematics, clears, joints_moving};
 
 #[derive(Clone, Debug)]
 pub struct CapsulePair {
@@ -32,6 +32,14 @@ impl CapsulePair {
         let [[p0, p1], [q0, q1]] = self.ends;
         let point = |k| at.position(k);
         self.reach - segment_distance(&point(p0), &point(p1), &point(q0), &point(q1))
+    }
+
+    /// See [`super::PathConstraint::clearly_satisfied`].
+    pub fn clearly_satisfied(&self, at: &PointKinematics) -> bool {
+        let bounds =
+            |[from, to]: [Keypoint; 2]| Aabb::of_segment(&at.position(from), &at.position(to));
+        let [a, b] = self.ends;
+        clears(bounds(a).gap_squared(&bounds(b)), self.reach)
     }
 
     pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {
