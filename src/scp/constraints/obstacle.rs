@@ -6,17 +6,19 @@
 //! Gradient: with s the parameter of the segment's nearest point and n the direction that
 //! increases the distance there ([`segment_shape_distance`]), `∂d = n · ((1 − s) ∂a + s ∂b)`.
 
-use crate::kinematics::geometry::{Shape, segment_shape_distance};
-use crate::kinematics::point_jacobian;
+use crate::kinematics::geometry::{
+    Aabb, Shape, segment_shape_distance, segment_shape_signed_distance,
+};
 use crate::problem::{Keypoint, LinkCapsule, Obstacle};
 
-use super::PointKinematics;
+use super::{PointKinematics, clears, joints_moving};
 
 #[derive(Clone, Debug)]
 pub struct CapsuleClearance {
     pub obstacle: usize,
     pub capsule: usize,
     shape: Shape,
+    bounds: Option<Aabb>,
     from: Keypoint,
     to: Keypoint,
     /// Capsule radius + obstacle margin + solver margin (m).
@@ -35,6 +37,7 @@ impl CapsuleClearance {
             obstacle,
             capsule,
             shape: shape.shape.clone(),
+            bounds: shape.shape.bounds(),
             from: link.from,
             to: link.to,
             reach: link.radius + shape.margin + margin,
@@ -42,20 +45,30 @@ impl CapsuleClearance {
     }
 
     pub fn value(&self, at: &PointKinematics) -> f64 {
-        let (a, _) = at.keypoint(self.from);
-        let (b, _) = at.keypoint(self.to);
-        self.reach - segment_shape_distance(&a, &b, &self.shape).0
+        let (a, b) = (at.position(self.from), at.position(self.to));
+        self.reach - segment_shape_signed_distance(&a, &b, &self.shape)
+    }
+
+    /// See [`super::PathConstraint::clearly_satisfied`].
+    pub fn clearly_satisfied(&self, at: &PointKinematics) -> bool {
+        self.bounds.is_some_and(|bounds| {
+            let segment = Aabb::of_segment(&at.position(self.from), &at.position(self.to));
+            clears(segment.gap_squared(&bounds), self.reach)
+        })
     }
 
     pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {
         let (a, na) = at.keypoint(self.from);
         let (b, nb) = at.keypoint(self.to);
         let (_, s, normal) = segment_shape_distance(&a, &b, &self.shape);
-        let ja = point_jacobian(&at.frames, na, &a);
-        let jb = point_jacobian(&at.frames, nb, &b);
         for (j, g) in grad_q.iter_mut().enumerate() {
-            let dx = ja.column(j) * (1.0 - s) + jb.column(j) * s;
+            let dx = at.jacobian_column(j, na, &a) * (1.0 - s) + at.jacobian_column(j, nb, &b) * s;
             *g = -normal.dot(&dx);
         }
+    }
+
+    /// See [`super::PathConstraint::joints`].
+    pub fn joints(&self, n: usize) -> usize {
+        joints_moving(self.from, n).max(joints_moving(self.to, n))
     }
 }
