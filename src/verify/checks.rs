@@ -3,11 +3,11 @@
 //! Every worst-case here propagates NaN (a NaN anywhere makes the worst value NaN, which then
 //! fails its check) instead of silently dropping it as `f64::max` would.
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::rollout::{JointFlow, Propagation};
-use crate::kinematics::{Chain, Frames};
-use crate::problem::{Keypoint, LinkCapsule, Obstacle, Problem, Shape};
+use crate::kinematics::{Chain, se3};
+use crate::problem::{Keypoint, Obstacle, Problem, Shape};
 
 /// The larger of two values; NaN if either is NaN.
 pub fn worse(a: f64, b: f64) -> f64 {
@@ -30,49 +30,156 @@ pub fn lesser(a: f64, b: f64) -> f64 {
 /// Exact Euclidean distance from point `p` to the segment [a, b]; a zero-length segment is the
 /// point a.
 pub fn point_segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-    let d = b - a;
-    let len2 = d.norm_squared();
-    let ap = p - a;
-    if len2 == 0.0 || !len2.is_finite() {
-        return ap.norm();
-    }
-    let t = (ap.dot(&d) / len2).clamp(0.0, 1.0);
-    (ap - d * t).norm()
+    Segment::new(a, b).distance(p)
 }
 
-/// World position of a keypoint in the configuration `frames` describes.
-pub fn keypoint_position(chain: &Chain, frames: &Frames, keypoint: Keypoint) -> Vector3<f64> {
-    match keypoint {
-        Keypoint::Base => Vector3::zeros(),
-        Keypoint::Joint(i) => {
-            // The anchor lies on joint i's axis, so joint i itself does not move it: only the
-            // joints before it do.
-            let anchor = Point3::from(chain.joints()[i].anchor_home);
-            (frames.prefix[i] * anchor).coords
+/// A segment [a, b] set up for many [`point_segment_distance`] queries.
+#[derive(Clone, Copy)]
+struct Segment {
+    a: Vector3<f64>,
+    d: Vector3<f64>,
+    len2: f64,
+}
+
+impl Segment {
+    fn new(a: &Vector3<f64>, b: &Vector3<f64>) -> Segment {
+        let d = b - a;
+        Segment {
+            a: *a,
+            d,
+            len2: d.norm_squared(),
         }
-        Keypoint::Ee => frames.ee.translation.vector,
-        Keypoint::Link { n_joints, home, .. } => {
-            (frames.prefix[n_joints] * Point3::from(home)).coords
+    }
+
+    fn distance(&self, p: &Vector3<f64>) -> f64 {
+        let ap = p - self.a;
+        if self.len2 == 0.0 || !self.len2.is_finite() {
+            return ap.norm();
+        }
+        let t = (ap.dot(&self.d) / self.len2).clamp(0.0, 1.0);
+        (ap - self.d * t).norm()
+    }
+}
+
+/// The PoE prefix products `prefix[i] = Π_{j<i} exp(ξⱼ qⱼ)` and the end-effector pose of one
+/// configuration: the products of [`crate::kinematics::Frames::new`] in its order (so the same numbers), without the
+/// twists the checks do not use, in storage reused from one configuration to the next.
+pub(crate) struct Poses {
+    prefix: Vec<Isometry3<f64>>,
+    pub ee: Isometry3<f64>,
+}
+
+impl Poses {
+    pub fn new(chain: &Chain) -> Poses {
+        Poses {
+            prefix: Vec::with_capacity(chain.dof() + 1),
+            ee: Isometry3::identity(),
+        }
+    }
+
+    /// Moves to joint values `q`.
+    pub fn update(&mut self, chain: &Chain, q: &[f64]) {
+        let mut product = Isometry3::identity();
+        self.prefix.clear();
+        self.prefix.push(product);
+        for (xi, &qi) in chain.screw_axes().iter().zip(q) {
+            product *= se3::exp(xi, qi);
+            self.prefix.push(product);
+        }
+        self.ee = product * chain.home();
+    }
+
+    /// World position of a keypoint.
+    pub fn keypoint(&self, chain: &Chain, keypoint: Keypoint) -> Vector3<f64> {
+        match keypoint {
+            Keypoint::Base => Vector3::zeros(),
+            Keypoint::Joint(i) => {
+                // The anchor lies on joint i's axis, so joint i itself does not move it: only the
+                // joints before it do.
+                let anchor = Point3::from(chain.joints()[i].anchor_home);
+                (self.prefix[i] * anchor).coords
+            }
+            Keypoint::Ee => self.ee.translation.vector,
+            Keypoint::Link { n_joints, home, .. } => {
+                (self.prefix[n_joints] * Point3::from(home)).coords
+            }
         }
     }
 }
 
-/// Smallest clearance of any capsule from an obstacle: signed distance from the capsule's
-/// segment to the shape, minus the capsule radius and the obstacle's margin (negative:
-/// penetration). Written apart from the solver's closed forms: the signed distance from a point
-/// sliding along the segment to a convex shape is convex in the slide parameter, so one
-/// golden-section search over it serves every shape.
-pub fn obstacle_clearance(
-    chain: &Chain,
-    frames: &Frames,
-    capsules: &[LinkCapsule],
-    obstacle: &Obstacle,
-) -> f64 {
-    capsules.iter().fold(f64::INFINITY, |worst, c| {
-        let a = keypoint_position(chain, frames, c.from);
-        let b = keypoint_position(chain, frames, c.to);
-        let d = convex_minimum(&|s| point_shape_distance(&(a + (b - a) * s), &obstacle.shape));
-        lesser(worst, d - c.radius - obstacle.margin)
+/// One golden-section search: the distance to a target from a point sliding along a capsule's
+/// segment. Written apart from the solver's closed forms: the (signed) distance from a point
+/// sliding along a segment to a convex set is convex in the slide parameter, so one search
+/// serves every shape; the capsule radii and margins are subtracted from its minimum.
+#[derive(Clone, Copy)]
+pub(crate) struct Search<'a> {
+    /// The segment's start and its direction (end − start).
+    a: Vector3<f64>,
+    ab: Vector3<f64>,
+    target: Target<'a>,
+}
+
+#[derive(Clone, Copy)]
+enum Target<'a> {
+    /// An obstacle's shape (signed distance).
+    Shape(&'a Shape),
+    /// Another capsule's segment.
+    Segment(Segment),
+}
+
+impl<'a> Search<'a> {
+    /// The signed distance from the segment [a, b] to an obstacle's shape.
+    pub fn shape([a, b]: &[Vector3<f64>; 2], shape: &'a Shape) -> Search<'a> {
+        Search {
+            a: *a,
+            ab: b - a,
+            target: Target::Shape(shape),
+        }
+    }
+
+    /// The distance between the segments [a0, a1] and [b0, b1].
+    pub fn segments([a0, a1]: &[Vector3<f64>; 2], [b0, b1]: &[Vector3<f64>; 2]) -> Search<'a> {
+        Search {
+            a: *a0,
+            ab: a1 - a0,
+            target: Target::Segment(Segment::new(b0, b1)),
+        }
+    }
+
+    fn at(&self, s: f64) -> f64 {
+        let x = self.a + self.ab * s;
+        match &self.target {
+            Target::Shape(shape) => point_shape_distance(&x, shape),
+            Target::Segment(segment) => segment.distance(&x),
+        }
+    }
+}
+
+/// Independent searches run by [`minima`] in lockstep: each is a chain of dependent divisions and
+/// square roots, so interleaving a few lets the processor overlap them.
+pub(crate) const LANES: usize = 4;
+
+/// The minimum of every search: golden section over s ∈ [0, 1], then the ends; for each search
+/// exactly the arithmetic of running it alone.
+pub(crate) fn minima<const N: usize>(searches: &[Search; N]) -> [f64; N] {
+    let ratio = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut lo, mut hi) = ([0.0; N], [1.0; N]);
+    for _ in 0..60 {
+        for (l, search) in searches.iter().enumerate() {
+            let (m1, m2) = (
+                hi[l] - ratio * (hi[l] - lo[l]),
+                lo[l] + ratio * (hi[l] - lo[l]),
+            );
+            if search.at(m1) <= search.at(m2) {
+                hi[l] = m2;
+            } else {
+                lo[l] = m1;
+            }
+        }
+    }
+    std::array::from_fn(|l| {
+        let f = |s| searches[l].at(s);
+        f(0.5 * (lo[l] + hi[l])).min(f(0.0)).min(f(1.0))
     })
 }
 
@@ -95,34 +202,113 @@ fn point_shape_distance(x: &Vector3<f64>, shape: &Shape) -> f64 {
     }
 }
 
-/// The minimum over s ∈ [0, 1] of a convex function (golden section, then the ends).
-fn convex_minimum(f: &dyn Fn(f64) -> f64) -> f64 {
-    let ratio = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut lo, mut hi) = (0.0, 1.0);
-    for _ in 0..60 {
-        let (m1, m2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
-        if f(m1) <= f(m2) {
-            hi = m2;
-        } else {
-            lo = m1;
-        }
+/// A certified lower bound on the distance between the segments [p0, p1] and [q0, q1] (either
+/// may be a point); NaN unless every coordinate is finite. The squared distance
+/// g(s, t) = |p(s) − q(t)|² is a convex quadratic on [0, 1]², so it lies above its tangent plane
+/// at any candidate (s₀, t₀): min g ≥ g₀ + min over the square of ∇g · ((s, t) − (s₀, t₀)). That
+/// holds whatever the candidate is, and is tight (the minimum itself, up to rounding) at the
+/// closest pair, which the candidate approximates.
+pub(crate) fn segment_distance_lower_bound(
+    p0: &Vector3<f64>,
+    p1: &Vector3<f64>,
+    q0: &Vector3<f64>,
+    q1: &Vector3<f64>,
+) -> f64 {
+    if !all_finite(&[p0, p1, q0, q1]) {
+        return f64::NAN;
     }
-    f(0.5 * (lo + hi)).min(f(0.0)).min(f(1.0))
+    let (u, v) = (p1 - p0, q1 - q0);
+    let (s, t) = closest_pair_candidate(&(p0 - q0), &u, &v);
+    let w = p0 + u * s - (q0 + v * t);
+    // The least of a linear function g·(y − x) over y ∈ [0, 1].
+    let descent = |g: f64, x: f64| lesser(-g * x, g * (1.0 - x));
+    let bound = w.norm_squared() + descent(2.0 * u.dot(&w), s) + descent(-2.0 * v.dot(&w), t);
+    if bound < 0.0 { 0.0 } else { bound.sqrt() }
 }
 
-/// Smallest gap between two capsules (segment distance minus both radii), by the same search.
-pub fn capsule_gap(chain: &Chain, frames: &Frames, a: &LinkCapsule, b: &LinkCapsule) -> f64 {
-    let (a0, a1) = (
-        keypoint_position(chain, frames, a.from),
-        keypoint_position(chain, frames, a.to),
-    );
-    let (b0, b1) = (
-        keypoint_position(chain, frames, b.from),
-        keypoint_position(chain, frames, b.to),
-    );
-    convex_minimum(&|s| point_segment_distance(&(a0 + (a1 - a0) * s), &b0, &b1))
-        - a.radius
-        - b.radius
+fn all_finite(points: &[&Vector3<f64>]) -> bool {
+    points.iter().all(|p| p.iter().all(|x| x.is_finite()))
+}
+
+/// Parameters (s, t) ∈ [0, 1]² of (nearly) the closest points of p(s) = p0 + s u and
+/// q(t) = q0 + t v, `r` = p0 − q0: the unconstrained pair clamped, t re-solved for the clamped s
+/// and s for a clamped t. Only a candidate: [`segment_distance_lower_bound`] certifies it.
+fn closest_pair_candidate(r: &Vector3<f64>, u: &Vector3<f64>, v: &Vector3<f64>) -> (f64, f64) {
+    let (uu, vv, uv) = (u.norm_squared(), v.norm_squared(), u.dot(v));
+    let (ur, vr) = (u.dot(r), v.dot(r));
+    let clamp = |x: f64| if x > 0.0 { x.min(1.0) } else { 0.0 };
+    // s minimising |p(s) − q(t)| for a given t; 0 for a point.
+    let s_for = |t: f64| {
+        if uu > 0.0 {
+            clamp((t * uv - ur) / uu)
+        } else {
+            0.0
+        }
+    };
+    let denom = uu * vv - uv * uv;
+    let s = if denom > 0.0 {
+        clamp((uv * vr - ur * vv) / denom)
+    } else {
+        0.0
+    };
+    if vv > 0.0 {
+        let t = (s * uv + vr) / vv;
+        if t < 0.0 {
+            (s_for(0.0), 0.0)
+        } else if t > 1.0 {
+            (s_for(1.0), 1.0)
+        } else {
+            (s, t)
+        }
+    } else {
+        (s_for(0.0), 0.0)
+    }
+}
+
+/// A certified lower bound (rounding aside) on the minimum of [`Search::shape`] minus `radius`
+/// and the obstacle's margin, NaN for non-finite input:
+/// exact for a sphere, capsule or half-space; for a box, the clearance from its circumscribed
+/// ball, which contains the box and so is nearer everywhere (a signed distance to a convex set
+/// is at least the one to any convex superset).
+pub(crate) fn clearance_lower_bound(
+    [a, b]: &[Vector3<f64>; 2],
+    radius: f64,
+    obstacle: &Obstacle,
+) -> f64 {
+    if !all_finite(&[a, b]) {
+        return f64::NAN;
+    }
+    let d = match &obstacle.shape {
+        Shape::Sphere { center, radius } => {
+            segment_distance_lower_bound(a, b, center, center) - radius
+        }
+        Shape::Capsule {
+            a: c0,
+            b: c1,
+            radius,
+        } => segment_distance_lower_bound(a, b, c0, c1) - radius,
+        Shape::HalfSpace { point, normal } => {
+            // Linear along the segment: the smaller end.
+            lesser(normal.dot(&(a - point)), normal.dot(&(b - point)))
+        }
+        Shape::Box {
+            center,
+            half_extents,
+            ..
+        } => segment_distance_lower_bound(a, b, center, center) - half_extents.norm(),
+    };
+    d - radius - obstacle.margin
+}
+
+/// A certified lower bound (rounding aside) on the minimum of [`Search::segments`] minus both
+/// radii, NaN for non-finite input.
+pub(crate) fn gap_lower_bound(
+    [a0, a1]: &[Vector3<f64>; 2],
+    [b0, b1]: &[Vector3<f64>; 2],
+    ra: f64,
+    rb: f64,
+) -> f64 {
+    segment_distance_lower_bound(a0, a1, b0, b1) - ra - rb
 }
 
 /// Real roots of `c0 + c1 s + c2 s²` strictly inside (0, h).
@@ -325,6 +511,160 @@ mod tests {
                 .fold(0.0, f64::max);
             let m = max_abs_qd(&f);
             assert!(m >= vmax - 1e-12 && m - vmax < 1e-6, "{m} vs {vmax}");
+        }
+    }
+
+    /// Segment pairs of every kind: general, nearly and exactly parallel, crossing, touching,
+    /// collinear, and one or both a point.
+    fn segment_pairs() -> Vec<[Vector3<f64>; 4]> {
+        let mut s = 777u64;
+        let v = |s: &mut u64| Vector3::new(rng(s), rng(s), rng(s));
+        let mut pairs = Vec::new();
+        for case in 0..600 {
+            let (p0, p1) = (v(&mut s), v(&mut s));
+            let (q0, q1) = match case % 6 {
+                0 => (v(&mut s), v(&mut s)),
+                1 => {
+                    let q0 = v(&mut s) * 0.3;
+                    (q0, q0 + (p1 - p0) * (0.5 + rng(&mut s)) + v(&mut s) * 1e-9)
+                }
+                2 => {
+                    let q0 = p0 + (p1 - p0) * rng(&mut s);
+                    (q0, q0 + (p1 - p0) * rng(&mut s))
+                }
+                3 => {
+                    let mid = p0 + (p1 - p0) * (0.5 + 0.5 * rng(&mut s));
+                    let d = v(&mut s);
+                    (mid - d, mid + d)
+                }
+                4 => {
+                    let q = v(&mut s);
+                    (q, q)
+                }
+                _ => (p1, v(&mut s)),
+            };
+            pairs.push([p0, p1, q0, q1]);
+        }
+        pairs.push([
+            Vector3::zeros(),
+            Vector3::zeros(),
+            Vector3::x(),
+            Vector3::x(),
+        ]);
+        pairs
+    }
+
+    #[test]
+    fn the_segment_distance_bound_is_below_and_close_to_the_sampled_distance() {
+        let n = 20_000;
+        for (case, [p0, p1, q0, q1]) in segment_pairs().iter().enumerate() {
+            let bound = segment_distance_lower_bound(p0, p1, q0, q1);
+            // Exact distance to [q0, q1] from points of [p0, p1] at spacing |p1 − p0| / n: never
+            // below the true minimum, and above it by at most that spacing.
+            let sampled = (0..=n)
+                .map(|i| point_segment_distance(&(p0 + (p1 - p0) * (i as f64 / n as f64)), q0, q1))
+                .fold(f64::INFINITY, f64::min);
+            let spacing = (p1 - p0).norm() / n as f64;
+            assert!(bound <= sampled + 1e-12, "case {case}: {bound} > {sampled}");
+            assert!(
+                sampled - bound <= spacing + 1e-9,
+                "case {case}: {bound} vs {sampled}"
+            );
+        }
+    }
+
+    #[test]
+    fn bounds_are_nan_for_non_finite_segments() {
+        let (o, x) = (Vector3::zeros(), Vector3::x());
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let p = Vector3::new(bad, 0.0, 0.0);
+            assert!(segment_distance_lower_bound(&p, &x, &o, &x).is_nan());
+            assert!(segment_distance_lower_bound(&o, &x, &o, &p).is_nan());
+            let half = Obstacle {
+                name: "table".into(),
+                shape: Shape::HalfSpace {
+                    point: o,
+                    normal: Vector3::z(),
+                },
+                margin: 0.0,
+            };
+            assert!(clearance_lower_bound(&[p, x], 0.1, &half).is_nan());
+            assert!(gap_lower_bound(&[o, x], &[p, x], 0.1, 0.1).is_nan());
+        }
+    }
+
+    fn obstacles() -> Vec<Obstacle> {
+        let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -0.2, 0.9);
+        [
+            Shape::Sphere {
+                center: Vector3::new(0.2, -0.1, 0.3),
+                radius: 0.2,
+            },
+            Shape::Capsule {
+                a: Vector3::new(-0.5, 0.2, 0.1),
+                b: Vector3::new(0.4, 0.3, -0.2),
+                radius: 0.1,
+            },
+            Shape::Box {
+                center: Vector3::new(0.1, 0.2, -0.3),
+                half_extents: Vector3::new(0.3, 0.1, 0.2),
+                rotation,
+            },
+            Shape::HalfSpace {
+                point: Vector3::new(0.0, 0.0, -0.4),
+                normal: Vector3::new(0.2, 0.3, 0.9).normalize(),
+            },
+        ]
+        .into_iter()
+        .map(|shape| Obstacle {
+            name: "o".into(),
+            shape,
+            margin: 0.01,
+        })
+        .collect()
+    }
+
+    #[test]
+    fn clearance_bounds_are_below_the_search_and_exact_for_round_shapes() {
+        for obstacle in obstacles() {
+            for [a, b, _, _] in segment_pairs() {
+                let segment = [a, b];
+                let search = minima(&[Search::shape(&segment, &obstacle.shape)])[0];
+                let value = search - 0.05 - obstacle.margin;
+                let bound = clearance_lower_bound(&segment, 0.05, &obstacle);
+                assert!(bound <= value + 1e-12, "{obstacle:?}: {bound} > {value}");
+                if !matches!(obstacle.shape, Shape::Box { .. }) {
+                    assert!(value - bound < 1e-9, "{obstacle:?}: {bound} vs {value}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_gap_bound_is_below_the_search() {
+        for [p0, p1, q0, q1] in segment_pairs() {
+            let search = minima(&[Search::segments(&[p0, p1], &[q0, q1])])[0];
+            let bound = gap_lower_bound(&[p0, p1], &[q0, q1], 0.05, 0.02);
+            assert!(bound <= search - 0.05 - 0.02 + 1e-12, "{bound} vs {search}");
+        }
+    }
+
+    #[test]
+    fn searches_in_lockstep_give_the_numbers_of_searches_alone() {
+        let pairs = segment_pairs();
+        let obstacles = obstacles();
+        let mut searches: Vec<Search> = pairs
+            .iter()
+            .map(|[p0, p1, q0, q1]| Search::segments(&[*p0, *p1], &[*q0, *q1]))
+            .collect();
+        for (i, [p0, p1, ..]) in pairs.iter().enumerate() {
+            searches.push(Search::shape(&[*p0, *p1], &obstacles[i % 4].shape));
+        }
+        for chunk in searches.chunks_exact(LANES) {
+            let together = minima::<LANES>(chunk.try_into().unwrap());
+            for (search, m) in chunk.iter().zip(together) {
+                assert_eq!(minima(&[*search])[0].to_bits(), m.to_bits());
+            }
         }
     }
 

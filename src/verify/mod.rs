@@ -32,6 +32,7 @@
 //! every interval.
 
 mod checks;
+mod path;
 mod rollout;
 #[cfg(test)]
 pub(crate) mod test_problem;
@@ -39,12 +40,11 @@ pub(crate) mod test_problem;
 pub use checks::point_segment_distance;
 pub use rollout::{DenseTrajectory, TIME_EPS, rollout, sample_times};
 
-use nalgebra::Matrix3;
-
 use crate::kinematics::{Frames, so3};
 use crate::problem::Problem;
 use crate::scp::NodeTrajectory;
-use checks::{lesser, worse};
+use checks::worse;
+use path::rotation_matrix;
 use rollout::Propagation;
 
 /// Allowed excess over joint position, velocity and torque limits.
@@ -158,10 +158,6 @@ impl Verification {
     }
 }
 
-fn rotation_matrix(q: &nalgebra::UnitQuaternion<f64>) -> Matrix3<f64> {
-    q.to_rotation_matrix().into_inner()
-}
-
 /// Times at which the path constraints are evaluated: the output samples, every node time, and
 /// a grid of spacing ≤ [`PATH_GRID`] (at least 4 points) inside every interval.
 fn path_times(prop: &Propagation, dense: &DenseTrajectory) -> Vec<f64> {
@@ -242,70 +238,22 @@ pub fn verify(problem: &Problem, nodes: &NodeTrajectory, dense: &DenseTrajectory
     ];
 
     // Path constraints, sampled.
-    let times = path_times(&prop, dense);
-    let window_spans: Vec<(f64, f64)> = problem
-        .orientation_windows
-        .iter()
-        .map(|w| {
-            let at = |n: usize| prop.node_time.get(n).copied().unwrap_or(f64::NAN);
-            (at(w.start), at(w.end))
-        })
-        .collect();
-    let window_targets: Vec<Matrix3<f64>> = problem
-        .orientation_windows
-        .iter()
-        .map(|w| rotation_matrix(&w.target).transpose())
-        .collect();
-    let mut floor_worst = f64::NEG_INFINITY;
-    let mut window_worst = vec![f64::NEG_INFINITY; problem.orientation_windows.len()];
-    let mut clearance = vec![f64::INFINITY; problem.obstacles.len()];
-    let mut self_gap = f64::INFINITY;
-    for &t in &times {
-        let (q, _, _) = prop.state_at(t);
-        let frames = Frames::new(chain, &q);
-        if let Some(floor) = problem.floor {
-            floor_worst = worse(floor_worst, floor - frames.ee.translation.vector.z);
-        }
-        if !window_worst.is_empty() {
-            let r_ee = rotation_matrix(&frames.ee.rotation);
-            for (i, &(t0, t1)) in window_spans.iter().enumerate() {
-                if t >= t0 - TIME_EPS && t <= t1 + TIME_EPS {
-                    let angle = so3::angle(&(window_targets[i] * r_ee));
-                    window_worst[i] = worse(window_worst[i], angle);
-                }
-            }
-        }
-        for (o, obstacle) in problem.obstacles.iter().enumerate() {
-            let c = checks::obstacle_clearance(chain, &frames, &problem.capsules, obstacle);
-            clearance[o] = lesser(clearance[o], c);
-        }
-        for &[a, b] in &problem.self_collision {
-            let gap =
-                checks::capsule_gap(chain, &frames, &problem.capsules[a], &problem.capsules[b]);
-            self_gap = lesser(self_gap, gap - problem.self_collision_margin);
-        }
-    }
-    // A window whose span is unknown (bad node index) or contains no sample is unmeasured.
-    for (i, &(t0, t1)) in window_spans.iter().enumerate() {
-        if !(t0.is_finite() && t1.is_finite()) {
-            window_worst[i] = f64::NAN;
-        }
-    }
+    let path = path::path_worst(problem, &prop, &path_times(&prop, dense));
     if problem.floor.is_some() {
-        checks.push(Check::new("floor", floor_worst, 0.0));
+        checks.push(Check::new("floor", path.floor, 0.0));
     }
-    for (w, worst) in problem.orientation_windows.iter().zip(&window_worst) {
+    for (w, worst) in problem.orientation_windows.iter().zip(&path.windows) {
         checks.push(Check::new(
             format!("orientation:{}", w.name),
             (worst - w.max_angle).to_degrees(),
             ANGLE_TOL.to_degrees(),
         ));
     }
-    for (o, c) in problem.obstacles.iter().zip(&clearance) {
+    for (o, c) in problem.obstacles.iter().zip(&path.clearance) {
         checks.push(Check::new(format!("obstacle:{}", o.name), -c, 0.0));
     }
     if !problem.self_collision.is_empty() {
-        checks.push(Check::new("self_collision", -self_gap, 0.0));
+        checks.push(Check::new("self_collision", -path.self_gap, 0.0));
     }
 
     // Rest at both ends, on the rollout.

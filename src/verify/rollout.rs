@@ -199,6 +199,17 @@ impl<'a> Propagation<'a> {
         (k, t - self.node_time[k])
     }
 
+    /// Joint values at time `t` into `q`, as [`Self::state_at`] finds them, without allocating.
+    pub fn q_into(&self, t: f64, q: &mut Vec<f64>) {
+        q.clear();
+        if self.intervals() == 0 {
+            q.extend_from_slice(&self.node_q[0]);
+            return;
+        }
+        let (k, s) = self.locate(t);
+        q.extend((0..self.node_q[0].len()).map(|j| self.flow(k, j).q_at(s)));
+    }
+
     /// (q, q̇, τ) at time `t`.
     pub fn state_at(&self, t: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let nq = self.node_q[0].len();

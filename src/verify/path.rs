@@ -1,0 +1,364 @@
+//! The path constraints at the path-check times: floor, orientation windows, obstacle
+//! clearances and self-collision gaps.
+//!
+//! A clearance or gap is one golden-section search per capsule (or capsule pair) per sample:
+//! far too many to run them all. A check reports the least of its searches, so a search whose
+//! certified lower bound (see [`checks::segment_distance_lower_bound`]) exceeds a result already
+//! found by more than [`SLACK`] cannot be the least and is skipped; the value reported is the
+//! exhaustive sweep's, bit for bit. The searches start at the sample of the least bound, whose
+//! result is then (nearly) the answer, and run only where a bound comes within [`SLACK`] of the
+//! best result so far.
+
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+use super::checks::{self, LANES, Poses, Search, lesser, worse};
+use super::rollout::{Propagation, TIME_EPS};
+use crate::kinematics::so3;
+use crate::problem::Problem;
+
+/// More than the rounding of a search result or a bound (~1e-15 m) and far less than any
+/// distance that matters (m): a bound must exceed the best result by this to skip a search.
+/// It only decides how many searches run, never the value found.
+const SLACK: f64 = 1e-9;
+
+/// The worst case of every path constraint over the samples.
+pub(crate) struct PathWorst {
+    /// Max of floor − EE z.
+    pub floor: f64,
+    /// Max angle from the target per orientation window (rad); NaN for an unknown span.
+    pub windows: Vec<f64>,
+    /// Min clearance per obstacle.
+    pub clearance: Vec<f64>,
+    /// Min self-collision gap minus the margin.
+    pub self_gap: f64,
+}
+
+pub(crate) fn rotation_matrix(q: &UnitQuaternion<f64>) -> Matrix3<f64> {
+    q.to_rotation_matrix().into_inner()
+}
+
+/// Every path constraint measured at `times`.
+pub(crate) fn path_worst(problem: &Problem, prop: &Propagation, times: &[f64]) -> PathWorst {
+    let (mut worst, ends) = sweep(problem, prop, times);
+    let n = problem.capsules.len();
+    if n > 0 {
+        let samples: Vec<&[[Vector3<f64>; 2]]> = ends.chunks(n).collect();
+        for (o, clearance) in worst.clearance.iter_mut().enumerate() {
+            *clearance = least(problem, Distance::Obstacle(o), &samples);
+        }
+        if !problem.self_collision.is_empty() {
+            worst.self_gap = least(problem, Distance::SelfCollision, &samples);
+        }
+    }
+    worst
+}
+
+/// The floor and the orientation windows at every sample, and the world capsule segments
+/// [from, to] of every sample (sample after sample, capsule order).
+fn sweep(
+    problem: &Problem,
+    prop: &Propagation,
+    times: &[f64],
+) -> (PathWorst, Vec<[Vector3<f64>; 2]>) {
+    let chain = &problem.chain;
+    let windows = &problem.orientation_windows;
+    let at = |n: usize| prop.node_time.get(n).copied().unwrap_or(f64::NAN);
+    let spans: Vec<(f64, f64)> = windows.iter().map(|w| (at(w.start), at(w.end))).collect();
+    let targets: Vec<Matrix3<f64>> = windows
+        .iter()
+        .map(|w| rotation_matrix(&w.target).transpose())
+        .collect();
+    let mut worst = PathWorst {
+        floor: f64::NEG_INFINITY,
+        windows: vec![f64::NEG_INFINITY; windows.len()],
+        clearance: vec![f64::INFINITY; problem.obstacles.len()],
+        self_gap: f64::INFINITY,
+    };
+    let mut ends = Vec::with_capacity(times.len() * problem.capsules.len());
+    let mut q = Vec::with_capacity(problem.nq());
+    let mut poses = Poses::new(chain);
+    for &t in times {
+        prop.q_into(t, &mut q);
+        poses.update(chain, &q);
+        if let Some(floor) = problem.floor {
+            worst.floor = worse(worst.floor, floor - poses.ee.translation.vector.z);
+        }
+        if !windows.is_empty() {
+            let r_ee = rotation_matrix(&poses.ee.rotation);
+            for (i, &(t0, t1)) in spans.iter().enumerate() {
+                if t >= t0 - TIME_EPS && t <= t1 + TIME_EPS {
+                    let angle = so3::angle(&(targets[i] * r_ee));
+                    worst.windows[i] = worse(worst.windows[i], angle);
+                }
+            }
+        }
+        ends.extend(
+            problem
+                .capsules
+                .iter()
+                .map(|c| [poses.keypoint(chain, c.from), poses.keypoint(chain, c.to)]),
+        );
+    }
+    // A window whose span is unknown (bad node index) or contains no sample is unmeasured.
+    for (w, &(t0, t1)) in worst.windows.iter_mut().zip(&spans) {
+        if !(t0.is_finite() && t1.is_finite()) {
+            *w = f64::NAN;
+        }
+    }
+    (worst, ends)
+}
+
+/// The least search result of distance `d` over the samples (capsule segments per sample):
+/// the sample of the least bound first, then every search its bound does not rule out.
+fn least(problem: &Problem, d: Distance, samples: &[&[[Vector3<f64>; 2]]]) -> f64 {
+    let items = d.len(problem);
+    if items == 0 || samples.is_empty() {
+        return f64::INFINITY;
+    }
+    let bounds: Vec<f64> = samples
+        .iter()
+        .flat_map(|ends| (0..items).map(|i| d.bound(problem, ends, i)))
+        .collect();
+    let per_sample: Vec<f64> = bounds
+        .chunks(items)
+        .map(|b| b.iter().fold(f64::INFINITY, |m, &x| lesser(m, x)))
+        .collect();
+    let seed = (0..samples.len())
+        .filter(|&s| per_sample[s].is_finite())
+        .min_by(|&a, &b| per_sample[a].total_cmp(&per_sample[b]))
+        .unwrap_or(0);
+    let wanted = |s: usize, best: f64| {
+        let bounds = &bounds[s * items..(s + 1) * items];
+        (0..items)
+            .filter(move |&i| !skippable(bounds[i], best))
+            .map(move |i| (s, i))
+    };
+    let seeded: Vec<(usize, usize)> = wanted(seed, f64::INFINITY).collect();
+    let best = run(problem, d, samples, &seeded);
+    let rest: Vec<(usize, usize)> = (0..samples.len())
+        .filter(|&s| s != seed && !skippable(per_sample[s], best))
+        .flat_map(|s| wanted(s, best))
+        .collect();
+    lesser(best, run(problem, d, samples, &rest))
+}
+
+/// The least value of the searches `(sample, item)`, [`LANES`] at a time.
+fn run(
+    problem: &Problem,
+    d: Distance,
+    samples: &[&[[Vector3<f64>; 2]]],
+    jobs: &[(usize, usize)],
+) -> f64 {
+    jobs.chunks(LANES).fold(f64::INFINITY, |best, chunk| {
+        // A short last chunk repeats its last search.
+        let searches: [Search; LANES] = std::array::from_fn(|l| {
+            let (s, i) = chunk[l.min(chunk.len() - 1)];
+            d.search(problem, samples[s], i)
+        });
+        let minima = checks::minima(&searches);
+        chunk.iter().zip(minima).fold(best, |best, (&(_, i), m)| {
+            lesser(best, d.value(problem, i, m))
+        })
+    })
+}
+
+/// One distance check: an obstacle's clearance of every capsule, or the gap of every checked
+/// self-collision pair minus the margin.
+#[derive(Clone, Copy)]
+enum Distance {
+    Obstacle(usize),
+    SelfCollision,
+}
+
+impl Distance {
+    /// Number of searches per sample.
+    fn len(self, problem: &Problem) -> usize {
+        match self {
+            Distance::Obstacle(_) => problem.capsules.len(),
+            Distance::SelfCollision => problem.self_collision.len(),
+        }
+    }
+
+    /// Search `i` on the capsule segments `ends`.
+    fn search<'a>(self, problem: &'a Problem, ends: &[[Vector3<f64>; 2]], i: usize) -> Search<'a> {
+        match self {
+            Distance::Obstacle(o) => Search::shape(&ends[i], &problem.obstacles[o].shape),
+            Distance::SelfCollision => {
+                let [a, b] = problem.self_collision[i];
+                Search::segments(&ends[a], &ends[b])
+            }
+        }
+    }
+
+    /// The value of search `i` whose minimum distance is `d`: less the radii and margins.
+    fn value(self, problem: &Problem, i: usize, d: f64) -> f64 {
+        match self {
+            Distance::Obstacle(o) => d - problem.capsules[i].radius - problem.obstacles[o].margin,
+            Distance::SelfCollision => {
+                let [a, b] = problem.self_collision[i];
+                let (ra, rb) = (problem.capsules[a].radius, problem.capsules[b].radius);
+                d - ra - rb - problem.self_collision_margin
+            }
+        }
+    }
+
+    /// A certified lower bound on [`Self::value`] of search `i` (NaN when it cannot be bounded).
+    fn bound(self, problem: &Problem, ends: &[[Vector3<f64>; 2]], i: usize) -> f64 {
+        match self {
+            Distance::Obstacle(o) => checks::clearance_lower_bound(
+                &ends[i],
+                problem.capsules[i].radius,
+                &problem.obstacles[o],
+            ),
+            Distance::SelfCollision => {
+                let [a, b] = problem.self_collision[i];
+                let (ra, rb) = (problem.capsules[a].radius, problem.capsules[b].radius);
+                checks::gap_lower_bound(&ends[a], &ends[b], ra, rb) - problem.self_collision_margin
+            }
+        }
+    }
+}
+
+/// Whether a search with lower bound `bound` cannot go below `best`.
+fn skippable(bound: f64, best: f64) -> bool {
+    bound.is_finite() && bound - SLACK > best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::{Frames, geometry::Shape};
+    use crate::problem::{Keypoint, LinkCapsule, Obstacle};
+    use crate::verify::test_problem;
+
+    /// The path sweep without bounds: every search at every sample, one at a time, on frames
+    /// from [`Frames::new`] and keypoints from [`Keypoint::position`].
+    fn exhaustive(problem: &Problem, prop: &Propagation, times: &[f64]) -> (Vec<f64>, f64) {
+        let chain = &problem.chain;
+        let mut clearance = vec![f64::INFINITY; problem.obstacles.len()];
+        let mut self_gap = f64::INFINITY;
+        for &t in times {
+            let frames = Frames::new(chain, &prop.state_at(t).0);
+            let ends: Vec<[Vector3<f64>; 2]> = problem
+                .capsules
+                .iter()
+                .map(|c| {
+                    [
+                        c.from.position(chain, &frames),
+                        c.to.position(chain, &frames),
+                    ]
+                })
+                .collect();
+            let distances = clearance
+                .iter_mut()
+                .enumerate()
+                .map(|(o, c)| (Distance::Obstacle(o), c))
+                .chain([(Distance::SelfCollision, &mut self_gap)]);
+            for (d, worst) in distances {
+                for i in 0..d.len(problem) {
+                    let m = checks::minima(&[d.search(problem, &ends, i)])[0];
+                    *worst = lesser(*worst, d.value(problem, i, m));
+                }
+            }
+        }
+        (clearance, self_gap)
+    }
+
+    /// The planar arm swinging back and forth past obstacles of every shape, with a hand
+    /// capsule checked against the upper arm and against the still column on the base.
+    fn crowded_case() -> (Problem, crate::scp::NodeTrajectory) {
+        let (mut problem, _) = test_problem::passing_case();
+        let tau = vec![
+            vec![8.0, 30.0, 1.0],
+            vec![-4.0, 20.0, -2.0],
+            vec![2.0, -40.0, 0.5],
+            vec![-6.0, -20.0, 1.5],
+            vec![0.5, 20.0, -1.0],
+        ];
+        let nodes = test_problem::nodes_from(&problem, vec![0.1, 0.4, 0.0], tau, vec![0.3; 4]);
+        problem.capsules.push(LinkCapsule {
+            name: "hand".into(),
+            from: Keypoint::Joint(2),
+            to: Keypoint::Ee,
+            radius: 0.02,
+        });
+        problem.self_collision = vec![[0, 3], [2, 3], [1, 2]];
+        problem.self_collision_margin = 0.01;
+        let shapes = [
+            Shape::Sphere {
+                center: Vector3::new(0.6, 0.4, 0.3),
+                radius: 0.1,
+            },
+            Shape::Capsule {
+                a: Vector3::new(0.7, -0.3, 0.0),
+                b: Vector3::new(0.7, -0.3, 0.6),
+                radius: 0.05,
+            },
+            Shape::Box {
+                center: Vector3::new(0.3, 0.6, 0.35),
+                half_extents: Vector3::new(0.1, 0.05, 0.2),
+                rotation: nalgebra::Rotation3::from_euler_angles(0.1, 0.2, 0.7),
+            },
+            Shape::HalfSpace {
+                point: Vector3::new(0.0, 0.0, 0.2),
+                normal: Vector3::z(),
+            },
+            // Beside the still column: every sample at (nearly) the same clearance.
+            Shape::Sphere {
+                center: Vector3::new(0.2, 0.0, 0.15),
+                radius: 0.05,
+            },
+        ];
+        problem.obstacles = shapes
+            .into_iter()
+            .enumerate()
+            .map(|(i, shape)| Obstacle {
+                name: format!("o{i}"),
+                shape,
+                margin: 0.005,
+            })
+            .collect();
+        (problem, nodes)
+    }
+
+    fn assert_same(problem: &Problem, nodes: &crate::scp::NodeTrajectory) {
+        let prop = Propagation::new(problem, nodes);
+        let times: Vec<f64> = (0..=1200).map(|i| i as f64 * 1e-3).collect();
+        let worst = path_worst(problem, &prop, &times);
+        let (clearance, self_gap) = exhaustive(problem, &prop, &times);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&worst.clearance), bits(&clearance), "{clearance:?}");
+        assert_eq!(worst.self_gap.to_bits(), self_gap.to_bits(), "{self_gap}");
+    }
+
+    #[test]
+    fn skipping_searches_by_their_bounds_finds_the_exhaustive_numbers() {
+        let (problem, nodes) = crowded_case();
+        assert_same(&problem, &nodes);
+        // Some obstacles and pairs collide on the way, some never come near.
+        let prop = Propagation::new(&problem, &nodes);
+        let times: Vec<f64> = (0..=1200).map(|i| i as f64 * 1e-3).collect();
+        let worst = path_worst(&problem, &prop, &times);
+        assert!(
+            worst.clearance.iter().any(|&c| c < 0.0),
+            "{:?}",
+            worst.clearance
+        );
+        assert!(
+            worst.clearance.iter().any(|&c| c > 0.0),
+            "{:?}",
+            worst.clearance
+        );
+        assert!(worst.self_gap < 0.0, "{}", worst.self_gap);
+    }
+
+    #[test]
+    fn a_nan_anywhere_is_found_too() {
+        let (problem, mut nodes) = crowded_case();
+        nodes.tau[3][1] = f64::NAN;
+        assert_same(&problem, &nodes);
+        let prop = Propagation::new(&problem, &nodes);
+        let worst = path_worst(&problem, &prop, &[0.0, 0.5, 1.0]);
+        assert!(worst.self_gap.is_nan() && worst.clearance[0].is_nan());
+    }
+}
