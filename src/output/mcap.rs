@@ -33,13 +33,14 @@
 
 use std::collections::BTreeMap;
 use std::io::{self, Cursor};
+use std::sync::Arc;
 
 use foxglove::messages::{
     Color, CubePrimitive, CylinderPrimitive, FrameTransform, FrameTransforms, JointState,
     JointStates, LinePrimitive, Log, ModelPrimitive, Point3, Pose, Quaternion, SceneEntity,
     SceneUpdate, SpherePrimitive, TextPrimitive, Timestamp, Vector3, line_primitive, log,
 };
-use foxglove::{Context, FoxgloveError, McapWriteOptions};
+use foxglove::{Context, Encode, FoxgloveError, McapWriteOptions, PartialMetadata, RawChannel};
 use nalgebra::{Isometry3, UnitQuaternion};
 
 use super::Report;
@@ -642,6 +643,27 @@ fn metadata(report: &Report) -> BTreeMap<String, String> {
     m
 }
 
+/// A channel for messages of type `T`: the schema and encoding `build::<T>()` gives it, but raw,
+/// so that [`log`] encodes the messages itself.
+fn channel<T: Encode>(ctx: &Arc<Context>, topic: &str) -> io::Result<Arc<RawChannel>> {
+    ctx.channel_builder(topic)
+        .message_encoding(T::get_message_encoding())
+        .schema(T::get_schema())
+        .build_raw()
+        .map_err(io_error)
+}
+
+/// Logs `msg` at log time `ns`: the bytes a typed channel would log, encoded into `buf` (reused
+/// from message to message) rather than byte by byte into the SDK's stack buffer, which
+/// dominated the time to write the file.
+fn log<T: Encode>(channel: &RawChannel, buf: &mut Vec<u8>, msg: &T, ns: u64) -> io::Result<()> {
+    buf.clear();
+    msg.encode(buf)
+        .map_err(|e| io::Error::other(format!("cannot encode an MCAP message: {e}")))?;
+    channel.log_with_meta(buf, PartialMetadata::with_log_time(ns));
+    Ok(())
+}
+
 /// Renders `trajectory.mcap` into memory (the atomic writer puts it on disk).
 pub fn trajectory_mcap(report: &Report) -> io::Result<Vec<u8>> {
     // One context per file: nothing else can log into it, and the global context stays unused.
@@ -650,23 +672,22 @@ pub fn trajectory_mcap(report: &Report) -> io::Result<Vec<u8>> {
         .mcap_writer_with_options(McapWriteOptions::new().compression(None))
         .create(Cursor::new(Vec::new()))
         .map_err(io_error)?;
-    let world = ctx.channel_builder("/world").build::<SceneUpdate>();
-    let logs = ctx.channel_builder("/log").build::<Log>();
-    let tf = ctx.channel_builder("/tf").build::<FrameTransforms>();
-    let robot = ctx.channel_builder("/robot").build::<SceneUpdate>();
-    let joints = ctx.channel_builder("/joint_states").build::<JointStates>();
-    let iterations = ctx
-        .channel_builder("/scp/iterations")
-        .build::<ScpIteration>();
+    let world = channel::<SceneUpdate>(&ctx, "/world")?;
+    let logs = channel::<Log>(&ctx, "/log")?;
+    let tf = channel::<FrameTransforms>(&ctx, "/tf")?;
+    let robot = channel::<SceneUpdate>(&ctx, "/robot")?;
+    let joints = channel::<JointStates>(&ctx, "/joint_states")?;
+    let iterations = channel::<ScpIteration>(&ctx, "/scp/iterations")?;
+    let mut buf = Vec::new();
     for (ns, m) in messages(report) {
         match &m {
-            Message::World(s) => world.log_with_time(s, ns),
-            Message::Log(l) => logs.log_with_time(l, ns),
-            Message::Tf(t) => tf.log_with_time(t, ns),
-            Message::Robot(s) => robot.log_with_time(s, ns),
-            Message::Joints(j) => joints.log_with_time(j, ns),
-            Message::Iteration(r) => iterations.log_with_time(r, ns),
-        }
+            Message::World(s) => log(&world, &mut buf, s, ns),
+            Message::Log(l) => log(&logs, &mut buf, l, ns),
+            Message::Tf(t) => log(&tf, &mut buf, t, ns),
+            Message::Robot(s) => log(&robot, &mut buf, s, ns),
+            Message::Joints(j) => log(&joints, &mut buf, j, ns),
+            Message::Iteration(r) => log(&iterations, &mut buf, r, ns),
+        }?;
     }
     writer
         .write_metadata("trajopt", metadata(report))
