@@ -26,6 +26,7 @@
 pub mod kinematics;
 pub mod model;
 pub mod output;
+pub mod parallel;
 pub mod problem;
 pub mod scp;
 pub mod verify;

@@ -11,6 +11,7 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use trajopt::output::{self, Report, Timings};
+use trajopt::parallel;
 use trajopt::problem::resolve;
 use trajopt::scp::{self, IterationRecord};
 use trajopt::verify;
@@ -122,7 +123,7 @@ pub fn run_batch_with(
     quiet: bool,
     extras: output::Extras,
 ) -> Outcome {
-    let results = parallel_map(jobs, threads.max(1), |(problem, out, set)| {
+    let results = parallel::map(jobs, threads.max(1), |(problem, out, set)| {
         solve_one(problem, out, set, &Progress::new(true), extras)
     });
     let mut worst = Outcome::Success;
@@ -148,35 +149,6 @@ pub fn run_batch_with(
         }
     }
     worst
-}
-
-/// Applies `f` to every item on up to `threads` scoped threads; results in input order.
-fn parallel_map<T: Sync, R: Send>(
-    items: &[T],
-    threads: usize,
-    f: impl Fn(&T) -> R + Sync,
-) -> Vec<R> {
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let mut slots: Vec<Option<R>> = (0..items.len()).map(|_| None).collect();
-    let done = std::sync::Mutex::new(Vec::new());
-    std::thread::scope(|scope| {
-        for _ in 0..threads.min(items.len()) {
-            scope.spawn(|| {
-                loop {
-                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    let Some(item) = items.get(i) else { break };
-                    let result = f(item);
-                    if let Ok(mut done) = done.lock() {
-                        done.push((i, result));
-                    }
-                }
-            });
-        }
-    });
-    for (i, result) in done.into_inner().unwrap_or_default() {
-        slots[i] = Some(result);
-    }
-    slots.into_iter().flatten().collect()
 }
 
 /// Solves one problem into `out`. `Err` is bad input (nothing written).
