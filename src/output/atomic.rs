@@ -9,7 +9,9 @@
 use std::fs::{self, File};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+use crate::parallel;
 
 /// Distinguishes the temporary files of concurrent writers in one process.
 static COUNTER: AtomicU64 = AtomicU64::new(0);
@@ -70,18 +72,33 @@ fn write_temp(path: &Path, contents: &[u8]) -> io::Result<()> {
 /// temporaries already written are removed and no output file is touched; a rename can only fail
 /// after the others succeeded on a broken file system (names and directories in the way are
 /// refused up front), and then every file in place is complete. Errors name the path.
-pub fn write_outputs<C: AsRef<[u8]>>(dir: &Path, files: &[(&str, C)]) -> io::Result<()> {
-    write_outputs_with(dir, files, write_temp)
+pub fn write_outputs<C: AsRef<[u8]> + Sync>(dir: &Path, files: &[(&str, C)]) -> io::Result<()> {
+    let names: Vec<&str> = files.iter().map(|(name, _)| *name).collect();
+    write_rendered(dir, &names, |i| Ok(&files[i].1))
 }
 
-/// [`write_outputs`] with the temporary-file writer as a parameter (tests inject failures).
+/// [`write_outputs`] of the files `names`, the contents of file i made by `render(i)`: each file
+/// is rendered, written and flushed as soon as a processor is free, so that one file's flush
+/// waits on the disk while others render. A failed render counts as a failed write.
+pub fn write_rendered<C: AsRef<[u8]>>(
+    dir: &Path,
+    names: &[&str],
+    render: impl Fn(usize) -> io::Result<C> + Sync,
+) -> io::Result<()> {
+    write_outputs_with(dir, names, names.len(), render, write_temp)
+}
+
+/// [`write_rendered`] on up to `threads` threads with the temporary-file writer as a parameter
+/// (tests inject failures).
 fn write_outputs_with<C: AsRef<[u8]>>(
     dir: &Path,
-    files: &[(&str, C)],
-    write: impl Fn(&Path, &[u8]) -> io::Result<()>,
+    names: &[&str],
+    threads: usize,
+    render: impl Fn(usize) -> io::Result<C> + Sync,
+    write: impl Fn(&Path, &[u8]) -> io::Result<()> + Sync,
 ) -> io::Result<()> {
-    let mut split = Vec::with_capacity(files.len());
-    for (name, _) in files {
+    let mut split = Vec::with_capacity(names.len());
+    for name in names {
         split.push(split_name(dir, name)?);
     }
     fs::create_dir_all(dir).map_err(|e| at(dir, "cannot create directory", e))?;
@@ -98,7 +115,7 @@ fn write_outputs_with<C: AsRef<[u8]>>(
             ));
         }
     }
-    for (name, _) in files {
+    for name in names {
         let target = dir.join(name);
         if target.is_dir() {
             return Err(io::Error::new(
@@ -122,18 +139,35 @@ fn write_outputs_with<C: AsRef<[u8]>>(
             created.push(path);
         }
     }
-    let mut temps: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(files.len());
-    for ((sub, file), (_, contents)) in split.iter().zip(files) {
-        let parent = sub.map_or_else(|| dir.to_path_buf(), |s| dir.join(s));
-        let temp = temp_path(&parent, file);
-        let result = write(&temp, contents.as_ref());
-        // Record it before checking, so a partly written temporary is cleaned up too.
-        temps.push((temp, parent.join(file)));
-        if let Err(e) = result {
-            remove_all(&temps);
-            remove_dirs(&created);
-            return Err(e);
+    // Per file its (temporary, target) once a write was tried, and the outcome; after a failure
+    // the files not yet started are left alone.
+    let failed = AtomicBool::new(false);
+    let indices: Vec<usize> = (0..names.len()).collect();
+    let written = parallel::map(&indices, threads, |&i| {
+        if failed.load(Ordering::Relaxed) {
+            return (None, Ok(()));
         }
+        let (sub, file) = split[i];
+        let parent = sub.map_or_else(|| dir.to_path_buf(), |s| dir.join(s));
+        let outcome = match render(i) {
+            Ok(contents) => {
+                let temp = temp_path(&parent, file);
+                let result = write(&temp, contents.as_ref());
+                (Some((temp, parent.join(file))), result)
+            }
+            Err(e) => (None, Err(e)),
+        };
+        if outcome.1.is_err() {
+            failed.store(true, Ordering::Relaxed);
+        }
+        outcome
+    });
+    // Recorded even when the write failed, so a partly written temporary is cleaned up too.
+    let temps: Vec<(PathBuf, PathBuf)> = written.iter().filter_map(|(t, _)| t.clone()).collect();
+    if let Some(e) = written.into_iter().find_map(|(_, result)| result.err()) {
+        remove_all(&temps);
+        remove_dirs(&created);
+        return Err(e);
     }
     for (i, (temp, target)) in temps.iter().enumerate() {
         if let Err(e) = fs::rename(temp, target) {
@@ -161,6 +195,16 @@ fn remove_all(temps: &[(PathBuf, PathBuf)]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// [`write_outputs`] on one thread, so that an injected writer sees the files in order.
+    fn write_in_order(
+        dir: &Path,
+        files: &[(&str, &str)],
+        write: impl Fn(&Path, &[u8]) -> io::Result<()> + Sync,
+    ) -> io::Result<()> {
+        let names: Vec<&str> = files.iter().map(|(name, _)| *name).collect();
+        write_outputs_with(dir, &names, 1, |i| Ok(files[i].1), write)
+    }
 
     fn listing(dir: &Path) -> Vec<String> {
         let mut names: Vec<String> = fs::read_dir(dir)
@@ -208,10 +252,9 @@ mod tests {
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path();
         fs::write(dir.join("a.csv"), "old").unwrap();
-        let calls = std::cell::Cell::new(0);
+        let calls = AtomicU64::new(0);
         let flaky = |path: &Path, contents: &[u8]| {
-            calls.set(calls.get() + 1);
-            if calls.get() == 3 {
+            if calls.fetch_add(1, Ordering::Relaxed) == 2 {
                 // Half-written, then the disk fills up.
                 fs::write(path, &contents[..1])?;
                 return Err(at(path, "cannot write", io::Error::other("disk full")));
@@ -219,10 +262,33 @@ mod tests {
             write_temp(path, contents)
         };
         let files = [("a.csv", "new a"), ("b.csv", "new b"), ("c.json", "{}")];
-        let err = write_outputs_with(dir, &files, flaky).unwrap_err();
+        let err = write_in_order(dir, &files, flaky).unwrap_err();
         assert!(err.to_string().contains(".c.json.tmp-"), "{err}");
         assert_eq!(listing(dir), ["a.csv"]);
         assert_eq!(fs::read_to_string(dir.join("a.csv")).unwrap(), "old");
+    }
+
+    #[test]
+    fn a_failing_render_writes_nothing_and_leaves_the_outputs_as_they_were() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
+        fs::write(dir.join("a.csv"), "old").unwrap();
+        let names = ["a.csv", "plots/p.svg", "b.csv", "plots/q.svg"];
+        let err = write_rendered(dir, &names, |i| match i {
+            2 => Err(io::Error::other("cannot draw a plot")),
+            _ => Ok(format!("new {i}")),
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("cannot draw"), "{err}");
+        assert_eq!(listing(dir), ["a.csv"]);
+        assert_eq!(fs::read_to_string(dir.join("a.csv")).unwrap(), "old");
+        // Rendered at once, written in place together.
+        write_rendered(dir, &names, |i| Ok(format!("new {i}"))).unwrap();
+        assert_eq!(listing(dir), ["a.csv", "b.csv", "plots"]);
+        assert_eq!(
+            fs::read_to_string(dir.join("plots/q.svg")).unwrap(),
+            "new 3"
+        );
     }
 
     #[test]
@@ -283,17 +349,16 @@ mod tests {
     fn a_failing_write_in_the_subdirectory_leaves_nothing_behind() {
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path();
-        let calls = std::cell::Cell::new(0);
+        let calls = AtomicU64::new(0);
         let flaky = |path: &Path, contents: &[u8]| {
-            calls.set(calls.get() + 1);
-            if calls.get() == 3 {
+            if calls.fetch_add(1, Ordering::Relaxed) == 2 {
                 fs::write(path, &contents[..1])?;
                 return Err(at(path, "cannot write", io::Error::other("disk full")));
             }
             write_temp(path, contents)
         };
         let files = [("a.csv", "a"), ("plots/p.svg", "p"), ("plots/q.svg", "q")];
-        let err = write_outputs_with(dir, &files, flaky).unwrap_err();
+        let err = write_in_order(dir, &files, flaky).unwrap_err();
         assert!(err.to_string().contains(".q.svg.tmp-"), "{err}");
         // Neither outputs nor temporaries, and the subdirectory this call made is gone again.
         assert!(listing(dir).is_empty(), "{:?}", listing(dir));
@@ -301,8 +366,8 @@ mod tests {
         // An existing subdirectory and its files are left as they were.
         fs::create_dir(dir.join("plots")).unwrap();
         fs::write(dir.join("plots/p.svg"), "old").unwrap();
-        calls.set(0);
-        write_outputs_with(dir, &files, flaky).unwrap_err();
+        calls.store(0, Ordering::Relaxed);
+        write_in_order(dir, &files, flaky).unwrap_err();
         assert_eq!(listing(dir), ["plots"]);
         assert_eq!(listing(&dir.join("plots")), ["p.svg"]);
         assert_eq!(fs::read_to_string(dir.join("plots/p.svg")).unwrap(), "old");

@@ -18,6 +18,7 @@ use std::path::Path;
 pub use atomic::write_outputs;
 pub use summary::{Timings, summary_json};
 
+use crate::parallel;
 use crate::problem::Problem;
 use crate::scp::{ScpSettings, Solution};
 use crate::verify::{DenseTrajectory, Verification};
@@ -81,48 +82,72 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
     })
 }
 
-/// The result files, (name, contents), in the order they are written: the four CSV/JSON files,
+/// Renders one result file.
+type Renderer<'r> = Box<dyn Fn() -> io::Result<Vec<u8>> + Sync + 'r>;
+
+/// The result files, (name, renderer), in the order they are written: the four CSV/JSON files,
 /// then `trajectory.mcap` and the plots as `extras` asks.
-pub fn render(report: &Report, extras: Extras) -> io::Result<Vec<(&'static str, Vec<u8>)>> {
+fn renderers<'r>(report: &'r Report, extras: Extras) -> Vec<(&'static str, Renderer<'r>)> {
     let chain = &report.problem.chain;
-    let mut files = vec![
+    let iterations = &report.solution.iterations;
+    let mut files: Vec<(&'static str, Renderer)> = vec![
         (
             TRAJECTORY_CSV,
-            csv::trajectory_csv(chain, report.dense).into_bytes(),
+            Box::new(|| Ok(csv::trajectory_csv(chain, report.dense).into_bytes())),
         ),
         (
             NODES_CSV,
-            csv::nodes_csv(chain, &report.solution.nodes).into_bytes(),
+            Box::new(|| Ok(csv::nodes_csv(chain, &report.solution.nodes).into_bytes())),
         ),
         (
             ITERATIONS_CSV,
-            csv::iterations_csv(&report.solution.iterations).into_bytes(),
+            Box::new(|| Ok(csv::iterations_csv(iterations).into_bytes())),
         ),
-        (SUMMARY_JSON, summary_json(report).into_bytes()),
+        (
+            SUMMARY_JSON,
+            Box::new(|| Ok(summary_json(report).into_bytes())),
+        ),
     ];
     if extras.mcap {
-        files.push((TRAJECTORY_MCAP, mcap::trajectory_mcap(report)?));
+        files.push((TRAJECTORY_MCAP, Box::new(|| mcap::trajectory_mcap(report))));
     }
     if extras.plots {
+        let problem = report.problem;
         files.push((
             CONVERGENCE_SVG,
-            plots::convergence_svg(&report.solution.iterations)?.into_bytes(),
+            Box::new(|| Ok(plots::convergence_svg(iterations)?.into_bytes())),
         ));
         files.push((
             JOINTS_SVG,
-            plots::joints_svg(report.problem, report.dense)?.into_bytes(),
+            Box::new(|| Ok(plots::joints_svg(problem, report.dense)?.into_bytes())),
         ));
         files.push((
             EE_PATH_SVG,
-            plots::ee_path_svg(report.problem, report.dense)?.into_bytes(),
+            Box::new(|| Ok(plots::ee_path_svg(problem, report.dense)?.into_bytes())),
         ));
     }
-    Ok(files)
+    files
+}
+
+/// The result files, (name, contents), in the order they are written (see [`write_run`]),
+/// rendered on the available processors.
+pub fn render(report: &Report, extras: Extras) -> io::Result<Vec<(&'static str, Vec<u8>)>> {
+    parallel::map(
+        &renderers(report, extras),
+        parallel::threads(),
+        |(name, render)| render().map(|bytes| (*name, bytes)),
+    )
+    .into_iter()
+    .collect()
 }
 
 /// Writes the files of [`render`] into `dir` (created if needed), atomically: all or none.
+/// Files are rendered and written on the available processors, a file's flush to disk
+/// overlapping the rendering of others.
 pub fn write_run(dir: &Path, report: &Report, extras: Extras) -> io::Result<()> {
-    write_outputs(dir, &render(report, extras)?)
+    let files = renderers(report, extras);
+    let names: Vec<&str> = files.iter().map(|(name, _)| *name).collect();
+    atomic::write_rendered(dir, &names, |i| files[i].1())
 }
 
 #[cfg(test)]
