@@ -3,18 +3,26 @@
 //!
 //! A clearance or gap is one golden-section search per capsule (or capsule pair) per sample:
 //! far too many to run them all. A check reports the least of its searches, so a search whose
-//! certified lower bound (see [`checks::segment_distance_lower_bound`]) exceeds a result already
-//! found by more than [`SLACK`] cannot be the least and is skipped; the value reported is the
-//! exhaustive sweep's, bit for bit. The searches start at the sample of the least bound, whose
-//! result is then (nearly) the answer, and run only where a bound comes within [`SLACK`] of the
-//! best result so far.
+//! certified lower bound exceeds a result already found by more than [`SLACK`] cannot be the
+//! least and is skipped; the value reported is the exhaustive sweep's, bit for bit. Bounds:
+//!
+//! - at a sample, the closed-form bounds of [`checks::segment_distance_lower_bound`];
+//! - from one sample to the next, the previous bound less how far the segments moved: a point
+//!   of a segment moves by at most the larger of its ends' displacements (it is their convex
+//!   combination), and a distance changes by at most the displacement of the points it is
+//!   measured between (times |n| for a half-space n · x), so the distance between segments, or
+//!   from a segment to a fixed shape, loses at most that sum. Far pairs are then skipped for
+//!   many samples without any bound computed anew.
+//!
+//! The best result comes first from a search at the least bound over a coarse subset of the
+//! samples, near the answer, so that the bounds rule out nearly everything else.
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::checks::{self, LANES, Poses, Search, lesser, worse};
 use super::rollout::{Propagation, TIME_EPS};
 use crate::kinematics::so3;
-use crate::problem::Problem;
+use crate::problem::{Problem, Shape};
 
 /// More than the rounding of a search result or a bound (~1e-15 m) and far less than any
 /// distance that matters (m): a bound must exceed the best result by this to skip a search.
@@ -39,27 +47,55 @@ pub(crate) fn rotation_matrix(q: &UnitQuaternion<f64>) -> Matrix3<f64> {
 
 /// Every path constraint measured at `times`.
 pub(crate) fn path_worst(problem: &Problem, prop: &Propagation, times: &[f64]) -> PathWorst {
-    let (mut worst, ends) = sweep(problem, prop, times);
-    let n = problem.capsules.len();
-    if n > 0 {
-        let samples: Vec<&[[Vector3<f64>; 2]]> = ends.chunks(n).collect();
-        for (o, clearance) in worst.clearance.iter_mut().enumerate() {
-            *clearance = least(problem, Distance::Obstacle(o), &samples);
-        }
-        if !problem.self_collision.is_empty() {
-            worst.self_gap = least(problem, Distance::SelfCollision, &samples);
-        }
+    let (mut worst, samples) = sweep(problem, prop, times);
+    for (o, clearance) in worst.clearance.iter_mut().enumerate() {
+        *clearance = least(problem, Distance::Obstacle(o), &samples);
+    }
+    if !problem.self_collision.is_empty() {
+        worst.self_gap = least(problem, Distance::SelfCollision, &samples);
     }
     worst
 }
 
+/// The world capsule segments [from, to] at every sample, and how far each capsule moved from
+/// the sample before.
+struct Samples {
+    capsules: usize,
+    /// Sample after sample, capsule order.
+    ends: Vec<[Vector3<f64>; 2]>,
+    /// The larger displacement of a capsule's two ends since the sample before (0 at the first).
+    moved: Vec<f64>,
+}
+
+impl Samples {
+    fn len(&self) -> usize {
+        self.ends.len().checked_div(self.capsules).unwrap_or(0)
+    }
+
+    fn at(&self, s: usize) -> &[[Vector3<f64>; 2]] {
+        &self.ends[s * self.capsules..(s + 1) * self.capsules]
+    }
+
+    /// Appends the segments of the next sample.
+    fn push(&mut self, ends: impl Iterator<Item = [Vector3<f64>; 2]>) {
+        let start = self.ends.len();
+        self.ends.extend(ends);
+        for c in start..self.ends.len() {
+            let moved = match c.checked_sub(self.capsules) {
+                Some(before) => {
+                    let (a, b) = (self.ends[c], self.ends[before]);
+                    worse((a[0] - b[0]).norm_squared(), (a[1] - b[1]).norm_squared()).sqrt()
+                }
+                None => 0.0,
+            };
+            self.moved.push(moved);
+        }
+    }
+}
+
 /// The floor and the orientation windows at every sample, and the world capsule segments
 /// [from, to] of every sample (sample after sample, capsule order).
-fn sweep(
-    problem: &Problem,
-    prop: &Propagation,
-    times: &[f64],
-) -> (PathWorst, Vec<[Vector3<f64>; 2]>) {
+fn sweep(problem: &Problem, prop: &Propagation, times: &[f64]) -> (PathWorst, Samples) {
     let chain = &problem.chain;
     let windows = &problem.orientation_windows;
     let at = |n: usize| prop.node_time.get(n).copied().unwrap_or(f64::NAN);
@@ -74,7 +110,12 @@ fn sweep(
         clearance: vec![f64::INFINITY; problem.obstacles.len()],
         self_gap: f64::INFINITY,
     };
-    let mut ends = Vec::with_capacity(times.len() * problem.capsules.len());
+    let capsules = problem.capsules.len();
+    let mut samples = Samples {
+        capsules,
+        ends: Vec::with_capacity(times.len() * capsules),
+        moved: Vec::with_capacity(times.len() * capsules),
+    };
     let mut q = Vec::with_capacity(problem.nq());
     let mut poses = Poses::new(chain);
     for &t in times {
@@ -92,7 +133,7 @@ fn sweep(
                 }
             }
         }
-        ends.extend(
+        samples.push(
             problem
                 .capsules
                 .iter()
@@ -105,55 +146,60 @@ fn sweep(
             *w = f64::NAN;
         }
     }
-    (worst, ends)
+    (worst, samples)
 }
 
-/// The least search result of distance `d` over the samples (capsule segments per sample):
-/// the sample of the least bound first, then every search its bound does not rule out.
-fn least(problem: &Problem, d: Distance, samples: &[&[[Vector3<f64>; 2]]]) -> f64 {
+/// Samples apart at which the seed's bounds are computed.
+const SEED_STRIDE: usize = 8;
+
+/// The least search result of distance `d` over the samples: every search at the seed sample,
+/// then every search its running bound does not rule out.
+fn least(problem: &Problem, d: Distance, samples: &Samples) -> f64 {
     let items = d.len(problem);
-    if items == 0 || samples.is_empty() {
+    let n = samples.len();
+    if items == 0 || n == 0 {
         return f64::INFINITY;
     }
-    let bounds: Vec<f64> = samples
-        .iter()
-        .flat_map(|ends| (0..items).map(|i| d.bound(problem, ends, i)))
-        .collect();
-    let per_sample: Vec<f64> = bounds
-        .chunks(items)
-        .map(|b| b.iter().fold(f64::INFINITY, |m, &x| lesser(m, x)))
-        .collect();
-    let seed = (0..samples.len())
-        .filter(|&s| per_sample[s].is_finite())
-        .min_by(|&a, &b| per_sample[a].total_cmp(&per_sample[b]))
-        .unwrap_or(0);
-    let wanted = |s: usize, best: f64| {
-        let bounds = &bounds[s * items..(s + 1) * items];
-        (0..items)
-            .filter(move |&i| !skippable(bounds[i], best))
-            .map(move |i| (s, i))
+    let least_bound = |s: usize| {
+        (0..items).fold(f64::INFINITY, |m, i| {
+            lesser(m, d.bound(problem, samples.at(s), i))
+        })
     };
-    let seeded: Vec<(usize, usize)> = wanted(seed, f64::INFINITY).collect();
+    let seed = (0..n)
+        .step_by(SEED_STRIDE)
+        .map(|s| (s, least_bound(s)))
+        .filter(|(_, b)| b.is_finite())
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(0, |(s, _)| s);
+    let seeded: Vec<(usize, usize)> = (0..items).map(|i| (seed, i)).collect();
     let best = run(problem, d, samples, &seeded);
-    let rest: Vec<(usize, usize)> = (0..samples.len())
-        .filter(|&s| s != seed && !skippable(per_sample[s], best))
-        .flat_map(|s| wanted(s, best))
-        .collect();
-    lesser(best, run(problem, d, samples, &rest))
+    // Per item a lower bound at the current sample; NaN (never skips) until one is computed.
+    let mut lower = vec![f64::NAN; items];
+    let mut jobs = Vec::new();
+    for s in 0..n {
+        for (i, lower) in lower.iter_mut().enumerate() {
+            if s > 0 {
+                *lower -= d.drift(problem, samples, s, i);
+            }
+            if skippable(*lower, best) {
+                continue;
+            }
+            *lower = d.bound(problem, samples.at(s), i);
+            if s != seed && !skippable(*lower, best) {
+                jobs.push((s, i));
+            }
+        }
+    }
+    lesser(best, run(problem, d, samples, &jobs))
 }
 
 /// The least value of the searches `(sample, item)`, [`LANES`] at a time.
-fn run(
-    problem: &Problem,
-    d: Distance,
-    samples: &[&[[Vector3<f64>; 2]]],
-    jobs: &[(usize, usize)],
-) -> f64 {
+fn run(problem: &Problem, d: Distance, samples: &Samples, jobs: &[(usize, usize)]) -> f64 {
     jobs.chunks(LANES).fold(f64::INFINITY, |best, chunk| {
         // A short last chunk repeats its last search.
         let searches: [Search; LANES] = std::array::from_fn(|l| {
             let (s, i) = chunk[l.min(chunk.len() - 1)];
-            d.search(problem, samples[s], i)
+            d.search(problem, samples.at(s), i)
         });
         let minima = checks::minima(&searches);
         chunk.iter().zip(minima).fold(best, |best, (&(_, i), m)| {
@@ -198,6 +244,22 @@ impl Distance {
                 let [a, b] = problem.self_collision[i];
                 let (ra, rb) = (problem.capsules[a].radius, problem.capsules[b].radius);
                 d - ra - rb - problem.self_collision_margin
+            }
+        }
+    }
+
+    /// How much the value of search `i` can have dropped since the sample before `s`: the
+    /// displacements of its capsules (see the module documentation).
+    fn drift(self, problem: &Problem, samples: &Samples, s: usize, i: usize) -> f64 {
+        let moved = |c: usize| samples.moved[s * samples.capsules + c];
+        match self {
+            Distance::Obstacle(o) => match &problem.obstacles[o].shape {
+                Shape::HalfSpace { normal, .. } => moved(i) * normal.norm(),
+                _ => moved(i),
+            },
+            Distance::SelfCollision => {
+                let [a, b] = problem.self_collision[i];
+                moved(a) + moved(b)
             }
         }
     }
@@ -350,6 +412,44 @@ mod tests {
             worst.clearance
         );
         assert!(worst.self_gap < 0.0, "{}", worst.self_gap);
+    }
+
+    #[test]
+    fn a_distance_drops_by_no_more_than_its_segments_moved() {
+        let mut state = 4242u64;
+        let mut rng = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let mut v = |scale: f64| Vector3::new(rng(), rng(), rng()) * scale;
+        let box_shape = Shape::Box {
+            center: Vector3::new(0.1, -0.2, 0.3),
+            half_extents: Vector3::new(0.2, 0.1, 0.3),
+            rotation: nalgebra::Rotation3::from_euler_angles(0.4, 0.1, -0.3),
+        };
+        let moved = |a: &[Vector3<f64>; 2], b: &[Vector3<f64>; 2]| {
+            (a[0] - b[0]).norm().max((a[1] - b[1]).norm())
+        };
+        for case in 0..2000 {
+            let a = [v(1.0), v(1.0)];
+            let b = [v(1.0), v(1.0)];
+            // Small moves, and now and then a large one.
+            let step = if case % 10 == 0 { 0.5 } else { 0.01 };
+            let a2 = [a[0] + v(step), a[1] + v(step)];
+            let b2 = [b[0] + v(step), b[1] + v(step)];
+            let gap = |a: &[Vector3<f64>; 2], b| checks::minima(&[Search::segments(a, b)])[0];
+            let drop = gap(&a, &b) - gap(&a2, &b2);
+            assert!(
+                drop <= moved(&a, &a2) + moved(&b, &b2) + 1e-12,
+                "case {case}: {drop}"
+            );
+            let clearance =
+                |a: &[Vector3<f64>; 2]| checks::minima(&[Search::shape(a, &box_shape)])[0];
+            let drop = clearance(&a) - clearance(&a2);
+            assert!(drop <= moved(&a, &a2) + 1e-12, "case {case}: {drop}");
+        }
     }
 
     #[test]
