@@ -11,8 +11,8 @@
 //!   its gradient; the integrator y_g accumulates it.
 //! - Waypoints: the end-effector position and its Jacobian at each waypoint's node.
 
-use std::borrow::Cow;
-use std::cell::Cell;
+use std::cell::{Ref, RefCell};
+use std::ops::Deref;
 
 use nalgebra::{Matrix3xX, Vector3};
 
@@ -137,9 +137,45 @@ pub struct Discretizer<'a> {
     inv_inertia: Vec<f64>,
     scan: usize,
     quadrature: Vec<(f64, f64)>,
-    /// Storage for a refined worst point, handed back after its row so that refining does not
-    /// allocate: rows are made one at a time, so one is enough.
-    spare: Cell<Option<(IntervalPoint, PointKinematics)>>,
+    /// Storage every linearisation reuses, so that evaluating points allocates nothing.
+    workspace: RefCell<Workspace>,
+    /// The refined worst point of the row at hand, evaluated in place by [`Self::worst_point`]
+    /// (rows are made one at a time).
+    refined: RefCell<(IntervalPoint, PointKinematics)>,
+    /// The scan values of the row at hand.
+    values: RefCell<Vec<f64>>,
+}
+
+/// The points [`Discretizer::linearize`] evaluates in place, interval after interval.
+struct Workspace {
+    samples: Vec<(IntervalPoint, PointKinematics)>,
+    gauss_point: (IntervalPoint, PointKinematics),
+    node: PointKinematics,
+}
+
+/// Storage for [`Discretizer::evaluate_into`].
+fn unevaluated(problem: &Problem) -> (IntervalPoint, PointKinematics) {
+    (
+        IntervalPoint::zeros(problem.nq()),
+        PointKinematics::unevaluated(&problem.chain),
+    )
+}
+
+/// A worst point: one of the scan samples, or the refined point the discretizer holds.
+enum Worst<'a, T> {
+    Sample(&'a T),
+    Refined(Ref<'a, T>),
+}
+
+impl<T> Deref for Worst<'_, T> {
+    type Target = T;
+
+    fn deref(&self) -> &T {
+        match self {
+            Worst::Sample(t) => t,
+            Worst::Refined(t) => t,
+        }
+    }
 }
 
 impl<'a> Discretizer<'a> {
@@ -177,6 +213,13 @@ impl<'a> Discretizer<'a> {
                 }
             }
         }
+        let workspace = Workspace {
+            samples: (0..=settings.scan_points)
+                .map(|_| unevaluated(problem))
+                .collect(),
+            gauss_point: unevaluated(problem),
+            node: PointKinematics::unevaluated(&problem.chain),
+        };
         Discretizer {
             problem,
             layout,
@@ -186,7 +229,9 @@ impl<'a> Discretizer<'a> {
             inv_inertia: problem.inertia.iter().map(|i| 1.0 / i).collect(),
             scan: settings.scan_points,
             quadrature: gauss_legendre(settings.quadrature_points),
-            spare: Cell::new(None),
+            workspace: RefCell::new(workspace),
+            refined: RefCell::new(unevaluated(problem)),
+            values: RefCell::new(Vec::with_capacity(settings.scan_points + 1)),
         }
     }
 
@@ -217,9 +262,12 @@ impl<'a> Discretizer<'a> {
         let mut grad = Gradient::zeros(n);
         let mut instance = self.instances.iter().peekable();
         let t_final = z[l.t_final()];
-        // Evaluated in place, interval after interval: the scan samples, the quadrature point.
-        let mut samples: Vec<_> = (0..=self.scan).map(|_| self.unevaluated()).collect();
-        let mut quadrature_point = self.unevaluated();
+        let mut workspace = self.workspace.borrow_mut();
+        let Workspace {
+            samples,
+            gauss_point,
+            node: at,
+        } = &mut *workspace;
         for k in 0..l.n_intervals() {
             let iv = self.interval(z, k);
             flows.push(iv.point(1.0));
@@ -234,12 +282,12 @@ impl<'a> Discretizer<'a> {
                 instance.next();
                 let constraint = &self.constraints[c];
                 let (point, at, value) = match sample {
-                    None => self.worst_point(&iv, constraint, &samples, t_final),
+                    None => self.worst_point(&iv, constraint, samples, t_final),
                     Some(i) => {
                         let (point, at) = &samples[i];
                         (
-                            Cow::Borrowed(point),
-                            Cow::Borrowed(at),
+                            Worst::Sample(point),
+                            Worst::Sample(at),
                             constraint.value(at),
                         )
                     }
@@ -254,14 +302,11 @@ impl<'a> Discretizer<'a> {
                     value,
                     coefficients,
                 });
-                if let (Cow::Owned(point), Cow::Owned(at)) = (point, at) {
-                    self.spare.set(Some((point, at)));
-                }
             }
             // CTCS quadrature.
             for &(sigma, weight) in &self.quadrature {
-                self.evaluate_into(&iv, sigma, t_final, n, &mut quadrature_point);
-                let (point, at) = &quadrature_point;
+                self.evaluate_into(&iv, sigma, t_final, n, gauss_point);
+                let (point, at) = &*gauss_point;
                 for constraint in self
                     .constraints
                     .iter()
@@ -297,7 +342,6 @@ impl<'a> Discretizer<'a> {
             }
         }
         let mut nodes = Vec::with_capacity(self.node_instances.len());
-        let mut at = PointKinematics::unevaluated(chain);
         let mut at_node = None;
         for &(k, c) in &self.node_instances {
             if at_node != Some(k) {
@@ -306,11 +350,11 @@ impl<'a> Discretizer<'a> {
                 at_node = Some(k);
             }
             let constraint = &self.constraints[c];
-            constraint.gradient(&at, &mut grad);
+            constraint.gradient(at, &mut grad);
             nodes.push(NodeRow {
                 node: k,
                 constraint: c,
-                value: constraint.value(&at),
+                value: constraint.value(at),
                 grad_q: grad.q.clone(),
                 grad_w: grad.qd.iter().map(|g| g / t_final).collect(),
                 grad_t: -grad.qd.iter().zip(&at.qd).map(|(g, v)| g * v).sum::<f64>() / t_final,
@@ -360,7 +404,7 @@ impl<'a> Discretizer<'a> {
         sigma: f64,
         t_final: f64,
     ) -> (IntervalPoint, PointKinematics) {
-        let mut out = self.unevaluated();
+        let mut out = unevaluated(self.problem);
         self.evaluate_into(iv, sigma, t_final, self.layout.nq, &mut out);
         out
     }
@@ -380,53 +424,54 @@ impl<'a> Discretizer<'a> {
         at.update(&self.problem.chain, &point.q, velocity, joints);
     }
 
-    /// Storage for [`Self::evaluate_into`].
-    fn unevaluated(&self) -> (IntervalPoint, PointKinematics) {
-        (
-            IntervalPoint::zeros(self.layout.nq),
-            PointKinematics::unevaluated(&self.problem.chain),
-        )
-    }
-
     /// The scan's largest value of `constraint`, refined by the vertex of the parabola through it
     /// and its neighbours when that is larger still. Constraints with node rows are searched
     /// between the nodes only, so that the interval's row holds a third place. A refined point
-    /// is evaluated for `constraint` alone (see [`PathConstraint::joints`]).
+    /// is evaluated for `constraint` alone (see [`PathConstraint::joints`]) into storage of the
+    /// discretizer: drop it before the next call.
     fn worst_point<'s>(
-        &self,
+        &'s self,
         iv: &IntervalRef,
         constraint: &PathConstraint,
         samples: &'s [(IntervalPoint, PointKinematics)],
         t_final: f64,
-    ) -> (Cow<'s, IntervalPoint>, Cow<'s, PointKinematics>, f64) {
-        let values: Vec<f64> = samples.iter().map(|(_, at)| constraint.value(at)).collect();
-        let range = if constraint.single_joint().is_some() {
-            0..values.len()
-        } else {
-            1..values.len() - 1
+    ) -> (Worst<'s, IntervalPoint>, Worst<'s, PointKinematics>, f64) {
+        let (best, around) = {
+            let mut values = self.values.borrow_mut();
+            values.clear();
+            values.extend(samples.iter().map(|(_, at)| constraint.value(at)));
+            let range = if constraint.single_joint().is_some() {
+                0..values.len()
+            } else {
+                1..values.len() - 1
+            };
+            let best = range
+                .max_by(|&a, &b| values[a].total_cmp(&values[b]))
+                .unwrap_or(0);
+            let neighbours =
+                (best > 0 && best + 1 < values.len()).then(|| (values[best - 1], values[best + 1]));
+            (best, (neighbours, values[best]))
         };
-        let best = range
-            .max_by(|&a, &b| values[a].total_cmp(&values[b]))
-            .unwrap_or(0);
-        if best > 0 && best + 1 < values.len() {
-            let (a, b, c) = (values[best - 1], values[best], values[best + 1]);
+        let (neighbours, b) = around;
+        if let Some((a, c)) = neighbours {
             let curvature = a - 2.0 * b + c;
             if curvature < 0.0 {
                 let offset = 0.5 * (a - c) / curvature;
                 let sigma = (best as f64 + offset.clamp(-1.0, 1.0)) / self.scan as f64;
-                let mut refined = self.spare.take().unwrap_or_else(|| self.unevaluated());
                 let joints = constraint.joints(self.layout.nq);
-                self.evaluate_into(iv, sigma, t_final, joints, &mut refined);
-                let v = constraint.value(&refined.1);
+                let v = {
+                    let mut refined = self.refined.borrow_mut();
+                    self.evaluate_into(iv, sigma, t_final, joints, &mut refined);
+                    constraint.value(&refined.1)
+                };
                 if v > b {
-                    let (p, k) = refined;
-                    return (Cow::Owned(p), Cow::Owned(k), v);
+                    let (p, k) = Ref::map_split(self.refined.borrow(), |(p, k)| (p, k));
+                    return (Worst::Refined(p), Worst::Refined(k), v);
                 }
-                self.spare.set(Some(refined));
             }
         }
         let (point, at) = &samples[best];
-        (Cow::Borrowed(point), Cow::Borrowed(at), values[best])
+        (Worst::Sample(point), Worst::Sample(at), b)
     }
 }
 

@@ -232,6 +232,7 @@ impl PathConstraint {
     }
 
     /// g at `at` (≤ 0 satisfied). Joint and velocity limits need no kinematics and are inline.
+    #[inline]
     pub fn value(&self, at: &PointKinematics) -> f64 {
         match self {
             PathConstraint::JointUpper { joint, bound } => at.q[*joint] - bound,
