@@ -17,12 +17,28 @@ use crate::verify::DenseTrajectory;
 /// and exponent form (`1.5e-7`) otherwise; −0.0 is written `0`; non-finite as `NaN`, `inf`,
 /// `-inf` (which Python, NumPy and pandas read back as floats).
 pub fn number(x: f64) -> String {
-    if x == 0.0 {
-        "0".into()
+    let mut s = String::new();
+    push_number(&mut s, x);
+    s
+}
+
+/// Appends [`number`]`(x)` to `out`.
+fn push_number(out: &mut String, x: f64) {
+    // Writing into a String cannot fail.
+    let _ = if x == 0.0 {
+        out.write_str("0")
     } else if !x.is_finite() || (1e-5..1e16).contains(&x.abs()) {
-        format!("{x}")
+        write!(out, "{x}")
     } else {
-        format!("{x:e}")
+        write!(out, "{x:e}")
+    };
+}
+
+/// Appends `,` and [`number`] of each value to `out`.
+fn push_numbers(out: &mut String, values: impl IntoIterator<Item = f64>) {
+    for x in values {
+        out.push(',');
+        push_number(out, x);
     }
 }
 
@@ -61,9 +77,9 @@ fn push_row(out: &mut String, fields: impl IntoIterator<Item = String>) {
 }
 
 /// Joint values of one row, padded with NaN to `nq` if a row is short.
-fn joint_fields<'a>(nq: usize, rows: [&'a [f64]; 3]) -> impl Iterator<Item = String> + 'a {
+fn joint_values<'a>(nq: usize, rows: [&'a [f64]; 3]) -> impl Iterator<Item = f64> + 'a {
     rows.into_iter()
-        .flat_map(move |r| (0..nq).map(move |j| number(r.get(j).copied().unwrap_or(f64::NAN))))
+        .flat_map(move |r| (0..nq).map(move |j| r.get(j).copied().unwrap_or(f64::NAN)))
 }
 
 /// `trajectory.csv`: `time, q_*, qd_*, tau_*, ee_x, ee_y, ee_z, ee_qw, ee_qx, ee_qy, ee_qz`, one
@@ -71,7 +87,8 @@ fn joint_fields<'a>(nq: usize, rows: [&'a [f64]; 3]) -> impl Iterator<Item = Str
 /// rotation.
 pub fn trajectory_csv(chain: &Chain, dense: &DenseTrajectory) -> String {
     let nq = chain.dof();
-    let mut out = String::new();
+    // About 20 bytes a field: one allocation.
+    let mut out = String::with_capacity((dense.time.len() + 1) * (3 * nq + 8) * 20);
     let header = std::iter::once("time".to_string())
         .chain(joint_headers(chain))
         .chain(
@@ -84,10 +101,13 @@ pub fn trajectory_csv(chain: &Chain, dense: &DenseTrajectory) -> String {
         let ee = &dense.ee[i];
         let p = ee.translation.vector;
         let q = so3::quaternion_from_matrix(&ee.rotation.to_rotation_matrix().into_inner());
-        let fields = std::iter::once(number(t))
-            .chain(joint_fields(nq, [&dense.q[i], &dense.qd[i], &dense.tau[i]]))
-            .chain([p.x, p.y, p.z, q.w, q.i, q.j, q.k].into_iter().map(number));
-        push_row(&mut out, fields);
+        push_number(&mut out, t);
+        push_numbers(
+            &mut out,
+            joint_values(nq, [&dense.q[i], &dense.qd[i], &dense.tau[i]]),
+        );
+        push_numbers(&mut out, [p.x, p.y, p.z, q.w, q.i, q.j, q.k]);
+        out.push('\n');
     }
     out
 }
@@ -111,18 +131,12 @@ pub fn nodes_csv(chain: &Chain, nodes: &NodeTrajectory) -> String {
         } else {
             0.0
         };
-        let fields = [
-            k.to_string(),
-            number(nodes.time.get(k).copied().unwrap_or(f64::NAN)),
-            number(duration),
-            number(duration * segments),
-        ]
-        .into_iter()
-        .chain(joint_fields(
-            nq,
-            [row(&nodes.q, k), row(&nodes.qd, k), row(&nodes.tau, k)],
-        ));
-        push_row(&mut out, fields);
+        let time = nodes.time.get(k).copied().unwrap_or(f64::NAN);
+        let _ = write!(out, "{k}");
+        push_numbers(&mut out, [time, duration, duration * segments]);
+        let rows = [row(&nodes.q, k), row(&nodes.qd, k), row(&nodes.tau, k)];
+        push_numbers(&mut out, joint_values(nq, rows));
+        out.push('\n');
     }
     out
 }
