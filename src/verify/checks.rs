@@ -62,8 +62,9 @@ impl Segment {
 }
 
 /// The PoE prefix products `prefix[i] = Π_{j<i} exp(ξⱼ qⱼ)` and the end-effector pose of one
-/// configuration: the products of [`crate::kinematics::Frames::new`] in its order (so the same numbers), without the
-/// twists the checks do not use, in storage reused from one configuration to the next.
+/// configuration: the products of [`crate::kinematics::Frames::new`] in its order (so the same
+/// numbers), without the twists the checks do not use, in storage reused from one configuration
+/// to the next.
 pub(crate) struct Poses {
     prefix: Vec<Isometry3<f64>>,
     pub ee: Isometry3<f64>,
