@@ -1,7 +1,7 @@
 //! Writing results: CSV, JSON, MCAP and SVG plots, atomically.
 //!
 //! [`write_run`] writes the result files of a run into one directory through
-//! [`atomic::write_outputs`], the only file writer: `trajectory.csv` (the dense rollout),
+//! [`atomic::write_rendered`], the only file writer: `trajectory.csv` (the dense rollout),
 //! `nodes.csv` (the solver's nodes), `iterations.csv` (one row per SCP iteration),
 //! `summary.json`, and unless turned off by [`Extras`] `trajectory.mcap` (for Foxglove and
 //! Rerun, see [`mod@mcap`]) and `plots/*.svg` (see [`plots`]).
