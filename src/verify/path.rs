@@ -388,9 +388,17 @@ mod tests {
         let times: Vec<f64> = (0..=1200).map(|i| i as f64 * 1e-3).collect();
         let worst = path_worst(problem, &prop, &times);
         let (clearance, self_gap) = exhaustive(problem, &prop, &times);
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&worst.clearance), bits(&clearance), "{clearance:?}");
-        assert_eq!(worst.self_gap.to_bits(), self_gap.to_bits(), "{self_gap}");
+        // The same numbers up to rounding: the two evaluate the kinematics by different routes.
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 || (a.is_nan() && b.is_nan());
+        assert_eq!(worst.clearance.len(), clearance.len());
+        for (a, b) in worst.clearance.iter().zip(&clearance) {
+            assert!(close(*a, *b), "{:?} vs {clearance:?}", worst.clearance);
+        }
+        assert!(
+            close(worst.self_gap, self_gap),
+            "{} vs {self_gap}",
+            worst.self_gap
+        );
     }
 
     #[test]
