@@ -205,10 +205,12 @@ impl Aabb {
     /// The squared distance between two boxes (0 if they overlap), at most the squared distance
     /// between anything inside one and anything inside the other.
     pub fn gap_squared(&self, other: &Aabb) -> f64 {
-        (other.lo - self.hi)
-            .sup(&(self.lo - other.hi))
-            .sup(&Vector3::zeros())
-            .norm_squared()
+        (0..3)
+            .map(|i| {
+                let gap = (other.lo[i] - self.hi[i]).max(self.lo[i] - other.hi[i]);
+                gap.max(0.0).powi(2)
+            })
+            .sum()
     }
 }
 

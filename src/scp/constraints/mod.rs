@@ -64,12 +64,12 @@ impl PointKinematics {
     }
 
     /// World position of a keypoint.
-    fn position(&self, key: Keypoint) -> Vector3<f64> {
+    fn position(&self, key: &Keypoint) -> Vector3<f64> {
         debug_assert!(
             joints_moving(key, self.q.len()) <= self.joints,
             "{key:?} beyond the evaluated joints"
         );
-        match key {
+        match *key {
             Keypoint::Base => Vector3::zeros(),
             Keypoint::Joint(i) => self.frames.anchors[i],
             Keypoint::Ee => self.frames.ee.translation.vector,
@@ -80,7 +80,7 @@ impl PointKinematics {
     }
 
     /// World position of a keypoint and the number of joints that move it.
-    fn keypoint(&self, key: Keypoint) -> (Vector3<f64>, usize) {
+    fn keypoint(&self, key: &Keypoint) -> (Vector3<f64>, usize) {
         (self.position(key), joints_moving(key, self.q.len()))
     }
 
@@ -109,8 +109,8 @@ fn clears(gap_squared: f64, reach: f64) -> bool {
 }
 
 /// The number of leading joints (of `n`) that move a keypoint.
-fn joints_moving(key: Keypoint, n: usize) -> usize {
-    match key {
+fn joints_moving(key: &Keypoint, n: usize) -> usize {
+    match *key {
         Keypoint::Base => 0,
         Keypoint::Joint(i) => i,
         Keypoint::Ee => n,

@@ -45,21 +45,21 @@ impl CapsuleClearance {
     }
 
     pub fn value(&self, at: &PointKinematics) -> f64 {
-        let (a, b) = (at.position(self.from), at.position(self.to));
+        let (a, b) = (at.position(&self.from), at.position(&self.to));
         self.reach - segment_shape_signed_distance(&a, &b, &self.shape)
     }
 
     /// See [`super::PathConstraint::clearly_satisfied`].
     pub fn clearly_satisfied(&self, at: &PointKinematics) -> bool {
         self.bounds.is_some_and(|bounds| {
-            let segment = Aabb::of_segment(&at.position(self.from), &at.position(self.to));
+            let segment = Aabb::of_segment(&at.position(&self.from), &at.position(&self.to));
             clears(segment.gap_squared(&bounds), self.reach)
         })
     }
 
     pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {
-        let (a, na) = at.keypoint(self.from);
-        let (b, nb) = at.keypoint(self.to);
+        let (a, na) = at.keypoint(&self.from);
+        let (b, nb) = at.keypoint(&self.to);
         let (_, s, normal) = segment_shape_distance(&a, &b, &self.shape);
         for (j, g) in grad_q.iter_mut().enumerate() {
             let dx = at.jacobian_column(j, na, &a) * (1.0 - s) + at.jacobian_column(j, nb, &b) * s;
@@ -69,6 +69,6 @@ impl CapsuleClearance {
 
     /// See [`super::PathConstraint::joints`].
     pub fn joints(&self, n: usize) -> usize {
-        joints_moving(self.from, n).max(joints_moving(self.to, n))
+        joints_moving(&self.from, n).max(joints_moving(&self.to, n))
     }
 }

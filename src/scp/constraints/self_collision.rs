@@ -29,7 +29,7 @@ impl CapsulePair {
     }
 
     pub fn value(&self, at: &PointKinematics) -> f64 {
-        let [[p0, p1], [q0, q1]] = self.ends;
+        let [[p0, p1], [q0, q1]] = &self.ends;
         let point = |k| at.position(k);
         self.reach - segment_distance(&point(p0), &point(p1), &point(q0), &point(q1))
     }
@@ -37,14 +37,16 @@ impl CapsulePair {
     /// See [`super::PathConstraint::clearly_satisfied`].
     pub fn clearly_satisfied(&self, at: &PointKinematics) -> bool {
         let bounds =
-            |[from, to]: [Keypoint; 2]| Aabb::of_segment(&at.position(from), &at.position(to));
-        let [a, b] = self.ends;
+            |[from, to]: &[Keypoint; 2]| Aabb::of_segment(&at.position(from), &at.position(to));
+        let [a, b] = &self.ends;
         clears(bounds(a).gap_squared(&bounds(b)), self.reach)
     }
 
     pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {
-        let [[(p0, np0), (p1, np1)], [(q0, nq0), (q1, nq1)]] =
-            self.ends.map(|e| e.map(|k| at.keypoint(k)));
+        let [[(p0, np0), (p1, np1)], [(q0, nq0), (q1, nq1)]] = self
+            .ends
+            .each_ref()
+            .map(|e| e.each_ref().map(|k| at.keypoint(k)));
         let (s, t) = closest_segment_parameters(&p0, &p1, &q0, &q1);
         let offset = (p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t);
         let distance = offset.norm();
@@ -73,7 +75,7 @@ impl CapsulePair {
         self.ends
             .iter()
             .flatten()
-            .map(|&k| joints_moving(k, n))
+            .map(|k| joints_moving(k, n))
             .max()
             .unwrap_or(0)
     }
