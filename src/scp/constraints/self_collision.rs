@@ -61,7 +61,11 @@ impl CapsulePair {
             (q0, nq0, -(1.0 - t)),
             (q1, nq1, -t),
         ];
-        for (j, g) in grad_q.iter_mut().enumerate() {
+        // A joint that moves all four ends moves both segments rigidly: the weights sum to zero
+        // and Σ wₖ pₖ = P − Q is along the normal, so its entry is zero (the sum below would
+        // only give rounding noise).
+        let common = np0.min(np1).min(nq0).min(nq1);
+        for (j, g) in grad_q.iter_mut().enumerate().skip(common) {
             let dx: Vector3<f64> = parts
                 .iter()
                 .map(|(p, moved_by, w)| at.jacobian_column(j, *moved_by, p) * *w)
