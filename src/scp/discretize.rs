@@ -12,7 +12,8 @@
 //! - Waypoints: the end-effector position and its Jacobian at each waypoint's node.
 
 use std::cell::{Ref, RefCell};
-use std::ops::Deref;
+use std::fmt;
+use std::ops::{Deref, DerefMut};
 
 use nalgebra::{Matrix3xX, Vector3};
 
@@ -24,14 +25,73 @@ use super::quadrature::gauss_legendre;
 use crate::kinematics::point_jacobian;
 use crate::problem::Problem;
 
+/// One value per joint, read as a slice. Stored inline for chains of up to
+/// [`PerJoint::INLINE`] joints, on the heap beyond: a linearisation makes thousands of rows,
+/// and four of these per row were most of its allocations.
+#[derive(Clone)]
+pub enum PerJoint {
+    Inline {
+        len: usize,
+        values: [f64; PerJoint::INLINE],
+    },
+    Heap(Vec<f64>),
+}
+
+impl PerJoint {
+    pub const INLINE: usize = 8;
+
+    fn zeros(n: usize) -> Self {
+        if n <= Self::INLINE {
+            PerJoint::Inline {
+                len: n,
+                values: [0.0; Self::INLINE],
+            }
+        } else {
+            PerJoint::Heap(vec![0.0; n])
+        }
+    }
+
+    fn from_slice(values: &[f64]) -> Self {
+        let mut out = PerJoint::zeros(values.len());
+        out.copy_from_slice(values);
+        out
+    }
+}
+
+impl Deref for PerJoint {
+    type Target = [f64];
+
+    fn deref(&self) -> &[f64] {
+        match self {
+            PerJoint::Inline { len, values } => &values[..*len],
+            PerJoint::Heap(values) => values,
+        }
+    }
+}
+
+impl DerefMut for PerJoint {
+    fn deref_mut(&mut self) -> &mut [f64] {
+        match self {
+            PerJoint::Inline { len, values } => &mut values[..*len],
+            PerJoint::Heap(values) => values,
+        }
+    }
+}
+
+impl fmt::Debug for PerJoint {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        self.deref().fmt(f)
+    }
+}
+
 /// Partial derivatives of a scalar on interval k with respect to that interval's variables
 /// (node k's q, w, a, node k+1's a, the fraction r_k) and the final time T.
 #[derive(Clone, Debug)]
 pub struct RowCoefficients {
-    pub q0: Vec<f64>,
-    pub w0: Vec<f64>,
-    pub a0: Vec<f64>,
-    pub a1: Vec<f64>,
+    pub q0: PerJoint,
+    pub w0: PerJoint,
+    pub a0: PerJoint,
+    pub a1: PerJoint,
     pub r: f64,
     pub t: f64,
 }
@@ -39,10 +99,10 @@ pub struct RowCoefficients {
 impl RowCoefficients {
     fn zeros(n: usize) -> Self {
         RowCoefficients {
-            q0: vec![0.0; n],
-            w0: vec![0.0; n],
-            a0: vec![0.0; n],
-            a1: vec![0.0; n],
+            q0: PerJoint::zeros(n),
+            w0: PerJoint::zeros(n),
+            a0: PerJoint::zeros(n),
+            a1: PerJoint::zeros(n),
             r: 0.0,
             t: 0.0,
         }
@@ -51,17 +111,18 @@ impl RowCoefficients {
     /// Adds `scale · ∂g/∂(interval variables)` by the chain rule through the scaled flow at
     /// `point` (whose `qd` is w(σ)) and the physical velocity q̇ = w / T.
     fn add_chain(&mut self, point: &IntervalPoint, grad: &Gradient, scale: f64, t_final: f64) {
-        for j in 0..self.q0.len() {
+        let (q0, w0, a0, a1) = (&mut *self.q0, &mut *self.w0, &mut *self.a0, &mut *self.a1);
+        for j in 0..q0.len() {
             // Most entries are zero (every joint but one for a limit, the joints after a
             // keypoint's for a clearance) and would add exact zeros.
             if grad.q[j] == 0.0 && grad.qd[j] == 0.0 {
                 continue;
             }
             let (gq, gw) = (grad.q[j] * scale, grad.qd[j] * scale / t_final);
-            self.q0[j] += gq;
-            self.w0[j] += gq * point.dq_dqd0 + gw;
-            self.a0[j] += gq * point.dq_dtau0[j] + gw * point.dqd_dtau0[j];
-            self.a1[j] += gq * point.dq_dtau1[j] + gw * point.dqd_dtau1[j];
+            q0[j] += gq;
+            w0[j] += gq * point.dq_dqd0 + gw;
+            a0[j] += gq * point.dq_dtau0[j] + gw * point.dqd_dtau0[j];
+            a1[j] += gq * point.dq_dtau1[j] + gw * point.dqd_dtau1[j];
             self.r += gq * point.dq_dh[j] + gw * point.dqd_dh[j];
             self.t -= gw * point.qd[j] / t_final;
         }
@@ -87,8 +148,8 @@ pub struct NodeRow {
     pub node: usize,
     pub constraint: usize,
     pub value: f64,
-    pub grad_q: Vec<f64>,
-    pub grad_w: Vec<f64>,
+    pub grad_q: PerJoint,
+    pub grad_w: PerJoint,
     pub grad_t: f64,
 }
 
@@ -351,12 +412,14 @@ impl<'a> Discretizer<'a> {
             }
             let constraint = &self.constraints[c];
             constraint.gradient(at, &mut grad);
+            let mut grad_w = PerJoint::from_slice(&grad.qd);
+            grad_w.iter_mut().for_each(|g| *g /= t_final);
             nodes.push(NodeRow {
                 node: k,
                 constraint: c,
                 value: constraint.value(at),
-                grad_q: grad.q.clone(),
-                grad_w: grad.qd.iter().map(|g| g / t_final).collect(),
+                grad_q: PerJoint::from_slice(&grad.q),
+                grad_w,
                 grad_t: -grad.qd.iter().zip(&at.qd).map(|(g, v)| g * v).sum::<f64>() / t_final,
             });
         }
@@ -833,6 +896,28 @@ mod tests {
                     });
                 }
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod per_joint_tests {
+    use super::PerJoint;
+
+    #[test]
+    fn reads_and_writes_like_a_slice_inline_and_on_the_heap() {
+        for n in [0, 3, PerJoint::INLINE, PerJoint::INLINE + 1, 20] {
+            let values: Vec<f64> = (0..n).map(|j| j as f64 - 0.5).collect();
+            let mut v = PerJoint::from_slice(&values);
+            assert_eq!(v.len(), n);
+            assert_eq!(matches!(v, PerJoint::Heap(_)), n > PerJoint::INLINE);
+            assert_eq!(&v[..], &values[..]);
+            v.iter_mut().for_each(|x| *x *= 2.0);
+            assert_eq!(v.iter().sum::<f64>(), 2.0 * values.iter().sum::<f64>());
+            assert_eq!(
+                format!("{v:?}"),
+                format!("{:?}", values.iter().map(|x| 2.0 * x).collect::<Vec<_>>())
+            );
         }
     }
 }
