@@ -45,12 +45,18 @@ impl Frames {
     /// `prefix[..=joints]`, `twists[..joints]`, `anchors[..=joints]`, and `ee` when that is the
     /// whole chain. The rest is left as it was, so callers that stop short must read nothing
     /// beyond.
+    pub fn update(&mut self, chain: &Chain, q: &[f64], joints: usize) {
+        self.update_poses(chain, q, joints);
+        self.update_twists(chain, joints);
+    }
+
+    /// [`Self::update`] but for the twists, for a point whose Jacobian may not be needed.
     ///
     /// Each joint is applied by its own form rather than by the general twist exponential (this
-    /// is the solver's inner loop): with a′ = prefix · a its anchor and ω′ = R ω its axis in the
-    /// world, a turn by θ gives `R ← R · (cos θ/2, sin θ/2 ω)`, `p ← a′ − R a` and the twist
-    /// `(a′ × ω′, ω′)`; a slide along v gives `p ← p + θ R v` and the twist `(R v, 0)`.
-    pub fn update(&mut self, chain: &Chain, q: &[f64], joints: usize) {
+    /// is the solver's inner loop): with a′ = prefix · a its anchor in the world, a turn by θ
+    /// about ω gives `R ← R · (cos θ/2, sin θ/2 ω)` and `p ← a′ − R a`; a slide along v gives
+    /// `p ← p + θ R v`.
+    pub fn update_poses(&mut self, chain: &Chain, q: &[f64], joints: usize) {
         let n = chain.dof();
         debug_assert_eq!(q.len(), n, "one joint value per chain joint");
         debug_assert!(joints <= n);
@@ -61,14 +67,8 @@ impl Frames {
             let anchor = (product * Point3::from(joint.anchor_home)).coords;
             let (v, w) = se3::split(xi);
             match joint.kind {
-                JointKind::Prismatic => {
-                    let slide = product.rotation * v;
-                    self.twists[i] = se3::join(&slide, &Vector3::zeros());
-                    product.translation.vector += slide * theta;
-                }
+                JointKind::Prismatic => product.translation.vector += product.rotation * v * theta,
                 _ => {
-                    let axis = product.rotation * w;
-                    self.twists[i] = se3::join(&anchor.cross(&axis), &axis);
                     let (sin, cos) = (0.5 * theta).sin_cos();
                     let turn = UnitQuaternion::new_unchecked(Quaternion::from_parts(cos, w * sin));
                     product.rotation *= turn;
@@ -83,6 +83,23 @@ impl Frames {
                 (product * Point3::from(chain.joints()[joints].anchor_home)).coords;
         } else {
             self.ee = product * chain.home();
+        }
+    }
+
+    /// The twists of the first `joints` joints from the poses and anchors of
+    /// [`Self::update_poses`]: `(a′ × ω′, ω′)` with ω′ = R ω for a turn, `(R v, 0)` for a slide.
+    pub fn update_twists(&mut self, chain: &Chain, joints: usize) {
+        let joint_data = chain.joints().iter().zip(chain.screw_axes());
+        for (i, (joint, xi)) in joint_data.take(joints).enumerate() {
+            let (v, w) = se3::split(xi);
+            let rotation = &self.prefix[i].rotation;
+            self.twists[i] = match joint.kind {
+                JointKind::Prismatic => se3::join(&(rotation * v), &Vector3::zeros()),
+                _ => {
+                    let axis = rotation * w;
+                    se3::join(&self.anchors[i].cross(&axis), &axis)
+                }
+            };
         }
     }
 

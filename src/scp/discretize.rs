@@ -335,6 +335,7 @@ impl<'a> Discretizer<'a> {
             // Scan, then refine each constraint's worst point.
             for (i, sample) in samples.iter_mut().enumerate() {
                 self.evaluate_into(&iv, i as f64 / self.scan as f64, t_final, n, sample);
+                sample.1.update_twists(chain);
             }
             while let Some(&&(ki, c, sample)) = instance.peek() {
                 if ki != k {
@@ -367,7 +368,7 @@ impl<'a> Discretizer<'a> {
             // CTCS quadrature.
             for &(sigma, weight) in &self.quadrature {
                 self.evaluate_into(&iv, sigma, t_final, n, gauss_point);
-                let (point, at) = &*gauss_point;
+                let (point, at) = &mut *gauss_point;
                 for constraint in self
                     .constraints
                     .iter()
@@ -388,6 +389,7 @@ impl<'a> Discretizer<'a> {
                     *delta += t_final * r * weight * g * g;
                     coefficients.r += t_final * weight * g * g;
                     coefficients.t += r * weight * g * g;
+                    at.update_twists(chain);
                     constraint.gradient(at, &mut grad);
                     coefficients.add_chain(point, &grad, t_final * r * weight * 2.0 * g, t_final);
                 }
@@ -408,6 +410,7 @@ impl<'a> Discretizer<'a> {
             if at_node != Some(k) {
                 let x = &z[l.node(k)];
                 at.update(chain, &x[..n], x[n..2 * n].iter().map(|w| w / t_final), n);
+                at.update_twists(chain);
                 at_node = Some(k);
             }
             let constraint = &self.constraints[c];
@@ -469,10 +472,12 @@ impl<'a> Discretizer<'a> {
     ) -> (IntervalPoint, PointKinematics) {
         let mut out = unevaluated(self.problem);
         self.evaluate_into(iv, sigma, t_final, self.layout.nq, &mut out);
+        out.1.update_twists(&self.problem.chain);
         out
     }
 
-    /// [`Self::evaluate`] into `out`, with the kinematics of the first `joints` joints only.
+    /// [`Self::evaluate`] into `out`, with the kinematics of the first `joints` joints only and
+    /// without their twists (see [`PointKinematics::update_twists`]).
     fn evaluate_into(
         &self,
         iv: &IntervalRef,
@@ -525,7 +530,11 @@ impl<'a> Discretizer<'a> {
                 let v = {
                     let mut refined = self.refined.borrow_mut();
                     self.evaluate_into(iv, sigma, t_final, joints, &mut refined);
-                    constraint.value(&refined.1)
+                    let v = constraint.value(&refined.1);
+                    if v > b {
+                        refined.1.update_twists(&self.problem.chain);
+                    }
+                    v
                 };
                 if v > b {
                     let (p, k) = Ref::map_split(self.refined.borrow(), |(p, k)| (p, k));

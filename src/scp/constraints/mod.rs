@@ -9,7 +9,7 @@ mod obstacle;
 mod orientation;
 mod self_collision;
 
-use nalgebra::{Matrix3, Point3, Vector3};
+use nalgebra::{Matrix3, Point3, Vector3, Vector6};
 
 use crate::kinematics::{Chain, Frames, point_jacobian_column};
 use crate::problem::{Keypoint, Problem};
@@ -25,6 +25,8 @@ pub struct PointKinematics {
     /// How many leading joints `frames` holds (the chain's dof unless evaluated for one
     /// constraint, see [`PathConstraint::joints`]).
     joints: usize,
+    /// Whether `frames.twists` are evaluated too (gradients need them, values do not).
+    twists: bool,
 }
 
 impl PointKinematics {
@@ -32,6 +34,7 @@ impl PointKinematics {
     pub fn new(chain: &Chain, q: &[f64], qd: &[f64]) -> Self {
         let mut at = PointKinematics::unevaluated(chain);
         at.update(chain, q, qd.iter().copied(), chain.dof());
+        at.update_twists(chain);
         at
     }
 
@@ -43,11 +46,14 @@ impl PointKinematics {
             qd: Vec::with_capacity(n),
             frames: Frames::unevaluated(chain),
             joints: 0,
+            twists: false,
         }
     }
 
     /// Re-evaluates in place at (q, q̇), with the kinematics of the first `joints` joints only:
-    /// enough for the constraints whose [`PathConstraint::joints`] is at most that.
+    /// enough for the values of the constraints whose [`PathConstraint::joints`] is at most
+    /// that, and for their gradients after [`Self::update_twists`] (many points are only ever
+    /// valued).
     pub fn update(
         &mut self,
         chain: &Chain,
@@ -59,8 +65,17 @@ impl PointKinematics {
         self.q.extend_from_slice(q);
         self.qd.clear();
         self.qd.extend(qd);
-        self.frames.update(chain, q, joints);
+        self.frames.update_poses(chain, q, joints);
         self.joints = joints;
+        self.twists = false;
+    }
+
+    /// Evaluates the Jacobians' twists of [`Self::update`]'s joints, unless done already.
+    pub fn update_twists(&mut self, chain: &Chain) {
+        if !self.twists {
+            self.frames.update_twists(chain, self.joints);
+            self.twists = true;
+        }
     }
 
     /// World position of a keypoint.
@@ -87,11 +102,18 @@ impl PointKinematics {
     /// Column j of the Jacobian of a keypoint at `p` moved by the first `moved_by` joints (zero
     /// for the joints after those).
     fn jacobian_column(&self, j: usize, moved_by: usize, p: &Vector3<f64>) -> Vector3<f64> {
+        debug_assert!(self.twists, "gradient before update_twists");
         if j < moved_by {
             point_jacobian_column(&self.frames, j, p)
         } else {
             Vector3::zeros()
         }
+    }
+
+    /// The space-Jacobian columns.
+    fn twists(&self) -> &[Vector6<f64>] {
+        debug_assert!(self.twists, "gradient before update_twists");
+        &self.frames.twists
     }
 
     /// End-effector rotation matrix.

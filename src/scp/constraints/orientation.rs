@@ -51,7 +51,7 @@ impl OrientationWindow {
             m[(0, 2)] - m[(2, 0)],
             m[(1, 0)] - m[(0, 1)],
         );
-        for (g, twist) in grad_q.iter_mut().zip(&at.frames.twists) {
+        for (g, twist) in grad_q.iter_mut().zip(at.twists()) {
             *g = twist.fixed_rows::<3>(3).dot(&axial) / self.scale;
         }
     }
