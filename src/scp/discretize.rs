@@ -320,6 +320,8 @@ impl<'a> Discretizer<'a> {
         let mut flows = Vec::with_capacity(l.n_intervals());
         let mut ctcs = vec![(0.0, RowCoefficients::zeros(n)); l.n_groups * l.n_intervals()];
         let mut path = Vec::with_capacity(self.instances.len());
+        let mut nodes = Vec::with_capacity(self.node_instances.len());
+        let mut node_instances = &self.node_instances[..];
         let mut grad = Gradient::zeros(n);
         let mut instance = self.instances.iter().peekable();
         let t_final = z[l.t_final()];
@@ -337,6 +339,10 @@ impl<'a> Discretizer<'a> {
                 self.evaluate_into(&iv, i as f64 / self.scan as f64, t_final, n, sample);
                 sample.1.update_twists(chain);
             }
+            // Node k is the first sample: σ = 0 reproduces its q and w exactly.
+            let node = &samples[0].1;
+            node_instances =
+                self.push_node_rows(k, node, node_instances, t_final, &mut grad, &mut nodes);
             while let Some(&&(ki, c, sample)) = instance.peek() {
                 if ki != k {
                     break;
@@ -404,28 +410,12 @@ impl<'a> Discretizer<'a> {
                 defects.push(z[l.w(k + 1, j)] - flow.qd[j]);
             }
         }
-        let mut nodes = Vec::with_capacity(self.node_instances.len());
-        let mut at_node = None;
-        for &(k, c) in &self.node_instances {
-            if at_node != Some(k) {
-                let x = &z[l.node(k)];
-                at.update(chain, &x[..n], x[n..2 * n].iter().map(|w| w / t_final), n);
-                at.update_twists(chain);
-                at_node = Some(k);
-            }
-            let constraint = &self.constraints[c];
-            constraint.gradient(at, &mut grad);
-            let mut grad_w = PerJoint::from_slice(&grad.qd);
-            grad_w.iter_mut().for_each(|g| *g /= t_final);
-            nodes.push(NodeRow {
-                node: k,
-                constraint: c,
-                value: constraint.value(at),
-                grad_q: PerJoint::from_slice(&grad.q),
-                grad_w,
-                grad_t: -grad.qd.iter().zip(&at.qd).map(|(g, v)| g * v).sum::<f64>() / t_final,
-            });
-        }
+        // The last node is no interval's first sample.
+        let last = l.n_nodes - 1;
+        let x = &z[l.node(last)];
+        at.update(chain, &x[..n], x[n..2 * n].iter().map(|w| w / t_final), n);
+        at.update_twists(chain);
+        self.push_node_rows(last, at, node_instances, t_final, &mut grad, &mut nodes);
         let waypoints = self
             .problem
             .waypoints
@@ -448,6 +438,34 @@ impl<'a> Discretizer<'a> {
             nodes,
             waypoints,
         }
+    }
+
+    /// Appends the rows of node k, whose kinematics are `at`, from the leading entries of
+    /// `instances` (node k's); returns the rest.
+    fn push_node_rows<'i>(
+        &self,
+        k: usize,
+        at: &PointKinematics,
+        instances: &'i [(usize, usize)],
+        t_final: f64,
+        grad: &mut Gradient,
+        rows: &mut Vec<NodeRow>,
+    ) -> &'i [(usize, usize)] {
+        let count = instances.iter().take_while(|&&(node, _)| node == k).count();
+        for &(_, c) in &instances[..count] {
+            let value = self.constraints[c].value_and_gradient(at, grad);
+            let mut grad_w = PerJoint::from_slice(&grad.qd);
+            grad_w.iter_mut().for_each(|g| *g /= t_final);
+            rows.push(NodeRow {
+                node: k,
+                constraint: c,
+                value,
+                grad_q: PerJoint::from_slice(&grad.q),
+                grad_w,
+                grad_t: -grad.qd.iter().zip(&at.qd).map(|(g, v)| g * v).sum::<f64>() / t_final,
+            });
+        }
+        &instances[count..]
     }
 
     /// Sets the CTCS integrators of z to the exact running integrals of its violations.

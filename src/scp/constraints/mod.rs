@@ -289,8 +289,32 @@ impl PathConstraint {
             PathConstraint::VelocityLower { joint, .. } => grad.qd[*joint] = -1.0,
             PathConstraint::Floor(c) => c.gradient(at, &mut grad.q),
             PathConstraint::Orientation(c) => c.gradient(at, &mut grad.q),
-            PathConstraint::Obstacle(c) => c.gradient(at, &mut grad.q),
-            PathConstraint::SelfCollision(c) => c.gradient(at, &mut grad.q),
+            PathConstraint::Obstacle(c) => {
+                c.gradient(at, &mut grad.q);
+            }
+            PathConstraint::SelfCollision(c) => {
+                c.gradient(at, &mut grad.q);
+            }
+        }
+    }
+
+    /// g at `at`, with `grad` overwritten as by [`Self::gradient`]: capsule constraints find
+    /// their closest points once for both.
+    pub fn value_and_gradient(&self, at: &PointKinematics, grad: &mut Gradient) -> f64 {
+        let zero = |v: &mut Vec<f64>| v.iter_mut().for_each(|v| *v = 0.0);
+        match self {
+            PathConstraint::Obstacle(c) => {
+                zero(&mut grad.qd);
+                c.gradient(at, &mut grad.q)
+            }
+            PathConstraint::SelfCollision(c) => {
+                zero(&mut grad.qd);
+                c.gradient(at, &mut grad.q)
+            }
+            _ => {
+                self.gradient(at, grad);
+                self.value(at)
+            }
         }
     }
 

@@ -57,14 +57,16 @@ impl CapsuleClearance {
         })
     }
 
-    pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {
+    /// Overwrites `grad_q` with ∂g/∂q and returns g, from the same nearest point.
+    pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) -> f64 {
         let (a, na) = at.keypoint(&self.from);
         let (b, nb) = at.keypoint(&self.to);
-        let (_, s, normal) = segment_shape_distance(&a, &b, &self.shape);
+        let (d, s, normal) = segment_shape_distance(&a, &b, &self.shape);
         for (j, g) in grad_q.iter_mut().enumerate() {
             let dx = at.jacobian_column(j, na, &a) * (1.0 - s) + at.jacobian_column(j, nb, &b) * s;
             *g = -normal.dot(&dx);
         }
+        self.reach - d
     }
 
     /// See [`super::PathConstraint::joints`].

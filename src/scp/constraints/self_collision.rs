@@ -42,7 +42,8 @@ impl CapsulePair {
         clears(bounds(a).gap_squared(&bounds(b)), self.reach)
     }
 
-    pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {
+    /// Overwrites `grad_q` with ∂g/∂q and returns g, from the same closest points.
+    pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) -> f64 {
         let [[(p0, np0), (p1, np1)], [(q0, nq0), (q1, nq1)]] = self
             .ends
             .each_ref()
@@ -52,7 +53,8 @@ impl CapsulePair {
         let distance = offset.norm();
         grad_q.iter_mut().for_each(|g| *g = 0.0);
         if distance < 1e-12 {
-            return; // the axes cross: no direction to push (never at a feasible point)
+            // The axes cross: no direction to push (never at a feasible point).
+            return self.reach - distance;
         }
         let normal = offset / distance;
         let parts = [
@@ -72,6 +74,7 @@ impl CapsulePair {
                 .sum();
             *g = -normal.dot(&dx);
         }
+        self.reach - distance
     }
 
     /// See [`super::PathConstraint::joints`].
