@@ -44,10 +44,9 @@ impl CapsulePair {
 
     /// Overwrites `grad_q` with ∂g/∂q and returns g, from the same closest points.
     pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) -> f64 {
-        let [[(p0, np0), (p1, np1)], [(q0, nq0), (q1, nq1)]] = self
-            .ends
-            .each_ref()
-            .map(|e| e.each_ref().map(|k| at.keypoint(k)));
+        let [[a0, a1], [b0, b1]] = &self.ends;
+        let ((p0, np0), (p1, np1)) = (at.keypoint(a0), at.keypoint(a1));
+        let ((q0, nq0), (q1, nq1)) = (at.keypoint(b0), at.keypoint(b1));
         let (s, t) = closest_segment_parameters(&p0, &p1, &q0, &q1);
         let offset = (p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t);
         let distance = offset.norm();
