@@ -522,7 +522,8 @@ impl<'a> Discretizer<'a> {
         samples: &'s [(IntervalPoint, PointKinematics)],
         t_final: f64,
     ) -> (Worst<'s, IntervalPoint>, Worst<'s, PointKinematics>, f64) {
-        let (best, around) = {
+        // The best sample in range, its value and its neighbours' (into a reused buffer).
+        let (best, b, neighbours) = {
             let mut values = self.values.borrow_mut();
             values.clear();
             values.extend(samples.iter().map(|(_, at)| constraint.value(at)));
@@ -536,9 +537,8 @@ impl<'a> Discretizer<'a> {
                 .unwrap_or(0);
             let neighbours =
                 (best > 0 && best + 1 < values.len()).then(|| (values[best - 1], values[best + 1]));
-            (best, (neighbours, values[best]))
+            (best, values[best], neighbours)
         };
-        let (neighbours, b) = around;
         if let Some((a, c)) = neighbours {
             let curvature = a - 2.0 * b + c;
             if curvature < 0.0 {
