@@ -18,10 +18,11 @@ use std::ops::{Deref, DerefMut};
 use nalgebra::{Matrix3xX, Vector3};
 
 use super::ScpSettings;
-use super::constraints::{Gradient, PathConstraint, PointKinematics};
+use super::constraints::{Gradient, PathConstraint, PointKinematics, capsule_boxes};
 use super::interval::{IntervalPoint, IntervalRef};
 use super::layout::Layout;
 use super::quadrature::gauss_legendre;
+use crate::kinematics::geometry::Aabb;
 use crate::kinematics::point_jacobian;
 use crate::problem::Problem;
 
@@ -211,6 +212,8 @@ pub struct Discretizer<'a> {
 struct Workspace {
     samples: Vec<(IntervalPoint, PointKinematics)>,
     gauss_point: (IntervalPoint, PointKinematics),
+    /// The capsules' bounding boxes at the quadrature point.
+    boxes: Vec<Aabb>,
     node: PointKinematics,
 }
 
@@ -279,6 +282,7 @@ impl<'a> Discretizer<'a> {
                 .map(|_| unevaluated(problem))
                 .collect(),
             gauss_point: unevaluated(problem),
+            boxes: Vec::with_capacity(problem.capsules.len()),
             node: PointKinematics::unevaluated(&problem.chain),
         };
         Discretizer {
@@ -329,6 +333,7 @@ impl<'a> Discretizer<'a> {
         let Workspace {
             samples,
             gauss_point,
+            boxes,
             node: at,
         } = &mut *workspace;
         for k in 0..l.n_intervals() {
@@ -375,13 +380,14 @@ impl<'a> Discretizer<'a> {
             for &(sigma, weight) in &self.quadrature {
                 self.evaluate_into(&iv, sigma, t_final, n, gauss_point);
                 let (point, at) = &mut *gauss_point;
+                capsule_boxes(&self.problem.capsules, at, boxes);
                 for constraint in self
                     .constraints
                     .iter()
                     .filter(|c| c.applies_on(self.problem, k))
                 {
                     // Only violations count: most capsules are clear by their boxes alone.
-                    if constraint.clearly_satisfied(at) {
+                    if constraint.clearly_satisfied(boxes) {
                         continue;
                     }
                     let g = constraint.value(at);

@@ -11,8 +11,9 @@ mod self_collision;
 
 use nalgebra::{Matrix3, Point3, Vector3, Vector6};
 
+use crate::kinematics::geometry::Aabb;
 use crate::kinematics::{Chain, Frames, point_jacobian_column};
-use crate::problem::{Keypoint, Problem};
+use crate::problem::{Keypoint, LinkCapsule, Problem};
 
 use super::ScpSettings;
 
@@ -121,6 +122,17 @@ impl PointKinematics {
         debug_assert_eq!(self.joints, self.q.len(), "end-effector not evaluated");
         self.frames.ee.rotation.to_rotation_matrix().into_inner()
     }
+}
+
+/// The axis-aligned box of each of `capsules`' segments at `at`, into `boxes`: computed once per
+/// point for every [`PathConstraint::clearly_satisfied`] there.
+pub fn capsule_boxes(capsules: &[LinkCapsule], at: &PointKinematics, boxes: &mut Vec<Aabb>) {
+    boxes.clear();
+    boxes.extend(
+        capsules
+            .iter()
+            .map(|c| Aabb::of_segment(&at.position(&c.from), &at.position(&c.to))),
+    );
 }
 
 /// Whether boxes `gap_squared` apart keep shapes in them further than `reach` apart, with a
@@ -268,12 +280,13 @@ impl PathConstraint {
         }
     }
 
-    /// Whether g < 0 at `at` follows from axis-aligned boxes alone, far cheaper than g: true only
-    /// where g is negative, false says nothing (CTCS needs g only where it is positive).
-    pub fn clearly_satisfied(&self, at: &PointKinematics) -> bool {
+    /// Whether g < 0 follows from axis-aligned boxes alone (the capsules' at the point, see
+    /// [`capsule_boxes`]), far cheaper than g: true only where g is negative, false says nothing
+    /// (CTCS needs g only where it is positive).
+    pub fn clearly_satisfied(&self, capsule_boxes: &[Aabb]) -> bool {
         match self {
-            PathConstraint::Obstacle(c) => c.clearly_satisfied(at),
-            PathConstraint::SelfCollision(c) => c.clearly_satisfied(at),
+            PathConstraint::Obstacle(c) => c.clearly_satisfied(capsule_boxes),
+            PathConstraint::SelfCollision(c) => c.clearly_satisfied(capsule_boxes),
             _ => false,
         }
     }

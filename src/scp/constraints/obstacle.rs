@@ -50,10 +50,9 @@ impl CapsuleClearance {
     }
 
     /// See [`super::PathConstraint::clearly_satisfied`].
-    pub fn clearly_satisfied(&self, at: &PointKinematics) -> bool {
+    pub fn clearly_satisfied(&self, capsule_boxes: &[Aabb]) -> bool {
         self.bounds.is_some_and(|bounds| {
-            let segment = Aabb::of_segment(&at.position(&self.from), &at.position(&self.to));
-            clears(segment.gap_squared(&bounds), self.reach)
+            clears(capsule_boxes[self.capsule].gap_squared(&bounds), self.reach)
         })
     }
 

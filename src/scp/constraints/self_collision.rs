@@ -35,11 +35,9 @@ impl CapsulePair {
     }
 
     /// See [`super::PathConstraint::clearly_satisfied`].
-    pub fn clearly_satisfied(&self, at: &PointKinematics) -> bool {
-        let bounds =
-            |[from, to]: &[Keypoint; 2]| Aabb::of_segment(&at.position(from), &at.position(to));
-        let [a, b] = &self.ends;
-        clears(bounds(a).gap_squared(&bounds(b)), self.reach)
+    pub fn clearly_satisfied(&self, capsule_boxes: &[Aabb]) -> bool {
+        let [a, b] = self.capsules.map(|c| &capsule_boxes[c]);
+        clears(a.gap_squared(b), self.reach)
     }
 
     /// Overwrites `grad_q` with ∂g/∂q and returns g, from the same closest points.
