@@ -50,21 +50,22 @@ impl CapsuleClearance {
     }
 
     /// See [`super::PathConstraint::clearly_satisfied`].
-    pub fn clearly_satisfied(&self, at: &PointKinematics) -> bool {
+    pub fn clearly_satisfied(&self, capsule_boxes: &[Aabb]) -> bool {
         self.bounds.is_some_and(|bounds| {
-            let segment = Aabb::of_segment(&at.position(&self.from), &at.position(&self.to));
-            clears(segment.gap_squared(&bounds), self.reach)
+            clears(capsule_boxes[self.capsule].gap_squared(&bounds), self.reach)
         })
     }
 
-    pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {
+    /// Overwrites `grad_q` with ∂g/∂q and returns g, from the same nearest point.
+    pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) -> f64 {
         let (a, na) = at.keypoint(&self.from);
         let (b, nb) = at.keypoint(&self.to);
-        let (_, s, normal) = segment_shape_distance(&a, &b, &self.shape);
+        let (d, s, normal) = segment_shape_distance(&a, &b, &self.shape);
         for (j, g) in grad_q.iter_mut().enumerate() {
             let dx = at.jacobian_column(j, na, &a) * (1.0 - s) + at.jacobian_column(j, nb, &b) * s;
             *g = -normal.dot(&dx);
         }
+        self.reach - d
     }
 
     /// See [`super::PathConstraint::joints`].

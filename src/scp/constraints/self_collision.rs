@@ -35,24 +35,23 @@ impl CapsulePair {
     }
 
     /// See [`super::PathConstraint::clearly_satisfied`].
-    pub fn clearly_satisfied(&self, at: &PointKinematics) -> bool {
-        let bounds =
-            |[from, to]: &[Keypoint; 2]| Aabb::of_segment(&at.position(from), &at.position(to));
-        let [a, b] = &self.ends;
-        clears(bounds(a).gap_squared(&bounds(b)), self.reach)
+    pub fn clearly_satisfied(&self, capsule_boxes: &[Aabb]) -> bool {
+        let [a, b] = self.capsules.map(|c| &capsule_boxes[c]);
+        clears(a.gap_squared(b), self.reach)
     }
 
-    pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {
-        let [[(p0, np0), (p1, np1)], [(q0, nq0), (q1, nq1)]] = self
-            .ends
-            .each_ref()
-            .map(|e| e.each_ref().map(|k| at.keypoint(k)));
+    /// Overwrites `grad_q` with ∂g/∂q and returns g, from the same closest points.
+    pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) -> f64 {
+        let [[a0, a1], [b0, b1]] = &self.ends;
+        let ((p0, np0), (p1, np1)) = (at.keypoint(a0), at.keypoint(a1));
+        let ((q0, nq0), (q1, nq1)) = (at.keypoint(b0), at.keypoint(b1));
         let (s, t) = closest_segment_parameters(&p0, &p1, &q0, &q1);
         let offset = (p0 + (p1 - p0) * s) - (q0 + (q1 - q0) * t);
         let distance = offset.norm();
         grad_q.iter_mut().for_each(|g| *g = 0.0);
         if distance < 1e-12 {
-            return; // the axes cross: no direction to push (never at a feasible point)
+            // The axes cross: no direction to push (never at a feasible point).
+            return self.reach - distance;
         }
         let normal = offset / distance;
         let parts = [
@@ -72,6 +71,7 @@ impl CapsulePair {
                 .sum();
             *g = -normal.dot(&dx);
         }
+        self.reach - distance
     }
 
     /// See [`super::PathConstraint::joints`].
