@@ -592,18 +592,7 @@ mod tests {
     //! sample staying the argmax), FD of `value` itself must match too, which checks the
     //! envelope property on the real output.
 
-    use std::path::Path;
-
     use super::*;
-    use crate::scp::ScpSettings;
-
-    fn reference() -> (Problem, ScpSettings) {
-        crate::problem::load(Path::new(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/problems/fr3v2_pick_place.toml"
-        )))
-        .unwrap_or_else(|e| panic!("{e}"))
-    }
 
     /// The initial guess, perturbed by a fixed pseudo-random pattern of a few per cent of each
     /// quantity's scale, so that no derivative is special (no zero velocities, no symmetric
@@ -744,7 +733,7 @@ mod tests {
 
     #[test]
     fn linearization_matches_finite_differences() {
-        let (problem, settings) = reference();
+        let (problem, settings) = super::super::reference_problem();
         let disc = Discretizer::new(&problem, &settings);
         let l = disc.layout;
         let nz = l.n_trajectory();

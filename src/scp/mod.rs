@@ -392,3 +392,13 @@ fn node_trajectory(layout: &Layout, z: &[f64]) -> NodeTrajectory {
         tau: column(2 * n, t_final * t_final),
     }
 }
+
+/// The reference problem of the repository, for the solver's unit tests.
+#[cfg(test)]
+fn reference_problem() -> (Problem, ScpSettings) {
+    crate::problem::load(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/problems/fr3v2_pick_place.toml"
+    )))
+    .unwrap_or_else(|e| panic!("{e}"))
+}

@@ -846,20 +846,10 @@ fn diagonal(values: &[f64]) -> CscMatrix<f64> {
 #[cfg(test)]
 mod tests {
     //! The screened subproblem against the full one, on the reference problem at its initial
-    //! guess (where many rows are violated or close) and after one step.
-
-    use std::path::Path;
+    //! guess (where many rows are violated or close), after one step, and for weak motors.
 
     use super::*;
     use crate::problem::Problem;
-
-    fn reference() -> (Problem, ScpSettings) {
-        crate::problem::load(Path::new(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/problems/fr3v2_pick_place.toml"
-        )))
-        .unwrap_or_else(|e| panic!("{e}"))
-    }
 
     /// The step from z with rows screened at `threshold`, and the rows of its last solve.
     fn step_at(
@@ -891,7 +881,7 @@ mod tests {
 
     #[test]
     fn screening_changes_the_size_not_the_solution() {
-        let (problem, settings) = reference();
+        let (problem, settings) = super::super::reference_problem();
         let disc = Discretizer::new(&problem, &settings);
         let guess = super::super::init::initial_guess(&problem, &disc.layout);
         let (stepped, _) = step_at(&problem, &settings, &guess.z, settings.screen_threshold);
