@@ -109,6 +109,17 @@ impl RowCoefficients {
         }
     }
 
+    /// Whether any partial derivative is nonzero.
+    pub fn any_nonzero(&self) -> bool {
+        let nonzero = |v: &PerJoint| v.iter().any(|&x| x != 0.0);
+        nonzero(&self.q0)
+            || nonzero(&self.w0)
+            || nonzero(&self.a0)
+            || nonzero(&self.a1)
+            || self.r != 0.0
+            || self.t != 0.0
+    }
+
     /// Adds `scale · ∂g/∂(interval variables)` by the chain rule through the scaled flow at
     /// `point` (whose `qd` is w(σ)) and the physical velocity q̇ = w / T.
     fn add_chain(&mut self, point: &IntervalPoint, grad: &Gradient, scale: f64, t_final: f64) {
@@ -166,8 +177,7 @@ pub struct WaypointPoint {
 pub struct Linearization {
     /// Interval flows at σ = 1 (end state and its derivatives), one per interval.
     pub flows: Vec<IntervalPoint>,
-    /// `x_{k+1} − F(z)` per interval and state component (q, q̇); the CTCS integrators are
-    /// exact by construction ([`Discretizer::integrate_ctcs`]).
+    /// `x_{k+1} − F(z)` per interval and state component (q, q̇).
     pub defects: Vec<f64>,
     /// CTCS increments Δ_{g,k} (index g·(N−1) + k) and their gradients.
     pub ctcs: Vec<(f64, RowCoefficients)>,
@@ -472,17 +482,6 @@ impl<'a> Discretizer<'a> {
             });
         }
         &instances[count..]
-    }
-
-    /// Sets the CTCS integrators of z to the exact running integrals of its violations.
-    pub fn integrate_ctcs(&self, lin: &Linearization, z: &mut [f64]) {
-        let l = &self.layout;
-        for g in 0..l.n_groups {
-            z[l.y(g, 0)] = 0.0;
-            for k in 0..l.n_intervals() {
-                z[l.y(g, k + 1)] = z[l.y(g, k)] + lin.ctcs[g * l.n_intervals() + k].0;
-            }
-        }
     }
 
     /// The scaled interval point at σ and the kinematics of its physical state (the tests'

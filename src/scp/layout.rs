@@ -12,15 +12,17 @@
 //! trajectory in time is exact and linear (only the bounds |w| ≤ T q̇_max, |a| ≤ T² τ_max see T),
 //! so the time-optimal descent is not throttled by the linearisation error of h·q̇ products.
 //!
-//! z holds, node by node, `[q; w; a]` (3·nq values), then the N − 1 fractions r, then T, then
-//! the CTCS integrator states y (one per group and node).
+//! z holds, node by node, `[q; w; a]` (3·nq values), then the N − 1 fractions r, then T. The
+//! CTCS integrator states are not in z: each interval's increment is an exact integral of z's
+//! own motion, so the subproblem bounds the increments directly and the states would only be
+//! their running sums.
 
 /// Index arithmetic for one problem size.
 #[derive(Clone, Copy, Debug)]
 pub struct Layout {
     pub nq: usize,
     pub n_nodes: usize,
-    /// CTCS groups (one integrator state each).
+    /// CTCS groups (one integral per group and interval).
     pub n_groups: usize,
 }
 
@@ -31,7 +33,7 @@ impl Layout {
 
     /// Length of the trajectory vector z.
     pub fn n_trajectory(&self) -> usize {
-        self.n_nodes * 3 * self.nq + self.n_intervals() + 1 + self.n_groups * self.n_nodes
+        self.n_nodes * 3 * self.nq + self.n_intervals() + 1
     }
 
     pub fn q(&self, k: usize, j: usize) -> usize {
@@ -56,10 +58,6 @@ impl Layout {
     /// The final time T.
     pub fn t_final(&self) -> usize {
         self.n_nodes * 3 * self.nq + self.n_intervals()
-    }
-
-    pub fn y(&self, g: usize, k: usize) -> usize {
-        self.t_final() + 1 + g * self.n_nodes + k
     }
 
     /// The slice range of node k's q (then w, a follow).

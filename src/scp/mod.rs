@@ -51,7 +51,6 @@ pub fn solve(
     };
     let mut z = guess.z;
     let mut lin = disc.linearize(&z);
-    disc.integrate_ctcs(&lin, &mut z);
     let mut records = Vec::new();
     let mut status = None;
     for iteration in 1..=settings.max_iterations {
@@ -93,7 +92,7 @@ pub fn solve(
         let actual = merit - candidate.merit;
         record.cost = total_time(&layout, &candidate.z);
         record.trust_step = step.trust_step;
-        record.virtual_control = step.virtual_control;
+        record.virtual_control = step_defect(&layout, &step.z, &inv_inertia, &scales);
         record.buffer = step.buffer;
         record.predicted_reduction = predicted;
         record.actual_reduction = actual;
@@ -182,7 +181,6 @@ impl Judged<'_> {
             );
         }
         let lin = self.disc.linearize(&z);
-        self.disc.integrate_ctcs(&lin, &mut z);
         let merit = self::merit(self.disc, self.sub, &lin, &z, self.scales, self.weights);
         Candidate { z, lin, merit }
     }
@@ -247,6 +245,25 @@ fn scales(problem: &Problem, layout: &Layout, z: &[f64]) -> Scales {
     let mut state: Vec<f64> = (0..n).map(range).collect();
     state.extend(limits.qd_max.iter().map(|v| v * t_final));
     Scales { trajectory, state }
+}
+
+/// The virtual control the subproblem's step would need: the L1 norm of its scaled defects on
+/// the exact dynamics (the subproblem holds only their linearisation in r).
+fn step_defect(layout: &Layout, z: &[f64], inv_inertia: &[f64], scales: &Scales) -> f64 {
+    let n = layout.nq;
+    let mut total = 0.0;
+    for k in 0..layout.n_intervals() {
+        let r = z[layout.r(k)];
+        for j in 0..n {
+            let (w0, a0, a1) = (z[layout.w(k, j)], z[layout.a(k, j)], z[layout.a(k + 1, j)]);
+            let m = inv_inertia[j];
+            let q1 = z[layout.q(k, j)] + r * w0 + r * r * m * (a0 / 3.0 + a1 / 6.0);
+            let w1 = w0 + r * m * (a0 + a1) / 2.0;
+            total += (z[layout.q(k + 1, j)] - q1).abs() / scales.state[j]
+                + (z[layout.w(k + 1, j)] - w1).abs() / scales.state[n + j];
+        }
+    }
+    total
 }
 
 /// The exact-penalty merit Φ = λ_cost t_f + λ_vc Σ |defect|/S + λ_vb Σ max(0, g).

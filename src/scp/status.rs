@@ -62,7 +62,8 @@ pub struct IterationRecord {
     pub cost: f64,
     /// Trust-region step norm ‖δz‖₂ in scaled units.
     pub trust_step: f64,
-    /// L1 norm of the virtual control (scaled dynamics defects).
+    /// L1 norm of the virtual control the step needs: its scaled defects on the exact dynamics
+    /// (the subproblem holds their linearisation; the second-order correction then removes them).
     pub virtual_control: f64,
     /// L1 norm of the virtual buffers (constraint violations of the linearised model).
     pub buffer: f64,

@@ -1,15 +1,22 @@
 //! The convex subproblem at a reference trajectory z̄, as a sparse SOCP for Clarabel:
 //!
 //! ```text
-//! minimise  λ_cost Σ h_k + λ_vc Σ |ν|/S + λ_vb Σ b + w Σ ((z − z̄)/S)²
-//! subject to  x_{k+1} = F(z̄) + ∇F (z − z̄) + ν           dynamics (multiple shooting), ν = ν⁺ − ν⁻
+//! minimise  λ_cost T + λ_vb Σ b + w Σ ((z − z̄)/S)²
+//! subject to  x_{k+1} = F(z̄) + ∇F (z − z̄)                dynamics (multiple shooting)
 //!             g(z̄) + ∇g (z − z̄) ≤ b_r, b_r ≥ 0           path constraints at their worst points
-//!             y_{g,k+1} = y_{g,k} + Δ(z̄) + ∇Δ (z − z̄)      CTCS integrators, y_{g,0} = 0
-//!             y_{g,k+1} − y_{g,k} ≤ ε + b_{g,k}, b ≥ 0      CTCS budget per interval
+//!             Δ_{g,k}(z̄) + ∇Δ (z − z̄) ≤ ε + b_{g,k}       CTCS budget per group and interval
 //!             ‖p(q̄) + J (q − q̄) − p_w‖ ≤ tol_w + b_w       waypoints (second-order cones)
 //!             q₀ = q_start, q̇₀ = 0, q̇_{N−1} = 0            boundary conditions
 //!             box bounds on q, q̇, τ at nodes; h_min ≤ h ≤ h_max; Σ h ≤ T_max
 //! ```
+//!
+//! The linearised dynamics need no virtual control to stay feasible: for fixed fractions r the
+//! scaled dynamics are linear in (q, w, a), so their linearisation is exact there, and standing
+//! still (q ≡ q_start, w = a = 0 at z̄'s r and T) satisfies them and every hard row (boxes,
+//! boundary conditions, interval bounds) whatever z̄ is; every other row has a buffer. Only the
+//! r-products are linearised, and the merit still charges λ_vc per unit of the defect they leave.
+//! Virtual controls would be 280 variables and 280 rows on the reference problem that the
+//! solution never uses.
 //!
 //! Most linearised path rows and node boxes belong to constraints far from their bounds (link
 //! pairs tens of centimetres apart, joints and torques far from their limits). They are
@@ -66,7 +73,6 @@ pub struct Step {
     pub z: Vec<f64>,
     /// The linearised model's merit at the candidate (cost + penalties, no trust term).
     pub model_merit: f64,
-    pub virtual_control: f64,
     pub buffer: f64,
     /// ‖(z − z̄)/S‖₂.
     pub trust_step: f64,
@@ -202,13 +208,9 @@ impl Screen {
 /// Builds and solves subproblems of one problem.
 pub struct Subproblem {
     layout: Layout,
-    /// Virtual controls ν⁺, ν⁻: two per interval and state component.
-    vc_base: usize,
-    /// CTCS budget buffers, one per group and interval.
-    ctcs_base: usize,
-    /// Waypoint buffers, one per waypoint.
+    /// Waypoint buffers, one per waypoint, after the trajectory.
     waypoint_base: usize,
-    /// Buffers of the carried path rows, then of the carried node rows.
+    /// Buffers of the carried CTCS budgets, path rows and node rows, after the waypoints'.
     buffer_base: usize,
     /// The SOS multipliers t ≥ 0 of the carried velocity cones, after the buffers.
     sos_base: usize,
@@ -219,7 +221,8 @@ pub struct Subproblem {
     inv_inertia: Vec<f64>,
     screen_threshold: f64,
     screen: Screen,
-    /// Buffer variable of each carried path row / node row.
+    /// Buffer variable of each carried CTCS budget (g·(N−1) + k) / path row / node row.
+    ctcs_buffer: Vec<Option<usize>>,
     path_buffer: Vec<Option<usize>>,
     node_buffer: Vec<Option<usize>>,
     /// SOS multiplier of each carried velocity row, by path row.
@@ -240,9 +243,7 @@ pub struct Subproblem {
 impl Subproblem {
     pub fn new(disc: &Discretizer, settings: &ScpSettings, start: &[f64]) -> Self {
         let layout = disc.layout;
-        let vc_base = layout.n_trajectory();
-        let ctcs_base = vc_base + 2 * layout.n_intervals() * 2 * layout.nq;
-        let waypoint_base = ctcs_base + layout.n_groups * layout.n_intervals();
+        let waypoint_base = layout.n_trajectory();
         let buffer_base = waypoint_base + disc.problem.waypoints.len();
         // Velocity limits get an exact cone instead of a worst-point row (see `velocity_cone`).
         let velocity = disc
@@ -266,8 +267,6 @@ impl Subproblem {
             .collect();
         Subproblem {
             layout,
-            vc_base,
-            ctcs_base,
             waypoint_base,
             buffer_base,
             sos_base: buffer_base,
@@ -277,6 +276,7 @@ impl Subproblem {
             inv_inertia: disc.problem.inertia.iter().map(|i| 1.0 / i).collect(),
             screen_threshold: settings.screen_threshold,
             screen: Screen::default(),
+            ctcs_buffer: Vec::new(),
             path_buffer: Vec::new(),
             node_buffer: Vec::new(),
             sos_variable: Vec::new(),
@@ -319,6 +319,12 @@ impl Subproblem {
     /// Numbers the variables of the carried rows, then fills A and b.
     fn build(&mut self, disc: &Discretizer, z: &[f64], lin: &Linearization) {
         let mut next = self.buffer_base;
+        // A budget whose linearisation is constant (no violation on the interval, so neither
+        // value nor gradient) holds for every step.
+        let ctcs: Vec<bool> = (lin.ctcs.iter())
+            .map(|(delta, c)| *delta > self.epsilon || c.any_nonzero())
+            .collect();
+        self.ctcs_buffer = number(&ctcs, &mut next);
         self.path_buffer = number(&self.screen.path, &mut next);
         self.node_buffer = number(&self.screen.nodes, &mut next);
         self.sos_base = next;
@@ -348,7 +354,7 @@ impl Subproblem {
                     (l.a(k + 1, j), flow.dq_dtau1[j]),
                     (l.r(k), flow.dq_dh[j]),
                 ];
-                self.dynamics_row(k, j, l.q(k + 1, j), &cols, flow.q[j], z);
+                self.dynamics_row(l.q(k + 1, j), &cols, flow.q[j], z);
             }
             for j in 0..n {
                 let cols = [
@@ -357,20 +363,7 @@ impl Subproblem {
                     (l.a(k + 1, j), flow.dqd_dtau1[j]),
                     (l.r(k), flow.dqd_dh[j]),
                 ];
-                self.dynamics_row(k, n + j, l.w(k + 1, j), &cols, flow.qd[j], z);
-            }
-            for g in 0..l.n_groups {
-                let (delta, coefficients) = &lin.ctcs[g * l.n_intervals() + k];
-                // y_{k+1} − y_k − ∇Δ·z = Δ(z̄) − ∇Δ·z̄ (exact integral: no virtual control)
-                let mut cols = Vec::with_capacity(4 * n + 3);
-                push_coefficients(&mut cols, &l, k, coefficients);
-                let linear: f64 = cols.iter().map(|&(c, v)| v * z[c]).sum();
-                for entry in &mut cols {
-                    entry.1 = -entry.1;
-                }
-                cols.push((l.y(g, k + 1), 1.0));
-                cols.push((l.y(g, k), -1.0));
-                self.row(&cols, delta - linear);
+                self.dynamics_row(l.w(k + 1, j), &cols, flow.qd[j], z);
             }
         }
         for j in 0..n {
@@ -379,9 +372,6 @@ impl Subproblem {
         for j in 0..n {
             self.row(&[(l.w(0, j), 1.0)], 0.0);
             self.row(&[(l.w(l.n_nodes - 1, j), 1.0)], 0.0);
-        }
-        for g in 0..l.n_groups {
-            self.row(&[(l.y(g, 0), 1.0)], 0.0);
         }
         let fractions: Vec<(usize, f64)> = (0..l.n_intervals()).map(|k| (l.r(k), 1.0)).collect();
         self.row(&fractions, 1.0);
@@ -405,14 +395,16 @@ impl Subproblem {
             cols.push((buffer, -1.0));
             self.row(&cols, linear_at_reference - row.value);
         }
-        for g in 0..l.n_groups {
-            for k in 0..l.n_intervals() {
-                let buffer = self.ctcs_base + g * l.n_intervals() + k;
-                self.row(
-                    &[(l.y(g, k + 1), 1.0), (l.y(g, k), -1.0), (buffer, -1.0)],
-                    self.epsilon,
-                );
-            }
+        for (index, (delta, coefficients)) in lin.ctcs.iter().enumerate() {
+            let Some(buffer) = self.ctcs_buffer[index] else {
+                continue;
+            };
+            // Δ(z̄) + ∇Δ·(z − z̄) − b ≤ ε
+            let mut cols = Vec::with_capacity(4 * n + 3);
+            push_coefficients(&mut cols, &l, index % l.n_intervals(), coefficients);
+            let linear: f64 = cols.iter().map(|&(c, v)| v * z[c]).sum();
+            cols.push((buffer, -1.0));
+            self.row(&cols, self.epsilon - delta + linear);
         }
         for i in 0..self.boxes.len() {
             if self.screen.boxes[i] {
@@ -430,7 +422,7 @@ impl Subproblem {
             self.row(&h.map(|(c, v)| (c, -v)), -h_min - t_ref * r_ref);
         }
         self.row(&[(l.t_final(), 1.0)], problem.time.max_duration);
-        for v in self.vc_base..self.n_vars {
+        for v in self.waypoint_base..self.n_vars {
             self.row(&[(v, -1.0)], 0.0);
         }
         self.n_nonneg = self.b.len() - self.n_zero;
@@ -515,23 +507,11 @@ impl Subproblem {
         }
     }
 
-    /// `x_next − Σ cols − ν⁺ + ν⁻ = flow − Σ cols·z̄` for state component i (q then q̇) of
-    /// interval k.
-    fn dynamics_row(
-        &mut self,
-        k: usize,
-        i: usize,
-        next: usize,
-        cols: &[(usize, f64)],
-        flow: f64,
-        z: &[f64],
-    ) {
+    /// `x_next − Σ cols = flow − Σ cols·z̄`: one state component of one interval's flow.
+    fn dynamics_row(&mut self, next: usize, cols: &[(usize, f64)], flow: f64, z: &[f64]) {
         let linear: f64 = cols.iter().map(|&(c, v)| v * z[c]).sum();
-        let vc = self.vc_base + 2 * (k * 2 * self.layout.nq + i);
         let mut entries: Vec<(usize, f64)> = cols.iter().map(|&(c, v)| (c, -v)).collect();
         entries.push((next, 1.0));
-        entries.push((vc, -1.0));
-        entries.push((vc + 1, 1.0));
         self.row(&entries, flow - linear);
     }
 
@@ -614,7 +594,6 @@ impl Subproblem {
                 return Step {
                     z: z.to_vec(),
                     model_merit: f64::INFINITY,
-                    virtual_control: 0.0,
                     buffer: 0.0,
                     trust_step: 0.0,
                     status: solved.status,
@@ -652,14 +631,7 @@ impl Subproblem {
             }
         }
         c[l.t_final()] += weights.cost;
-        for k in 0..l.n_intervals() {
-            for i in 0..2 * l.nq {
-                let vc = self.vc_base + 2 * (k * 2 * l.nq + i);
-                c[vc] = weights.virtual_control / scales.state[i];
-                c[vc + 1] = weights.virtual_control / scales.state[i];
-            }
-        }
-        for v in c.iter_mut().take(self.sos_base).skip(self.ctcs_base) {
+        for v in c.iter_mut().take(self.sos_base).skip(self.waypoint_base) {
             *v = weights.buffer;
         }
         let p = diagonal(&p_diag);
@@ -718,14 +690,7 @@ impl Subproblem {
     ) -> Step {
         let l = self.layout;
         let candidate = x[..l.n_trajectory()].to_vec();
-        let mut virtual_control = 0.0;
-        for k in 0..l.n_intervals() {
-            for i in 0..2 * l.nq {
-                let vc = self.vc_base + 2 * (k * 2 * l.nq + i);
-                virtual_control += (x[vc].max(0.0) + x[vc + 1].max(0.0)) / scales.state[i];
-            }
-        }
-        let buffer: f64 = x[self.ctcs_base..self.sos_base]
+        let buffer: f64 = x[self.waypoint_base..self.sos_base]
             .iter()
             .map(|b| b.max(0.0))
             .sum();
@@ -739,11 +704,8 @@ impl Subproblem {
             .sum::<f64>()
             .sqrt();
         Step {
-            model_merit: weights.cost * cost
-                + weights.virtual_control * virtual_control
-                + weights.buffer * buffer,
+            model_merit: weights.cost * cost + weights.buffer * buffer,
             z: candidate,
-            virtual_control,
             buffer,
             trust_step,
             status,
@@ -920,6 +882,42 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Without virtual controls the linearised dynamics are hard rows: the subproblem must still
+    /// solve from a reference that follows no dynamics at all, with torques past their boxes.
+    #[test]
+    fn the_subproblem_is_feasible_from_any_reference() {
+        let (problem, settings) = super::super::reference_problem();
+        let disc = Discretizer::new(&problem, &settings);
+        let l = disc.layout;
+        let mut z = super::super::init::initial_guess(&problem, &l).z;
+        // A fixed pseudo-random scramble of every node's q, w and a (node 0's q is the start).
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut noise = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let t = z[l.t_final()];
+        for k in 0..l.n_nodes {
+            for j in 0..l.nq {
+                if k > 0 {
+                    z[l.q(k, j)] += 0.5 * noise();
+                }
+                z[l.w(k, j)] += 4.0 * t * noise();
+                z[l.a(k, j)] += 300.0 * t * t * noise();
+            }
+        }
+        let lin = disc.linearize(&z);
+        let defect = lin.defects.iter().fold(0.0, |m: f64, d| m.max(d.abs()));
+        assert!(
+            defect > 0.1,
+            "the scramble left defects of only {defect:.2e}"
+        );
+        let (step, _) = step_at(&problem, &settings, &z, settings.screen_threshold);
+        assert!(step.solved, "{}", step.status);
     }
 
     #[test]
