@@ -33,6 +33,51 @@ pub fn make_consistent(layout: &Layout, z: &mut [f64], inv_inertia: &[f64], tau_
     }
 }
 
+/// Slows the whole motion of z down just enough that no interval is shorter than `h_min` and no
+/// scaled velocity w(σ) exceeds T q̇_max anywhere, by raising T alone (at most to `t_cap`). In
+/// the scaled variables that is exact: h = T r grows, q̇ = w / T and τ = a / T² shrink, and
+/// neither the configurations nor the dynamics change.
+///
+/// A step leaves both a little violated: the subproblem linearises the products h = T r and
+/// those of r with w and a, and the consistent motion of [`make_consistent`] overshoots the
+/// velocity limits the subproblem kept by a few 1e-4 rad/s. Charged at the buffer weight on
+/// every row it touches, that overshoot held ρ near 0.6 and the steps small, where the time it
+/// takes to slow down (~1e-4 s) costs next to nothing; an interval left short of h_min would
+/// make the next subproblem, where the interval bounds are hard, pay for it first.
+pub fn slow_down_to_limits(
+    layout: &Layout,
+    z: &mut [f64],
+    inv_inertia: &[f64],
+    qd_max: &[f64],
+    h_min: f64,
+    t_cap: f64,
+) {
+    let shortest = (0..layout.n_intervals())
+        .map(|k| z[layout.r(k)])
+        .fold(f64::INFINITY, f64::min);
+    let mut needed = z[layout.t_final()].max(h_min / shortest);
+    for k in 0..layout.n_intervals() {
+        let r = z[layout.r(k)];
+        for j in 0..layout.nq {
+            let (w0, a0, a1) = (z[layout.w(k, j)], z[layout.a(k, j)], z[layout.a(k + 1, j)]);
+            // w(σ) = w₀ + r m (a₀ σ + (a₁ − a₀) σ²/2), extreme at the ends or where a(σ) = 0.
+            let m = inv_inertia[j];
+            let w = |sigma: f64| w0 + r * m * (a0 * sigma + (a1 - a0) * sigma * sigma / 2.0);
+            let mut peak = w(0.0).abs().max(w(1.0).abs());
+            if a0 != a1 {
+                let vertex = a0 / (a0 - a1);
+                if vertex > 0.0 && vertex < 1.0 {
+                    peak = peak.max(w(vertex).abs());
+                }
+            }
+            needed = needed.max(peak / qd_max[j]);
+        }
+    }
+    if needed.is_finite() {
+        z[layout.t_final()] = needed.min(t_cap).max(z[layout.t_final()]);
+    }
+}
+
 /// For one joint with node values q, interval durations h and inverse inertia m: the node
 /// velocities (zero at both ends) and first-order-hold torques that pass exactly through q.
 /// There are 2(N − 1) unknowns (v₁…v_{N−2}, τ₀…τ_{N−1}) and 2(N − 1) interval equations:

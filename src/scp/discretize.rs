@@ -152,6 +152,17 @@ pub struct PathRow {
     /// The interval's maximum of g (≤ 0 satisfied).
     pub value: f64,
     pub coefficients: RowCoefficients,
+    /// For a bound on a vector's length, the vector's linearisation at the same point.
+    pub cone: Option<Box<Cone<RowCoefficients>>>,
+}
+
+/// The linearisation of `|u| ≤ radius` at a point ([`PathConstraint::cone`]): u and, per
+/// component, its partial derivatives (`C` as for the scalar row of the same point).
+#[derive(Clone, Debug)]
+pub struct Cone<C> {
+    pub u: Vector3<f64>,
+    pub radius: f64,
+    pub coefficients: [C; 3],
 }
 
 /// One linearised path constraint at a node: `value + ∂g/∂q δq_k + ∂g/∂w δw_k + ∂g/∂T δT ≤ 0`.
@@ -163,6 +174,8 @@ pub struct NodeRow {
     pub grad_q: PerJoint,
     pub grad_w: PerJoint,
     pub grad_t: f64,
+    /// For a bound on a vector's length (a function of q alone), ∂u/∂q at the node.
+    pub cone: Option<Box<Cone<PerJoint>>>,
 }
 
 /// End-effector position at a waypoint's node and its Jacobian.
@@ -225,6 +238,8 @@ struct Workspace {
     /// The capsules' bounding boxes at the quadrature point.
     boxes: Vec<Aabb>,
     node: PointKinematics,
+    /// A cone constraint's Jacobian columns ∂u/∂qⱼ.
+    columns: Vec<Vector3<f64>>,
 }
 
 /// Storage for [`Discretizer::evaluate_into`].
@@ -294,6 +309,7 @@ impl<'a> Discretizer<'a> {
             gauss_point: unevaluated(problem),
             boxes: Vec::with_capacity(problem.capsules.len()),
             node: PointKinematics::unevaluated(&problem.chain),
+            columns: vec![Vector3::zeros(); problem.nq()],
         };
         Discretizer {
             problem,
@@ -345,6 +361,7 @@ impl<'a> Discretizer<'a> {
             gauss_point,
             boxes,
             node: at,
+            columns,
         } = &mut *workspace;
         for k in 0..l.n_intervals() {
             let iv = self.interval(z, k);
@@ -356,8 +373,14 @@ impl<'a> Discretizer<'a> {
             }
             // Node k is the first sample: σ = 0 reproduces its q and w exactly.
             let node = &samples[0].1;
-            node_instances =
-                self.push_node_rows(k, node, node_instances, t_final, &mut grad, &mut nodes);
+            node_instances = self.push_node_rows(
+                k,
+                node,
+                node_instances,
+                t_final,
+                (&mut grad, columns),
+                &mut nodes,
+            );
             while let Some(&&(ki, c, sample)) = instance.peek() {
                 if ki != k {
                     break;
@@ -378,12 +401,30 @@ impl<'a> Discretizer<'a> {
                 let mut coefficients = RowCoefficients::zeros(n);
                 constraint.gradient(&at, &mut grad);
                 coefficients.add_chain(&point, &grad, 1.0, t_final);
+                let cone = constraint.cone(&at, columns).map(|(u, radius)| {
+                    let mut component = |i: usize| {
+                        let mut c = RowCoefficients::zeros(n);
+                        grad.qd.iter_mut().for_each(|v| *v = 0.0);
+                        for (g, column) in grad.q.iter_mut().zip(columns.iter()) {
+                            *g = column[i];
+                        }
+                        c.add_chain(&point, &grad, 1.0, t_final);
+                        c
+                    };
+                    let coefficients = [component(0), component(1), component(2)];
+                    Box::new(Cone {
+                        u,
+                        radius,
+                        coefficients,
+                    })
+                });
                 path.push(PathRow {
                     interval: k,
                     constraint: c,
                     sigma: point.sigma,
                     value,
                     coefficients,
+                    cone,
                 });
             }
             // CTCS quadrature.
@@ -431,7 +472,14 @@ impl<'a> Discretizer<'a> {
         let x = &z[l.node(last)];
         at.update(chain, &x[..n], x[n..2 * n].iter().map(|w| w / t_final), n);
         at.update_twists(chain);
-        self.push_node_rows(last, at, node_instances, t_final, &mut grad, &mut nodes);
+        self.push_node_rows(
+            last,
+            at,
+            node_instances,
+            t_final,
+            (&mut grad, columns),
+            &mut nodes,
+        );
         let waypoints = self
             .problem
             .waypoints
@@ -464,12 +512,23 @@ impl<'a> Discretizer<'a> {
         at: &PointKinematics,
         instances: &'i [(usize, usize)],
         t_final: f64,
-        grad: &mut Gradient,
+        (grad, columns): (&mut Gradient, &mut [Vector3<f64>]),
         rows: &mut Vec<NodeRow>,
     ) -> &'i [(usize, usize)] {
         let count = instances.iter().take_while(|&&(node, _)| node == k).count();
         for &(_, c) in &instances[..count] {
-            let value = self.constraints[c].value_and_gradient(at, grad);
+            let constraint = &self.constraints[c];
+            let value = constraint.value_and_gradient(at, grad);
+            let cone = constraint.cone(at, columns).map(|(u, radius)| {
+                let component = |i: usize| {
+                    PerJoint::from_slice(&columns.iter().map(|c| c[i]).collect::<Vec<_>>())
+                };
+                Box::new(Cone {
+                    u,
+                    radius,
+                    coefficients: [component(0), component(1), component(2)],
+                })
+            });
             let mut grad_w = PerJoint::from_slice(&grad.qd);
             grad_w.iter_mut().for_each(|g| *g /= t_final);
             rows.push(NodeRow {
@@ -479,6 +538,7 @@ impl<'a> Discretizer<'a> {
                 grad_q: PerJoint::from_slice(&grad.q),
                 grad_w,
                 grad_t: -grad.qd.iter().zip(&at.qd).map(|(g, v)| g * v).sum::<f64>() / t_final,
+                cone,
             });
         }
         &instances[count..]

@@ -179,6 +179,19 @@ impl Judged<'_> {
                 self.inv_inertia,
                 &problem.limits.tau_max,
             );
+            let layout = &self.disc.layout;
+            let [h_min, h_max] = problem.interval_bounds();
+            let longest = (0..layout.n_intervals())
+                .map(|k| z[layout.r(k)])
+                .fold(0.0, f64::max);
+            correction::slow_down_to_limits(
+                layout,
+                &mut z,
+                self.inv_inertia,
+                &problem.limits.qd_max,
+                h_min,
+                problem.time.max_duration.min(h_max / longest),
+            );
         }
         let lin = self.disc.linearize(&z);
         let merit = self::merit(self.disc, self.sub, &lin, &z, self.scales, self.weights);

@@ -32,10 +32,13 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
+use nalgebra::Vector3;
 
 use super::ScpSettings;
 use super::constraints::PathConstraint;
-use super::discretize::{Discretizer, Linearization, NodeRow, PathRow, RowCoefficients};
+use super::discretize::{
+    Cone, Discretizer, Linearization, NodeRow, PathRow, PerJoint, RowCoefficients,
+};
 use super::layout::Layout;
 use super::sparse::{Pattern, Triplets};
 use crate::problem::JointLimits;
@@ -232,6 +235,8 @@ pub struct Subproblem {
     b: Vec<f64>,
     n_zero: usize,
     n_nonneg: usize,
+    /// Cones of the carried length-bound rows (orientation windows), path rows then node rows.
+    n_length_cones: usize,
     n_velocity_cones: usize,
     max_iterations: u32,
     epsilon: f64,
@@ -285,6 +290,7 @@ impl Subproblem {
             b: Vec::new(),
             n_zero: 0,
             n_nonneg: 0,
+            n_length_cones: 0,
             n_velocity_cones: 0,
             max_iterations: settings.clarabel_max_iterations,
             epsilon: settings.ctcs_epsilon,
@@ -378,16 +384,19 @@ impl Subproblem {
         self.n_zero = self.b.len();
         // Inequalities Ax ≤ b: carried path and node rows, CTCS increments, boxes, slacks ≥ 0.
         for (r, row) in lin.path.iter().enumerate() {
-            let Some(buffer) = self.path_buffer[r].filter(|_| self.velocity[r].is_none()) else {
+            let Some(buffer) = self.path_buffer[r] else {
                 continue;
             };
+            if self.velocity[r].is_some() || row.cone.is_some() {
+                continue;
+            }
             let mut cols = path_row_terms(disc, row);
             let linear_at_reference: f64 = cols.iter().map(|&(c, v)| v * z[c]).sum();
             cols.push((buffer, -1.0));
             self.row(&cols, linear_at_reference - row.value);
         }
         for (r, row) in lin.nodes.iter().enumerate() {
-            let Some(buffer) = self.node_buffer[r] else {
+            let Some(buffer) = self.node_buffer[r].filter(|_| row.cone.is_none()) else {
                 continue;
             };
             let mut cols = node_row_terms(&l, row);
@@ -442,6 +451,20 @@ impl Subproblem {
                 self.row(&cols, at.position[axis] - jq - waypoint.position[axis]);
             }
         }
+        // Length bounds kept round: (radius + b, ū + J(z − z̄)) ∈ SOC.
+        self.n_length_cones = 0;
+        for (r, row) in lin.path.iter().enumerate() {
+            if let (Some(cone), Some(buffer)) = (&row.cone, self.path_buffer[r]) {
+                self.cone_rows(&path_cone_terms(&l, row.interval, cone), cone, buffer, z);
+                self.n_length_cones += 1;
+            }
+        }
+        for (r, row) in lin.nodes.iter().enumerate() {
+            if let (Some(cone), Some(buffer)) = (&row.cone, self.node_buffer[r]) {
+                self.cone_rows(&node_cone_terms(&l, row.node, cone), cone, buffer, z);
+                self.n_length_cones += 1;
+            }
+        }
         self.n_velocity_cones = 0;
         for r in 0..self.velocity.len() {
             if let (Some(velocity), Some(t), Some(buffer)) =
@@ -450,6 +473,23 @@ impl Subproblem {
                 self.velocity_cone(velocity, t, buffer, z);
                 self.n_velocity_cones += 1;
             }
+        }
+    }
+
+    /// The cone `(radius + b, ū + Σ terms·(z − z̄)) ∈ SOC` of a length bound; Clarabel wants
+    /// s = rhs − A x.
+    fn cone_rows<C>(
+        &mut self,
+        terms: &[Vec<(usize, f64)>; 3],
+        cone: &Cone<C>,
+        buffer: usize,
+        z: &[f64],
+    ) {
+        self.row(&[(buffer, -1.0)], cone.radius);
+        for (i, terms) in terms.iter().enumerate() {
+            let linear: f64 = terms.iter().map(|&(c, v)| v * z[c]).sum();
+            let cols: Vec<(usize, f64)> = terms.iter().map(|&(c, v)| (c, -v)).collect();
+            self.row(&cols, cone.u[i] - linear);
         }
     }
 
@@ -536,6 +576,9 @@ impl Subproblem {
     ) -> bool {
         let change =
             |terms: &[(usize, f64)]| -> f64 { terms.iter().map(|&(c, v)| v * (x[c] - z[c])).sum() };
+        let cone_excess = |terms: [Vec<(usize, f64)>; 3], u: &Vector3<f64>, radius: f64| {
+            Vector3::from_fn(|i, _| u[i] + change(&terms[i])).norm() - radius
+        };
         let mut added = false;
         for (r, row) in lin.path.iter().enumerate() {
             if self.screen.path[r] {
@@ -549,7 +592,13 @@ impl Subproblem {
                         });
                     minimum_on_unit_interval(alpha, beta, gamma) < -SCREEN_TOLERANCE
                 }
-                None => row.value + change(&path_row_terms(disc, row)) > SCREEN_TOLERANCE,
+                None => match &row.cone {
+                    Some(cone) => {
+                        let terms = path_cone_terms(&self.layout, row.interval, cone);
+                        cone_excess(terms, &cone.u, cone.radius) > SCREEN_TOLERANCE
+                    }
+                    None => row.value + change(&path_row_terms(disc, row)) > SCREEN_TOLERANCE,
+                },
             };
             if violated {
                 self.screen.path[r] = true;
@@ -557,9 +606,14 @@ impl Subproblem {
             }
         }
         for (r, row) in lin.nodes.iter().enumerate() {
-            if !self.screen.nodes[r]
-                && row.value + change(&node_row_terms(&self.layout, row)) > SCREEN_TOLERANCE
-            {
+            let excess = match &row.cone {
+                Some(cone) => {
+                    let terms = node_cone_terms(&self.layout, row.node, cone);
+                    cone_excess(terms, &cone.u, cone.radius)
+                }
+                None => row.value + change(&node_row_terms(&self.layout, row)),
+            };
+            if !self.screen.nodes[r] && excess > SCREEN_TOLERANCE {
                 self.screen.nodes[r] = true;
                 added = true;
             }
@@ -642,6 +696,10 @@ impl Subproblem {
         cones.extend(std::iter::repeat_n(
             SupportedConeT::SecondOrderConeT(4),
             self.buffer_base - self.waypoint_base,
+        ));
+        cones.extend(std::iter::repeat_n(
+            SupportedConeT::SecondOrderConeT(4),
+            self.n_length_cones,
         ));
         cones.extend(std::iter::repeat_n(
             SupportedConeT::SecondOrderConeT(3),
@@ -768,6 +826,22 @@ fn node_row_terms(l: &Layout, row: &NodeRow) -> Vec<(usize, f64)> {
     }
     cols.push((l.t_final(), row.grad_t));
     cols
+}
+
+/// The linearisation of a path row's cone vector, by component, on interval k's variables.
+fn path_cone_terms(l: &Layout, k: usize, cone: &Cone<RowCoefficients>) -> [Vec<(usize, f64)>; 3] {
+    cone.coefficients.each_ref().map(|c| {
+        let mut cols = Vec::with_capacity(4 * l.nq + 2);
+        push_coefficients(&mut cols, l, k, c);
+        cols
+    })
+}
+
+/// The linearisation of a node row's cone vector, by component, on the node's q.
+fn node_cone_terms(l: &Layout, node: usize, cone: &Cone<PerJoint>) -> [Vec<(usize, f64)>; 3] {
+    cone.coefficients
+        .each_ref()
+        .map(|c| (0..l.nq).map(|j| (l.q(node, j), c[j])).collect())
 }
 
 /// The entries of a full row on interval k's variables.

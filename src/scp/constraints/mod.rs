@@ -9,7 +9,7 @@ mod obstacle;
 mod orientation;
 mod self_collision;
 
-use nalgebra::{Matrix3, Point3, Vector3, Vector6};
+use nalgebra::{Point3, UnitQuaternion, Vector3, Vector6};
 
 use crate::kinematics::geometry::Aabb;
 use crate::kinematics::{Chain, Frames, point_jacobian_column};
@@ -117,10 +117,10 @@ impl PointKinematics {
         &self.frames.twists
     }
 
-    /// End-effector rotation matrix.
-    fn ee_rotation(&self) -> Matrix3<f64> {
+    /// End-effector orientation.
+    fn ee_orientation(&self) -> UnitQuaternion<f64> {
         debug_assert_eq!(self.joints, self.q.len(), "end-effector not evaluated");
-        self.frames.ee.rotation.to_rotation_matrix().into_inner()
+        self.frames.ee.rotation
     }
 }
 
@@ -277,6 +277,23 @@ impl PathConstraint {
             PathConstraint::Orientation(c) => c.value(at),
             PathConstraint::Obstacle(c) => c.value(at),
             PathConstraint::SelfCollision(c) => c.value(at),
+        }
+    }
+
+    /// For a constraint that bounds a vector's length, `g = |u(q)| − radius` (orientation
+    /// windows): u at `at`, with `columns` overwritten by ∂u/∂qⱼ, and the radius. The subproblem
+    /// keeps such a constraint as a cone on u's linearisation instead of a row on g's.
+    pub fn cone(
+        &self,
+        at: &PointKinematics,
+        columns: &mut [Vector3<f64>],
+    ) -> Option<(Vector3<f64>, f64)> {
+        match self {
+            PathConstraint::Orientation(c) => {
+                c.vector_jacobian(at, columns);
+                Some((c.vector(at), c.radius))
+            }
+            _ => None,
         }
     }
 

@@ -1,18 +1,23 @@
 //! Orientation window: `θ(q) = |log(R_targetᵀ R_ee(q))| ≤ θ_max`.
 //!
-//! The angle itself is a norm of the rotation vector: its linearisation is poor near its own
-//! kink at θ = 0, and windows of a few degrees live close to it. The solver uses the equivalent
-//! smooth form `cos θ ≥ cos θ_max`, i.e. `tr(R_targetᵀ R) ≥ 1 + 2 cos θ_max`, scaled so that near
-//! the bound it reads like an angle:
+//! With (w, v) the unit quaternion of the error `R_targetᵀ R` (sign chosen so that w ≥ 0), the
+//! vector `u = 2v` has length `2 sin(θ/2)`, which grows with θ over [0, π]. The constraint is
 //!
 //! ```text
-//! g(q) = (1 + 2 cos θ_max − tr(R_targetᵀ R)) / (2 sin θ_max)   ≈ θ − θ_max.
+//! g(q) = |u(q)| − 2 sin(θ_max/2)   ≈ θ − θ_max near the bound (d|u|/dθ = cos(θ/2)).
 //! ```
 //!
-//! With dR/dqⱼ = [ωⱼ]× R (ωⱼ the angular part of the j-th space-Jacobian column),
-//! `∂ tr(R_targetᵀ R)/∂qⱼ = −ωⱼ · axial(R R_targetᵀ)`, axial(M) = (M₃₂ − M₂₃, M₁₃ − M₃₁, M₂₁ − M₁₂).
+//! A window is a ball around the target, and a small one is sharply curved: the boundary of a
+//! 5° window bends at 1/θ_max ≈ 11 rad⁻¹. A tangent plane of any scalar form of it (the angle,
+//! its cosine) lets every step that slides along the boundary overshoot it by that curvature,
+//! so the subproblem keeps the ball itself, the cone `|ū + J_u δq| ≤ 2 sin(θ_max/2)`
+//! ([`OrientationWindow::vector`]); only u's own, mild, nonlinearity is left.
+//!
+//! With dR/dqⱼ = [ωⱼ]× R (ωⱼ the angular part of the j-th space-Jacobian column), the error
+//! moves as `[ω'ⱼ]× R_targetᵀ R` with `ω'ⱼ = R_targetᵀ ωⱼ`, so the quaternion moves as
+//! `½ (0, ω'ⱼ) ⊗ (w, v)` and `∂u/∂qⱼ = w ω'ⱼ + ω'ⱼ × v`.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use crate::problem;
 
@@ -22,11 +27,9 @@ use super::PointKinematics;
 pub struct OrientationWindow {
     /// Index of the window in the problem.
     pub window: usize,
-    target: Matrix3<f64>,
-    /// 1 + 2 cos θ, for θ the bound minus the solver's angle margin.
-    trace_bound: f64,
-    /// 2 sin θ of the same angle: the scale that makes g read in radians near the bound.
-    scale: f64,
+    target: UnitQuaternion<f64>,
+    /// 2 sin(θ/2), for θ the bound minus the solver's angle margin: the bound on |u|.
+    pub radius: f64,
 }
 
 impl OrientationWindow {
@@ -34,25 +37,49 @@ impl OrientationWindow {
         let angle = (spec.max_angle - margin).clamp(1e-6, std::f64::consts::PI - 1e-6);
         OrientationWindow {
             window,
-            target: spec.target.to_rotation_matrix().into_inner(),
-            trace_bound: 1.0 + 2.0 * angle.cos(),
-            scale: 2.0 * angle.sin(),
+            target: spec.target,
+            radius: 2.0 * (angle / 2.0).sin(),
         }
     }
 
-    pub fn value(&self, at: &PointKinematics) -> f64 {
-        (self.trace_bound - (self.target.transpose() * at.ee_rotation()).trace()) / self.scale
+    /// The error quaternion's (w, v), with w ≥ 0.
+    fn error(&self, at: &PointKinematics) -> (f64, Vector3<f64>) {
+        let error = self.target.inverse() * at.ee_orientation();
+        let sign = if error.w < 0.0 { -1.0 } else { 1.0 };
+        (sign * error.w, sign * error.imag())
     }
 
+    /// u = 2v: the window is |u| ≤ `radius`.
+    pub fn vector(&self, at: &PointKinematics) -> Vector3<f64> {
+        2.0 * self.error(at).1
+    }
+
+    pub fn value(&self, at: &PointKinematics) -> f64 {
+        self.vector(at).norm() - self.radius
+    }
+
+    /// Overwrites `columns` (one per joint) with ∂u/∂qⱼ.
+    pub fn vector_jacobian(&self, at: &PointKinematics, columns: &mut [Vector3<f64>]) {
+        let (w, v) = self.error(at);
+        let to_target: Matrix3<f64> = self.target.inverse().to_rotation_matrix().into_inner();
+        for (column, twist) in columns.iter_mut().zip(at.twists()) {
+            let omega = to_target * twist.fixed_rows::<3>(3);
+            *column = w * omega + omega.cross(&v);
+        }
+    }
+
+    /// ∂g/∂qⱼ = û · ∂u/∂qⱼ = w ω'ⱼ · v̂ (ω'ⱼ × v is normal to v); 0 at the target, where |u|
+    /// has its kink.
     pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {
-        let m = at.ee_rotation() * self.target.transpose();
-        let axial = Vector3::new(
-            m[(2, 1)] - m[(1, 2)],
-            m[(0, 2)] - m[(2, 0)],
-            m[(1, 0)] - m[(0, 1)],
-        );
+        let (w, v) = self.error(at);
+        let length = v.norm();
+        let to_target: Matrix3<f64> = self.target.inverse().to_rotation_matrix().into_inner();
         for (g, twist) in grad_q.iter_mut().zip(at.twists()) {
-            *g = twist.fixed_rows::<3>(3).dot(&axial) / self.scale;
+            *g = if length == 0.0 {
+                0.0
+            } else {
+                w * (to_target * twist.fixed_rows::<3>(3)).dot(&v) / length
+            };
         }
     }
 }
