@@ -751,7 +751,7 @@ mod tests {
         assert_eq!(get("max_iterations"), Some("200"));
         assert_eq!(get("trust_weight_bounds"), Some("[0.001, 1000000.0]"));
         assert_eq!(get("second_order_correction"), Some("true"));
-        assert_eq!(fields.len(), 20);
+        assert_eq!(fields.len(), 21);
         assert!(debug_fields("not a struct").is_empty());
     }
 

@@ -187,6 +187,7 @@ pub struct ScpSection {
     pub step_doublings: Option<usize>,
     pub screen_threshold: Option<f64>,
     pub clarabel_max_iterations: Option<u32>,
+    pub clarabel_tolerance: Option<f64>,
 }
 
 /// A configuration: a keyframe of the model by name, or one value per joint.

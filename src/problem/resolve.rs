@@ -1135,7 +1135,8 @@ fn scp_settings(parsed: &ParsedProblem) -> Result<ScpSettings, ProblemError> {
             second_order_correction,
             step_doublings,
             screen_threshold,
-            clarabel_max_iterations
+            clarabel_max_iterations,
+            clarabel_tolerance
         );
     }
     s.validate().map_err(|message| {

@@ -129,6 +129,79 @@ pub fn consistent_motion(q: &[f64], durations: &[f64], m: f64) -> Option<(Vec<f6
 mod tests {
     use super::*;
 
+    /// Two joints, three intervals. The fastest point is inside interval 1 for joint 0 (its
+    /// torque changes sign at σ = 8/9), a little faster than either end.
+    fn fixture() -> (Layout, Vec<f64>) {
+        let l = Layout {
+            nq: 2,
+            n_nodes: 4,
+            n_groups: 0,
+        };
+        let mut z = vec![0.0; l.n_trajectory()];
+        let (w, a) = (
+            [[0.0, 0.0], [1.0, -2.0], [0.0, 0.5], [0.0, 0.0]],
+            [[0.5, -1.0], [40.0, 4.0], [-5.0, -3.0], [-45.0, 2.0]],
+        );
+        for k in 0..4 {
+            for j in 0..2 {
+                z[l.w(k, j)] = w[k][j];
+                z[l.a(k, j)] = a[k][j];
+            }
+        }
+        for (k, r) in [0.1, 0.6, 0.3].into_iter().enumerate() {
+            z[l.r(k)] = r;
+        }
+        z[l.t_final()] = 1.0;
+        (l, z)
+    }
+
+    /// max over σ of |w(σ)| / q̇_max by dense sampling, over every interval and joint.
+    fn sampled_peak(l: &Layout, z: &[f64], m: &[f64], qd_max: &[f64]) -> f64 {
+        let mut peak: f64 = 0.0;
+        for k in 0..l.n_intervals() {
+            for j in 0..l.nq {
+                let (w0, a0, a1, r) = (z[l.w(k, j)], z[l.a(k, j)], z[l.a(k + 1, j)], z[l.r(k)]);
+                for i in 0..=10_000 {
+                    let s = i as f64 / 10_000.0;
+                    let w = w0 + r * m[j] * (a0 * s + (a1 - a0) * s * s / 2.0);
+                    peak = peak.max(w.abs() / qd_max[j]);
+                }
+            }
+        }
+        peak
+    }
+
+    #[test]
+    fn slowing_down_meets_the_velocity_limits_and_interval_bounds_just_so() {
+        let (l, z0) = fixture();
+        let (m, qd_max) = ([1.0, 0.5], [2.0, 1.5]);
+        let needed_velocity = sampled_peak(&l, &z0, &m, &qd_max);
+        assert!(needed_velocity > 5.8, "the peak is inside interval 1");
+        // Velocity-bound: T becomes the peak ratio (sampling finds it to ~1e-8).
+        let mut z = z0.clone();
+        slow_down_to_limits(&l, &mut z, &m, &qd_max, 0.05, 100.0);
+        let t = z[l.t_final()];
+        assert!(
+            (t - needed_velocity).abs() < 1e-6 * t,
+            "T = {t}, peak {needed_velocity}"
+        );
+        assert!(sampled_peak(&l, &z, &m, &qd_max) <= t * (1.0 + 1e-12));
+        let untouched = |z: &[f64]| (0..z.len()).all(|i| i == l.t_final() || z[i] == z0[i]);
+        assert!(untouched(&z));
+        // Interval-bound: the shortest interval (r = 0.1) sets T = h_min / 0.1.
+        let mut z = z0.clone();
+        slow_down_to_limits(&l, &mut z, &m, &qd_max, 0.7, 100.0);
+        assert!((z[l.t_final()] - 7.0).abs() < 1e-12);
+        // Capped, and never faster than before.
+        let mut z = z0.clone();
+        slow_down_to_limits(&l, &mut z, &m, &qd_max, 0.05, 1.2);
+        assert_eq!(z[l.t_final()], 1.2);
+        let mut z = z0.clone();
+        z[l.t_final()] = 50.0;
+        slow_down_to_limits(&l, &mut z, &m, &qd_max, 0.05, 100.0);
+        assert_eq!(z[l.t_final()], 50.0);
+    }
+
     #[test]
     fn consistent_motion_reproduces_the_nodes_through_the_exact_flow() {
         let q = [0.0, 0.4, 0.3, -0.2, 0.1];

@@ -878,6 +878,7 @@ mod tests {
         // Path rows.
         let mut covered = std::collections::BTreeMap::new();
         let mut envelope_checks = 0;
+        let mut cones_checked = 0;
         for (row, r) in lin.path.iter().enumerate() {
             let k = r.interval;
             let constraint = &disc.constraints[r.constraint];
@@ -902,6 +903,28 @@ mod tests {
                 let fd = (g_at(&zp) - g_at(&zm)) / (2.0 * h);
                 assert_close(analytic, fd, r.value, h, &|| what(i));
             }
+            // The cone vector of a length bound, component by component, at the same σ.
+            if let Some(cone) = &r.cone {
+                let u_at = |zz: &[f64]| {
+                    let (_, at) = disc.evaluate(&disc.interval(zz, k), sigma, zz[l.t_final()]);
+                    let mut columns = vec![Vector3::zeros(); n];
+                    constraint.cone(&at, &mut columns).expect("a cone").0
+                };
+                assert_eq!(u_at(&z), cone.u, "{}", what(0));
+                for (component, c) in cone.coefficients.iter().enumerate() {
+                    for (i, analytic) in coefficient_entries(&l, k, c) {
+                        let h = steps[i];
+                        let (mut zp, mut zm) = (z.clone(), z.clone());
+                        zp[i] += h;
+                        zm[i] -= h;
+                        let fd = (u_at(&zp)[component] - u_at(&zm)[component]) / (2.0 * h);
+                        assert_close(analytic, fd, cone.u[component], h, &|| {
+                            format!("cone u[{component}] of {}", what(i))
+                        });
+                    }
+                }
+                cones_checked += 1;
+            }
             // (b) The row's value depends on nothing outside the interval and T.
             let analytic = dense(nz, &entries);
             let fd = fd_row(&|o| o.path[row]);
@@ -923,9 +946,37 @@ mod tests {
             envelope_checks > 100,
             "only {envelope_checks} envelope checks"
         );
+        assert!(cones_checked > 0, "no path row with a cone");
 
-        // Node rows: value at node k's (q, w/T).
+        // Node rows: value at node k's (q, w/T); a cone's vector depends on q alone.
+        let mut node_cones_checked = 0;
         for (row, r) in lin.nodes.iter().enumerate() {
+            if let Some(cone) = &r.cone {
+                let u_at = |zz: &[f64]| {
+                    let x = &zz[l.node(r.node)];
+                    let at = PointKinematics::new(&problem.chain, &x[..n], &x[n..2 * n]);
+                    let mut columns = vec![Vector3::zeros(); n];
+                    disc.constraints[r.constraint]
+                        .cone(&at, &mut columns)
+                        .expect("a cone")
+                        .0
+                };
+                assert_eq!(u_at(&z), cone.u);
+                for (component, c) in cone.coefficients.iter().enumerate() {
+                    for j in 0..n {
+                        let i = l.q(r.node, j);
+                        let h = steps[i];
+                        let (mut zp, mut zm) = (z.clone(), z.clone());
+                        zp[i] += h;
+                        zm[i] -= h;
+                        let fd = (u_at(&zp)[component] - u_at(&zm)[component]) / (2.0 * h);
+                        assert_close(c[j], fd, cone.u[component], h, &|| {
+                            format!("node row {row}: cone u[{component}] / q[{j}]")
+                        });
+                    }
+                }
+                node_cones_checked += 1;
+            }
             let mut entries: Vec<(usize, f64)> = (0..n)
                 .flat_map(|j| [(l.q(r.node, j), r.grad_q[j]), (l.w(r.node, j), r.grad_w[j])])
                 .collect();
@@ -942,6 +993,8 @@ mod tests {
                 });
             }
         }
+
+        assert!(node_cones_checked > 0, "no node row with a cone");
 
         // CTCS increments where they are nonzero (the guess grazes the obstacle and more).
         let mut nonzero_group0 = 0;

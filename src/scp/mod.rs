@@ -52,6 +52,8 @@ pub fn solve(
     let mut z = guess.z;
     let mut lin = disc.linearize(&z);
     let mut records = Vec::new();
+    // The last step taken, for the screening to look ahead along.
+    let mut trend: Option<Vec<f64>> = None;
     let mut status = None;
     for iteration in 1..=settings.max_iterations {
         let mut record = IterationRecord {
@@ -62,7 +64,7 @@ pub fn solve(
         let scales = scales(problem, &layout, &z);
         let merit = self::merit(&disc, &subproblem, &lin, &z, &scales, &weights);
         let t = Instant::now();
-        subproblem.assemble(&disc, &z, &lin);
+        subproblem.assemble(&disc, &z, trend.as_deref(), &lin);
         record.ms_assemble = ms(t);
         let t = Instant::now();
         let step = subproblem.solve(&disc, &z, &lin, &scales, &weights);
@@ -109,6 +111,7 @@ pub fn solve(
                 record.ms_discretize += ms(t);
                 record.cost = total_time(&layout, &taken.z);
             }
+            trend = Some(taken.z.iter().zip(&z).map(|(a, b)| a - b).collect());
             z = taken.z;
             lin = taken.lin;
         }

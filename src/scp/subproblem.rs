@@ -6,6 +6,8 @@
 //!             g(z̄) + ∇g (z − z̄) ≤ b_r, b_r ≥ 0           path constraints at their worst points
 //!             Δ_{g,k}(z̄) + ∇Δ (z − z̄) ≤ ε + b_{g,k}       CTCS budget per group and interval
 //!             ‖p(q̄) + J (q − q̄) − p_w‖ ≤ tol_w + b_w       waypoints (second-order cones)
+//!             ‖u(z̄) + ∇u (z − z̄)‖ ≤ 2 sin(θ/2) + b          orientation windows (cones), u the
+//!                                                           error quaternion's vector, ×2
 //!             q₀ = q_start, q̇₀ = 0, q̇_{N−1} = 0            boundary conditions
 //!             box bounds on q, q̇, τ at nodes; h_min ≤ h ≤ h_max; Σ h ≤ T_max
 //! ```
@@ -188,21 +190,41 @@ impl NodeBox {
 }
 
 impl Screen {
-    /// Carries every row whose constraint is within `threshold` of its bound at z̄.
+    /// Carries every row whose constraint is within `threshold` of its bound at z̄, or would
+    /// be after the step `trend` (the last one taken: descents go on in much the same
+    /// direction, and a row they would reach costs a second solve if it was left out).
     fn near_bounds(
+        disc: &Discretizer,
         lin: &Linearization,
         boxes: &[NodeBox],
-        l: &Layout,
-        limits: &JointLimits,
         z: &[f64],
+        trend: Option<&[f64]>,
         threshold: f64,
     ) -> Self {
+        let l = &disc.layout;
+        let limits = &disc.problem.limits;
+        let ahead = |terms: &[(usize, f64)]| -> f64 {
+            trend.map_or(0.0, |dz| {
+                terms.iter().map(|&(c, v)| v * dz[c]).sum::<f64>().max(0.0)
+            })
+        };
+        let moved: Option<Vec<f64>> =
+            trend.map(|dz| z.iter().zip(dz).map(|(a, d)| a + d).collect());
         Screen {
-            path: lin.path.iter().map(|r| r.value > -threshold).collect(),
-            nodes: lin.nodes.iter().map(|r| r.value > -threshold).collect(),
+            path: (lin.path.iter())
+                .map(|r| r.value + ahead(&path_row_terms(disc, r)) > -threshold)
+                .collect(),
+            nodes: (lin.nodes.iter())
+                .map(|r| r.value + ahead(&node_row_terms(l, r)) > -threshold)
+                .collect(),
             boxes: boxes
                 .iter()
-                .map(|b| b.value(l, limits, z) > -threshold)
+                .map(|b| {
+                    let after = moved
+                        .as_deref()
+                        .map_or(f64::NEG_INFINITY, |m| b.value(l, limits, m));
+                    b.value(l, limits, z).max(after) > -threshold
+                })
                 .collect(),
         }
     }
@@ -239,6 +261,7 @@ pub struct Subproblem {
     n_length_cones: usize,
     n_velocity_cones: usize,
     max_iterations: u32,
+    tolerance: f64,
     epsilon: f64,
     margin: f64,
     /// The fixed starting configuration.
@@ -293,6 +316,7 @@ impl Subproblem {
             n_length_cones: 0,
             n_velocity_cones: 0,
             max_iterations: settings.clarabel_max_iterations,
+            tolerance: settings.clarabel_tolerance,
             epsilon: settings.ctcs_epsilon,
             margin: settings.margin_distance,
             start: start.to_vec(),
@@ -310,15 +334,14 @@ impl Subproblem {
     }
 
     /// Screens the rows at the reference z̄ and fills A and b from its linearisation.
-    pub fn assemble(&mut self, disc: &Discretizer, z: &[f64], lin: &Linearization) {
-        self.screen = Screen::near_bounds(
-            lin,
-            &self.boxes,
-            &self.layout,
-            &disc.problem.limits,
-            z,
-            self.screen_threshold,
-        );
+    pub fn assemble(
+        &mut self,
+        disc: &Discretizer,
+        z: &[f64],
+        trend: Option<&[f64]>,
+        lin: &Linearization,
+    ) {
+        self.screen = Screen::near_bounds(disc, lin, &self.boxes, z, trend, self.screen_threshold);
         self.build(disc, z, lin);
     }
 
@@ -709,6 +732,9 @@ impl Subproblem {
             .verbose(false)
             .max_iter(self.max_iterations)
             .presolve_enable(false)
+            .tol_gap_abs(self.tolerance)
+            .tol_gap_rel(self.tolerance)
+            .tol_feas(self.tolerance)
             // Refinement doubled the time per solve without changing a single SCP step here.
             .iterative_refinement_enable(false)
             .build();
@@ -892,10 +918,14 @@ mod tests {
         problem: &Problem,
         settings: &ScpSettings,
         z: &[f64],
+        trend: Option<&[f64]>,
         threshold: f64,
     ) -> (Step, usize) {
+        // Clarabel's own tolerance, so that screened and full solves agree far below the
+        // differences a wrongly screened row makes.
         let settings = ScpSettings {
             screen_threshold: threshold,
+            clarabel_tolerance: 1e-8,
             ..settings.clone()
         };
         let disc = Discretizer::new(problem, &settings);
@@ -909,7 +939,7 @@ mod tests {
             buffer: settings.lam_vb,
             trust: settings.trust_weight,
         };
-        sub.assemble(&disc, z, &lin);
+        sub.assemble(&disc, z, trend, &lin);
         let step = sub.solve(&disc, z, &lin, &scales, &weights);
         assert!(step.solved, "{}", step.status);
         (step, sub.b.len())
@@ -920,22 +950,31 @@ mod tests {
         let (problem, settings) = super::super::reference_problem();
         let disc = Discretizer::new(&problem, &settings);
         let guess = super::super::init::initial_guess(&problem, &disc.layout);
-        let (stepped, _) = step_at(&problem, &settings, &guess.z, settings.screen_threshold);
+        let (stepped, _) = step_at(
+            &problem,
+            &settings,
+            &guess.z,
+            None,
+            settings.screen_threshold,
+        );
+        let trend: Vec<f64> = stepped.z.iter().zip(&guess.z).map(|(a, b)| a - b).collect();
         // The same guess for motors a hundredth as strong: its torques are then past their limits,
         // so the torque boxes bind.
         let mut weak = problem.clone();
         weak.limits.tau_max.iter_mut().for_each(|t| *t *= 0.01);
-        // From the guess, from its first step (other rows near), and the weak motors.
-        for (problem, z) in [
-            (&problem, guess.z.clone()),
-            (&problem, stepped.z.clone()),
-            (&weak, guess.z.clone()),
+        // From the guess, from its first step (other rows near; with and without looking ahead
+        // along that step), and the weak motors.
+        for (problem, z, trend) in [
+            (&problem, guess.z.clone(), None),
+            (&problem, stepped.z.clone(), None),
+            (&problem, stepped.z.clone(), Some(&trend[..])),
+            (&weak, guess.z.clone(), None),
         ] {
-            let (full, full_rows) = step_at(problem, &settings, &z, 1e9);
+            let (full, full_rows) = step_at(problem, &settings, &z, None, 1e9);
             // The default screen, only the violated rows, and none at first: then every row that
             // binds has to be brought back by the check.
             for threshold in [settings.screen_threshold, 0.0, -1e9] {
-                let (screened, rows) = step_at(problem, &settings, &z, threshold);
+                let (screened, rows) = step_at(problem, &settings, &z, trend, threshold);
                 assert!(rows < full_rows / 2, "{rows} of {full_rows} rows carried");
                 // In the trust region's units (a = T² τ is in the hundreds). Clarabel's 1e-8 gap
                 // leaves directions the trust term barely curves known to ~1e-5; a binding row
@@ -990,7 +1029,7 @@ mod tests {
             defect > 0.1,
             "the scramble left defects of only {defect:.2e}"
         );
-        let (step, _) = step_at(&problem, &settings, &z, settings.screen_threshold);
+        let (step, _) = step_at(&problem, &settings, &z, None, settings.screen_threshold);
         assert!(step.solved, "{}", step.status);
     }
 
