@@ -49,6 +49,11 @@ use crate::problem::JointLimits;
 /// row before the row is brought back: well below every feasibility tolerance of the SCP loop.
 const SCREEN_TOLERANCE: f64 = 1e-7;
 
+/// Coefficients this small are the rounding noise of exact zeros (a point on a joint's own axis
+/// does not move with it): they are left out of A, and a satisfied row with nothing else holds
+/// for every step. Over any variable's range (≤ 1e3 in scaled units) they move a row by 1e-11.
+const NEGLIGIBLE: f64 = 1e-14;
+
 /// An affine expression `constant + Σ coefficient · variable`, as (constant, [(variable, coefficient)]).
 type AffineTerm = (f64, Vec<(usize, f64)>);
 
@@ -212,10 +217,16 @@ impl Screen {
             trend.map(|dz| z.iter().zip(dz).map(|(a, d)| a + d).collect());
         Screen {
             path: (lin.path.iter())
-                .map(|r| r.value + ahead(&path_row_terms(disc, r)) > -threshold)
+                .map(|r| {
+                    let terms = path_row_terms(disc, r);
+                    r.value + ahead(&terms) > -threshold && !constant_and_held(r.value, &terms)
+                })
                 .collect(),
             nodes: (lin.nodes.iter())
-                .map(|r| r.value + ahead(&node_row_terms(l, r)) > -threshold)
+                .map(|r| {
+                    let terms = node_row_terms(l, r);
+                    r.value + ahead(&terms) > -threshold && !constant_and_held(r.value, &terms)
+                })
                 .collect(),
             boxes: boxes
                 .iter()
@@ -582,7 +593,7 @@ impl Subproblem {
     fn row(&mut self, entries: &[(usize, f64)], rhs: f64) {
         let r = self.b.len();
         for &(c, v) in entries {
-            if v != 0.0 {
+            if v.abs() > NEGLIGIBLE {
                 self.a.push(r, c, v);
             }
         }
@@ -817,6 +828,11 @@ fn number(carried: &[bool], next: &mut usize) -> Vec<Option<usize>> {
             })
         })
         .collect()
+}
+
+/// Whether a row's linearisation `value + Σ terms·δz` is satisfied whatever the step.
+fn constant_and_held(value: f64, terms: &[(usize, f64)]) -> bool {
+    value <= 0.0 && terms.iter().all(|&(_, v)| v.abs() <= NEGLIGIBLE)
 }
 
 /// min over σ ∈ [0, 1] of α + βσ + γσ².
