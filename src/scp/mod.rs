@@ -38,6 +38,10 @@ pub fn solve(
 ) -> Solution {
     let clock = Instant::now();
     let disc = Discretizer::new(problem, settings);
+    // A second discretiser (its own evaluation storage) judges a doubled step on another
+    // processor while this one judges the step itself.
+    let mut spare = (settings.step_doublings > 0 && crate::parallel::threads() > 1)
+        .then(|| Discretizer::new(problem, settings));
     let layout = disc.layout;
     let guess = init::initial_guess(problem, &layout);
     let ms_initial_guess = ms(clock);
@@ -81,14 +85,13 @@ pub fn solve(
         }
         let t = Instant::now();
         let judged = Judged {
-            disc: &disc,
             sub: &subproblem,
             scales: &scales,
             weights: &weights,
             settings,
             inv_inertia: &inv_inertia,
         };
-        let candidate = judged.candidate(step.z.clone());
+        let (candidate, doubled) = judged.candidates(&disc, spare.as_mut(), &z, &step.z);
         record.ms_discretize = ms(t);
         let predicted = merit - step.model_merit;
         let actual = merit - candidate.merit;
@@ -101,14 +104,18 @@ pub fn solve(
         record.step_scale = 1.0;
         // Stationary for the penalised problem: done if feasible, else weigh violations more.
         let stationary = predicted.abs() <= settings.tol_reduction * merit.abs().max(1.0);
-        let (verdict, next_trust) = trust_region::judge(settings, predicted, actual, weights.trust);
+        let (verdict, mut next_trust) =
+            trust_region::judge(settings, predicted, actual, weights.trust);
         record.accepted = verdict == Verdict::Accept;
         if record.accepted {
             let mut taken = candidate;
             if actual > settings.rho[1] * predicted {
                 let t = Instant::now();
-                record.step_scale = judged.extend(&z, &step.z, &mut taken);
+                record.step_scale = judged.extend(&disc, &z, &step.z, &mut taken, doubled);
                 record.ms_discretize += ms(t);
+                // A step that held up at s times its length was s times too short, and the
+                // trust term's step goes as 1/weight.
+                next_trust = (next_trust / record.step_scale).max(settings.trust_weight_bounds[0]);
                 record.cost = total_time(&layout, &taken.z);
             }
             trend = Some(taken.z.iter().zip(&z).map(|(a, b)| a - b).collect());
@@ -163,7 +170,6 @@ struct Candidate {
 
 /// What judging candidates of one iteration needs.
 struct Judged<'a> {
-    disc: &'a Discretizer<'a>,
     sub: &'a Subproblem,
     scales: &'a Scales,
     weights: &'a Weights,
@@ -172,17 +178,17 @@ struct Judged<'a> {
 }
 
 impl Judged<'_> {
-    /// The trajectory `z` after the second-order correction, with its CTCS states and merit.
-    fn candidate(&self, mut z: Vec<f64>) -> Candidate {
-        let problem = self.disc.problem;
+    /// The trajectory `z` after the second-order correction, with its merit.
+    fn candidate(&self, disc: &Discretizer, mut z: Vec<f64>) -> Candidate {
+        let problem = disc.problem;
         if self.settings.second_order_correction {
             correction::make_consistent(
-                &self.disc.layout,
+                &disc.layout,
                 &mut z,
                 self.inv_inertia,
                 &problem.limits.tau_max,
             );
-            let layout = &self.disc.layout;
+            let layout = &disc.layout;
             let [h_min, h_max] = problem.interval_bounds();
             let longest = (0..layout.n_intervals())
                 .map(|k| z[layout.r(k)])
@@ -196,29 +202,66 @@ impl Judged<'_> {
                 problem.time.max_duration.min(h_max / longest),
             );
         }
-        let lin = self.disc.linearize(&z);
-        let merit = self::merit(self.disc, self.sub, &lin, &z, self.scales, self.weights);
+        let lin = disc.linearize(&z);
+        let merit = self::merit(disc, self.sub, &lin, &z, self.scales, self.weights);
         Candidate { z, lin, merit }
     }
 
+    /// The step from `z` to `end` scaled by `scale`, judged; `None` if it would make an
+    /// interval's duration non-positive.
+    fn trial(&self, disc: &Discretizer, z: &[f64], end: &[f64], scale: f64) -> Option<Candidate> {
+        let layout = &disc.layout;
+        let trial: Vec<f64> = (z.iter().zip(end))
+            .map(|(a, b)| a + scale * (b - a))
+            .collect();
+        if (0..layout.n_intervals()).any(|k| trial[layout.r(k)] <= 0.0) {
+            return None;
+        }
+        Some(self.candidate(disc, trial))
+    }
+
+    /// The step to `end` judged, and, given a spare discretiser, the doubled step judged on
+    /// another thread meanwhile (most accepted steps try it next: see [`Self::extend`]).
+    fn candidates(
+        &self,
+        disc: &Discretizer,
+        spare: Option<&mut Discretizer>,
+        z: &[f64],
+        end: &[f64],
+    ) -> (Candidate, Option<Candidate>) {
+        let Some(spare) = spare else {
+            return (self.candidate(disc, end.to_vec()), None);
+        };
+        std::thread::scope(|scope| {
+            let doubled = scope.spawn(move || self.trial(spare, z, end, 2.0));
+            let candidate = self.candidate(disc, end.to_vec());
+            (candidate, doubled.join().unwrap_or(None))
+        })
+    }
+
     /// Doubles an accepted, well-predicted step from `z` to `end` while the merit keeps
-    /// falling, at most `step_doublings` times, and returns the scale taken (1: none). The trust
-    /// weight that keeps the model honest also holds the long descent along the limits to
-    /// steps the dynamics would allow twice or four times over; a doubled step costs one
-    /// linearisation, where a subproblem costs a few dozen Clarabel iterations.
-    fn extend(&self, z: &[f64], end: &[f64], taken: &mut Candidate) -> f64 {
-        let layout = &self.disc.layout;
+    /// falling, at most `step_doublings` times, and returns the scale taken (1: none); `doubled`
+    /// is the first doubling if [`Self::candidates`] judged it already. The trust weight that
+    /// keeps the model honest also holds the long descent along the limits to steps the
+    /// dynamics would allow twice or four times over; a doubled step costs one linearisation,
+    /// where a subproblem costs a few dozen Clarabel iterations.
+    fn extend(
+        &self,
+        disc: &Discretizer,
+        z: &[f64],
+        end: &[f64],
+        taken: &mut Candidate,
+        mut doubled: Option<Candidate>,
+    ) -> f64 {
         let mut scale = 1.0;
         for _ in 0..self.settings.step_doublings {
-            let trial: Vec<f64> = z
-                .iter()
-                .zip(end)
-                .map(|(a, b)| a + 2.0 * scale * (b - a))
-                .collect();
-            if (0..layout.n_intervals()).any(|k| trial[layout.r(k)] <= 0.0) {
-                break;
-            }
-            let trial = self.candidate(trial);
+            let trial = match doubled.take() {
+                Some(trial) => trial,
+                None => match self.trial(disc, z, end, 2.0 * scale) {
+                    Some(trial) => trial,
+                    None => break,
+                },
+            };
             if trial.merit >= taken.merit {
                 break;
             }
