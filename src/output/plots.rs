@@ -4,7 +4,7 @@
 //!   iteration on a log-scale y axis (non-positive values are clamped to the smallest positive
 //!   value plotted);
 //! - `plots/joints.svg`: q, q̇ and τ against time for every joint, three panels, with the limits
-//!   as dashed lines in the joint's colour;
+//!   as dashed lines in the joint's colour (grey, and drawn once, where joints share a limit);
 //! - `plots/ee_path.svg`: the end-effector path from the top (x–y) and the side (x–z), with the
 //!   waypoints, their tolerance circles, the obstacles (true-size outlines of their projections,
 //!   equal axis scales; half-spaces as their boundary line where it is seen edge-on) and the floor.
@@ -228,17 +228,28 @@ pub fn joints_svg(problem: &Problem, dense: &DenseTrajectory) -> io::Result<Stri
                     .legend(move |(x, y)| {
                         PathElement::new([(x, y), (x + 20, y)], c.stroke_width(2))
                     });
-                let (a, b) = limits[j];
-                for bound in [a, b] {
-                    if bound.is_finite() {
-                        chart.draw_series(DashedLineSeries::new(
-                            [(0.0, bound), (t_hi, bound)],
-                            6,
-                            4,
-                            c.mix(0.7).stroke_width(1),
-                        ))?;
+            }
+            // Each distinct limit once: a dash is an SVG element, and joints often share limits.
+            let mut bounds: Vec<(f64, Option<usize>)> = Vec::new();
+            for (j, &(a, b)) in limits.iter().enumerate() {
+                for bound in [a, b].into_iter().filter(|v| v.is_finite()) {
+                    match bounds.iter_mut().find(|(v, _)| *v == bound) {
+                        Some(shared) => shared.1 = None,
+                        None => bounds.push((bound, Some(j))),
                     }
                 }
+            }
+            for (bound, owner) in bounds {
+                let style = match owner {
+                    Some(j) => series_color(j).mix(0.7).stroke_width(1),
+                    None => BLACK.mix(0.5).stroke_width(1),
+                };
+                chart.draw_series(DashedLineSeries::new(
+                    [(0.0, bound), (t_hi, bound)],
+                    10,
+                    6,
+                    style,
+                ))?;
             }
             chart
                 .configure_series_labels()
