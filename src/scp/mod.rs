@@ -56,7 +56,7 @@ pub fn solve(
     let mut z = guess.z;
     let mut lin = disc.linearize(&z);
     let mut records = Vec::new();
-    // The last step taken, for the screening to look ahead along.
+    // The step expected next, for the screening to look ahead along.
     let mut trend: Option<Vec<f64>> = None;
     let mut status = None;
     for iteration in 1..=settings.max_iterations {
@@ -118,7 +118,14 @@ pub fn solve(
                 next_trust = (next_trust / record.step_scale).max(settings.trust_weight_bounds[0]);
                 record.cost = total_time(&layout, &taken.z);
             }
-            trend = Some(taken.z.iter().zip(&z).map(|(a, b)| a - b).collect());
+            // The next step, expected as long as the subproblem's step at the next weight:
+            // the one taken, times the weight it was solved at over the next.
+            let growth = weights.trust / (next_trust * record.step_scale);
+            trend = Some(
+                (taken.z.iter().zip(&z))
+                    .map(|(a, b)| growth * (a - b))
+                    .collect(),
+            );
             z = taken.z;
             lin = taken.lin;
         }
