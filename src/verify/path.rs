@@ -48,11 +48,19 @@ pub(crate) fn rotation_matrix(q: &UnitQuaternion<f64>) -> Matrix3<f64> {
 /// Every path constraint measured at `times`.
 pub(crate) fn path_worst(problem: &Problem, prop: &Propagation, times: &[f64]) -> PathWorst {
     let (mut worst, samples) = sweep(problem, prop, times);
-    for (o, clearance) in worst.clearance.iter_mut().enumerate() {
-        *clearance = least(problem, Distance::Obstacle(o), &samples);
-    }
+    // The searches are independent: one per obstacle, one for the self-collision pairs.
+    let mut searches: Vec<Distance> = (0..worst.clearance.len()).map(Distance::Obstacle).collect();
     if !problem.self_collision.is_empty() {
-        worst.self_gap = least(problem, Distance::SelfCollision, &samples);
+        searches.push(Distance::SelfCollision);
+    }
+    let least_of = crate::parallel::map(&searches, crate::parallel::threads(), |&d| {
+        least(problem, d, &samples)
+    });
+    for (d, value) in searches.into_iter().zip(least_of) {
+        match d {
+            Distance::Obstacle(o) => worst.clearance[o] = value,
+            Distance::SelfCollision => worst.self_gap = value,
+        }
     }
     worst
 }
