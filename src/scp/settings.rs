@@ -7,8 +7,9 @@ pub struct ScpSettings {
     pub max_iterations: usize,
     /// Weight of the final time (per second) in the cost. Default 1.
     pub lam_cost: f64,
-    /// Initial weight of the L1 virtual control (dynamics defects, per unit of scaled state).
-    /// Default 100.
+    /// Initial weight of the virtual control in the merit: the L1 norm of a candidate's
+    /// dynamics defects, per unit of scaled state (the subproblem holds the linearised dynamics
+    /// exactly, see `subproblem`). Default 100.
     pub lam_vc: f64,
     /// Initial weight of the L1 virtual buffers (path and waypoint constraint violations, per
     /// metre / radian / rad·s⁻¹). Default 3. Grown ×10 while the iterate is stationary but
