@@ -8,7 +8,8 @@
 //!   theorem that is the linearisation of the interval's maximum, so a feasible step keeps the
 //!   constraint at every instant, not only at samples.
 //! - CTCS: `Δ_{g,k} = ∫ Σ max(0, g)² dt` over each interval by Gauss–Legendre quadrature, with
-//!   its gradient; the integrator y_g accumulates it.
+//!   its gradient; the subproblem bounds each increment (the integrator state y_g would be
+//!   their running sum).
 //! - Waypoints: the end-effector position and its Jacobian at each waypoint's node.
 
 use std::cell::{Ref, RefCell};
