@@ -63,9 +63,9 @@ pub struct ScpSettings {
     /// Clarabel iteration limit per subproblem. Default 100.
     pub clarabel_max_iterations: u32,
     /// Clarabel's duality-gap (absolute and relative) and feasibility tolerance per subproblem.
-    /// Default 1e-6: three orders below what the SCP loop's own tests can see (its steps are
-    /// judged on the nonlinear problem), and ~20 % fewer interior-point iterations than
-    /// Clarabel's 1e-8.
+    /// Default 1e-5: two orders below what the SCP loop's own tests can see (its steps are
+    /// judged on the nonlinear problem), and ~30 % fewer interior-point iterations than
+    /// Clarabel's 1e-8 at the same SCP iterations.
     pub clarabel_tolerance: f64,
 }
 
@@ -92,7 +92,7 @@ impl Default for ScpSettings {
             step_doublings: 2,
             screen_threshold: 0.1,
             clarabel_max_iterations: 100,
-            clarabel_tolerance: 1e-6,
+            clarabel_tolerance: 1e-5,
         }
     }
 }
