@@ -58,7 +58,7 @@ pub struct ScpSettings {
     /// 2 sin(θ/2) for orientation windows, ≈ rad) are left out of the subproblem, and brought
     /// back as soon as a solution would violate their linearisation: it changes the size of
     /// the subproblem, not its solution. Rows the last step, taken again, would bring within
-    /// the threshold are carried too. Default 0.1.
+    /// the threshold are carried too. Default 0.05.
     pub screen_threshold: f64,
     /// Clarabel iteration limit per subproblem. Default 100.
     pub clarabel_max_iterations: u32,
@@ -90,7 +90,7 @@ impl Default for ScpSettings {
             quadrature_points: 8,
             second_order_correction: true,
             step_doublings: 2,
-            screen_threshold: 0.1,
+            screen_threshold: 0.05,
             clarabel_max_iterations: 100,
             clarabel_tolerance: 1e-5,
         }
