@@ -97,7 +97,7 @@ pub fn solve(
         let actual = merit - candidate.merit;
         record.cost = total_time(&layout, &candidate.z);
         record.trust_step = step.trust_step;
-        record.virtual_control = step_defect(&layout, &step.z, &inv_inertia, &scales);
+        record.virtual_control = step_defect(&disc, &step.z, &scales);
         record.buffer = step.buffer;
         record.predicted_reduction = predicted;
         record.actual_reduction = actual;
@@ -315,18 +315,15 @@ fn scales(problem: &Problem, layout: &Layout, z: &[f64]) -> Scales {
 
 /// The virtual control the subproblem's step would need: the L1 norm of its scaled defects on
 /// the exact dynamics (the subproblem holds only their linearisation in r).
-fn step_defect(layout: &Layout, z: &[f64], inv_inertia: &[f64], scales: &Scales) -> f64 {
+fn step_defect(disc: &Discretizer, z: &[f64], scales: &Scales) -> f64 {
+    let layout = &disc.layout;
     let n = layout.nq;
     let mut total = 0.0;
     for k in 0..layout.n_intervals() {
-        let r = z[layout.r(k)];
+        let end = disc.interval(z, k).point(1.0);
         for j in 0..n {
-            let (w0, a0, a1) = (z[layout.w(k, j)], z[layout.a(k, j)], z[layout.a(k + 1, j)]);
-            let m = inv_inertia[j];
-            let q1 = z[layout.q(k, j)] + r * w0 + r * r * m * (a0 / 3.0 + a1 / 6.0);
-            let w1 = w0 + r * m * (a0 + a1) / 2.0;
-            total += (z[layout.q(k + 1, j)] - q1).abs() / scales.state[j]
-                + (z[layout.w(k + 1, j)] - w1).abs() / scales.state[n + j];
+            total += (z[layout.q(k + 1, j)] - end.q[j]).abs() / scales.state[j]
+                + (z[layout.w(k + 1, j)] - end.qd[j]).abs() / scales.state[n + j];
         }
     }
     total
@@ -484,4 +481,38 @@ fn reference_problem() -> (Problem, ScpSettings) {
         "/problems/fr3v2_pick_place.toml"
     )))
     .unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The step's virtual control (iterations.csv) is the L1 norm of the defects the
+    /// linearisation reports, each in its state component's scale.
+    #[test]
+    fn step_defect_is_the_scaled_l1_norm_of_the_defects() {
+        let (problem, settings) = reference_problem();
+        let disc = Discretizer::new(&problem, &settings);
+        let l = disc.layout;
+        let mut z = init::initial_guess(&problem, &l).z;
+        // Break the dynamics everywhere: shift every node's w and a by different amounts.
+        for k in 0..l.n_nodes {
+            for j in 0..l.nq {
+                z[l.w(k, j)] += 0.01 * (k + j) as f64;
+                z[l.a(k, j)] -= 0.3 * (k * j) as f64;
+            }
+        }
+        let scales = scales(&problem, &l, &z);
+        let lin = disc.linearize(&z);
+        let ns = 2 * l.nq;
+        let from_flow: f64 = (lin.defects.iter().enumerate())
+            .map(|(i, d)| d.abs() / scales.state[i % ns])
+            .sum();
+        let reported = step_defect(&disc, &z, &scales);
+        assert!(from_flow > 1e-2, "the fixture must break the dynamics");
+        assert!(
+            (reported - from_flow).abs() < 1e-12 * from_flow,
+            "{reported} vs {from_flow}"
+        );
+    }
 }
