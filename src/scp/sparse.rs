@@ -40,8 +40,27 @@ pub struct Pattern {
 impl Pattern {
     /// The pattern of `t` (values ignored).
     pub fn new(n_rows: usize, n_cols: usize, t: &Triplets) -> Self {
-        let mut order: Vec<usize> = (0..t.rows.len()).collect();
-        order.sort_by_key(|&i| (t.cols[i], t.rows[i]));
+        // Bucketed by column (stable), then by row within each column: rows are pushed in
+        // order, so the buckets are usually sorted already and the comparison sort is skipped.
+        let mut start = vec![0; n_cols + 1];
+        for &c in &t.cols {
+            start[c + 1] += 1;
+        }
+        for c in 0..n_cols {
+            start[c + 1] += start[c];
+        }
+        let mut order = vec![0; t.rows.len()];
+        let mut next = start.clone();
+        for (i, &c) in t.cols.iter().enumerate() {
+            order[next[c]] = i;
+            next[c] += 1;
+        }
+        for c in 0..n_cols {
+            let bucket = &mut order[start[c]..start[c + 1]];
+            if !bucket.is_sorted_by_key(|&i| t.rows[i]) {
+                bucket.sort_by_key(|&i| t.rows[i]);
+            }
+        }
         let mut colptr = vec![0; n_cols + 1];
         let mut rowval = Vec::new();
         let mut slot = vec![0; t.rows.len()];
@@ -112,5 +131,23 @@ mod tests {
         assert_eq!(m.rowval, vec![0, 1, 0]);
         assert_eq!(m.nzval, vec![1.0, 5.0, 0.0]);
         assert!(p.matches(&t));
+    }
+
+    #[test]
+    fn rows_pushed_out_of_order_are_sorted_within_their_column() {
+        let mut t = Triplets::default();
+        for (r, c, v) in [
+            (2, 1, 1.0),
+            (0, 1, 2.0),
+            (1, 0, 3.0),
+            (2, 1, 4.0),
+            (1, 1, 5.0),
+        ] {
+            t.push(r, c, v);
+        }
+        let m = Pattern::new(3, 2, &t).matrix(&t);
+        assert_eq!(m.colptr, vec![0, 1, 4]);
+        assert_eq!(m.rowval, vec![1, 0, 1, 2]);
+        assert_eq!(m.nzval, vec![3.0, 2.0, 5.0, 5.0]);
     }
 }
