@@ -522,7 +522,11 @@ impl<'a> Discretizer<'a> {
             let value = constraint.value_and_gradient(at, grad);
             let cone = constraint.cone(at, columns).map(|(u, radius)| {
                 let component = |i: usize| {
-                    PerJoint::from_slice(&columns.iter().map(|c| c[i]).collect::<Vec<_>>())
+                    let mut c = PerJoint::zeros(columns.len());
+                    for (v, column) in c.iter_mut().zip(columns.iter()) {
+                        *v = column[i];
+                    }
+                    c
                 };
                 Box::new(Cone {
                     u,

@@ -640,6 +640,9 @@ impl Subproblem {
             }
         }
         for (r, row) in lin.nodes.iter().enumerate() {
+            if self.screen.nodes[r] {
+                continue;
+            }
             let excess = match &row.cone {
                 Some(cone) => {
                     let terms = node_cone_terms(&self.layout, row.node, cone);
@@ -647,7 +650,7 @@ impl Subproblem {
                 }
                 None => row.value + change(&node_row_terms(&self.layout, row)),
             };
-            if !self.screen.nodes[r] && excess > SCREEN_TOLERANCE {
+            if excess > SCREEN_TOLERANCE {
                 self.screen.nodes[r] = true;
                 added = true;
             }

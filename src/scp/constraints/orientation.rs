@@ -27,7 +27,9 @@ use super::PointKinematics;
 pub struct OrientationWindow {
     /// Index of the window in the problem.
     pub window: usize,
-    target: UnitQuaternion<f64>,
+    /// The target's inverse, as a quaternion and as the matrix R_targetᵀ.
+    from_target: UnitQuaternion<f64>,
+    to_target: Matrix3<f64>,
     /// 2 sin(θ/2), for θ the bound minus the solver's angle margin: the bound on |u|.
     pub radius: f64,
 }
@@ -37,14 +39,15 @@ impl OrientationWindow {
         let angle = (spec.max_angle - margin).clamp(1e-6, std::f64::consts::PI - 1e-6);
         OrientationWindow {
             window,
-            target: spec.target,
+            from_target: spec.target.inverse(),
+            to_target: spec.target.inverse().to_rotation_matrix().into_inner(),
             radius: 2.0 * (angle / 2.0).sin(),
         }
     }
 
     /// The error quaternion's (w, v), with w ≥ 0.
     fn error(&self, at: &PointKinematics) -> (f64, Vector3<f64>) {
-        let error = self.target.inverse() * at.ee_orientation();
+        let error = self.from_target * at.ee_orientation();
         let sign = if error.w < 0.0 { -1.0 } else { 1.0 };
         (sign * error.w, sign * error.imag())
     }
@@ -61,9 +64,8 @@ impl OrientationWindow {
     /// Overwrites `columns` (one per joint) with ∂u/∂qⱼ.
     pub fn vector_jacobian(&self, at: &PointKinematics, columns: &mut [Vector3<f64>]) {
         let (w, v) = self.error(at);
-        let to_target: Matrix3<f64> = self.target.inverse().to_rotation_matrix().into_inner();
         for (column, twist) in columns.iter_mut().zip(at.twists()) {
-            let omega = to_target * twist.fixed_rows::<3>(3);
+            let omega = self.to_target * twist.fixed_rows::<3>(3);
             *column = w * omega + omega.cross(&v);
         }
     }
@@ -73,12 +75,11 @@ impl OrientationWindow {
     pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {
         let (w, v) = self.error(at);
         let length = v.norm();
-        let to_target: Matrix3<f64> = self.target.inverse().to_rotation_matrix().into_inner();
         for (g, twist) in grad_q.iter_mut().zip(at.twists()) {
             *g = if length == 0.0 {
                 0.0
             } else {
-                w * (to_target * twist.fixed_rows::<3>(3)).dot(&v) / length
+                w * (self.to_target * twist.fixed_rows::<3>(3)).dot(&v) / length
             };
         }
     }
