@@ -29,4 +29,6 @@ pub mod output;
 pub mod parallel;
 pub mod problem;
 pub mod scp;
+#[cfg(test)]
+pub(crate) mod testing;
 pub mod verify;
