@@ -322,11 +322,14 @@ fn no_mcap_and_no_plots_leave_them_out() {
 
     let out = tmp.path().join("none");
     // The iteration limit: not converged (exit 1), results written all the same.
-    assert_eq!(solve(&problem, &out, &["--no-mcap", "--no-plots"]), 1);
+    assert_eq!(
+        solve(&problem, &out, &["--no-mcap", "--no-plots", "--no-html"]),
+        1
+    );
     assert_eq!(listing(&out), base);
 
     let out = tmp.path().join("mcap_only");
-    solve(&problem, &out, &["--no-plots"]);
+    solve(&problem, &out, &["--no-plots", "--no-html"]);
     let mut expected: Vec<&str> = base.to_vec();
     expected.push("trajectory.mcap");
     assert_eq!(listing(&out), expected);
@@ -342,7 +345,7 @@ fn no_mcap_and_no_plots_leave_them_out() {
     assert!(log.message.contains("iteration_limit"), "{}", log.message);
 
     let out = tmp.path().join("plots_only");
-    solve(&problem, &out, &["--no-mcap"]);
+    solve(&problem, &out, &["--no-mcap", "--no-html"]);
     let mut expected: Vec<&str> = base.to_vec();
     expected.insert(2, "plots");
     assert_eq!(listing(&out), expected);

@@ -1,7 +1,8 @@
 //! `trajopt solve PROBLEM… [-o DIR] [-j N] [--set KEY=VALUE]… [--json] [--quiet] [--no-mcap]
-//! [--no-plots]`: solve, verify on the dense rollout, write the results (`trajectory.mcap` and
-//! `plots/*.svg` unless turned off). Exit 0 when every problem converged and passed every dense
-//! check, 1 otherwise (results still written), 2 for bad input (nothing written for it).
+//! [--no-plots] [--no-html]`: solve, verify on the dense rollout, write the results
+//! (`trajectory.mcap`, `plots/*.svg` and `trajectory.html` unless turned off). Exit 0 when every
+//! problem converged and passed every dense check, 1 otherwise (results still written), 2 for
+//! bad input (nothing written for it).
 
 use std::collections::HashSet;
 use std::io::IsTerminal;
@@ -45,6 +46,9 @@ pub struct Args {
     /// Do not write plots/*.svg.
     #[arg(long)]
     no_plots: bool,
+    /// Do not write trajectory.html.
+    #[arg(long)]
+    no_html: bool,
 }
 
 impl Args {
@@ -53,6 +57,7 @@ impl Args {
         output::Extras {
             mcap: !self.no_mcap,
             plots: !self.no_plots,
+            html: !self.no_html,
         }
     }
 }
@@ -102,16 +107,6 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
         args.quiet,
         args.extras(),
     ))
-}
-
-/// [`run_batch_with`] writing every optional output file.
-pub fn run_batch(
-    jobs: &[(PathBuf, PathBuf, Vec<String>)],
-    threads: usize,
-    json: bool,
-    quiet: bool,
-) -> Outcome {
-    run_batch_with(jobs, threads, json, quiet, output::Extras::default())
 }
 
 /// Runs `(problem, output dir, overrides)` jobs on `threads` threads, printing results in input

@@ -1,11 +1,14 @@
-//! `trajopt sweep PROBLEM --grid KEY=V1,V2,… [--grid …] [-o DIR] [-j N] [--set …]`: solve every
-//! combination of the grid values (a Cartesian product of `--set` overrides), each into
-//! `DIR/run-NNN/`, with one summary line per run (JSON Lines with `--json`) in grid order.
+//! `trajopt sweep PROBLEM --grid KEY=V1,V2,… [--grid …] [-o DIR] [-j N] [--set …] [--no-html]`:
+//! solve every combination of the grid values (a Cartesian product of `--set` overrides), each
+//! into `DIR/run-NNN/` (with every output file of `solve`, `trajectory.html` unless
+//! `--no-html`), with one summary line per run (JSON Lines with `--json`) in grid order.
 
 use std::path::{Path, PathBuf};
 
+use trajopt::output::Extras;
+
 use super::Outcome;
-use super::solve::{run_batch, stem};
+use super::solve::{run_batch_with, stem};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -30,6 +33,9 @@ pub struct Args {
     /// No report lines on stderr.
     #[arg(short, long)]
     quiet: bool,
+    /// Do not write trajectory.html in the runs' folders.
+    #[arg(long)]
+    no_html: bool,
 }
 
 pub fn run(args: &Args) -> Result<Outcome, String> {
@@ -51,7 +57,13 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
             (args.problem.clone(), base.join(format!("run-{i:03}")), set)
         })
         .collect();
-    Ok(run_batch(&jobs, args.jobs, args.json, args.quiet))
+    let extras = Extras {
+        html: !args.no_html,
+        ..Extras::default()
+    };
+    Ok(run_batch_with(
+        &jobs, args.jobs, args.json, args.quiet, extras,
+    ))
 }
 
 /// `KEY=V1,V2` ⇒ ["KEY=V1", "KEY=V2"].

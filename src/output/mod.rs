@@ -4,10 +4,12 @@
 //! [`atomic::write_rendered`], the only file writer: `trajectory.csv` (the dense rollout),
 //! `nodes.csv` (the solver's nodes), `iterations.csv` (one row per SCP iteration),
 //! `summary.json`, and unless turned off by [`Extras`] `trajectory.mcap` (for Foxglove and
-//! Rerun, see [`mod@mcap`]) and `plots/*.svg` (see [`plots`]).
+//! Rerun, see [`mod@mcap`]), `plots/*.svg` (see [`plots`]) and `trajectory.html` (a
+//! self-contained animated view, see [`html`]).
 
 pub mod atomic;
 pub mod csv;
+pub mod html;
 pub mod mcap;
 pub mod plots;
 pub mod summary;
@@ -28,6 +30,7 @@ pub const NODES_CSV: &str = "nodes.csv";
 pub const ITERATIONS_CSV: &str = "iterations.csv";
 pub const SUMMARY_JSON: &str = "summary.json";
 pub const TRAJECTORY_MCAP: &str = "trajectory.mcap";
+pub const TRAJECTORY_HTML: &str = "trajectory.html";
 pub const CONVERGENCE_SVG: &str = "plots/convergence.svg";
 pub const JOINTS_SVG: &str = "plots/joints.svg";
 pub const EE_PATH_SVG: &str = "plots/ee_path.svg";
@@ -63,6 +66,8 @@ pub struct Extras {
     pub mcap: bool,
     /// `plots/convergence.svg`, `plots/joints.svg`, `plots/ee_path.svg`.
     pub plots: bool,
+    /// `trajectory.html`.
+    pub html: bool,
 }
 
 impl Default for Extras {
@@ -71,6 +76,7 @@ impl Default for Extras {
         Extras {
             mcap: true,
             plots: true,
+            html: true,
         }
     }
 }
@@ -86,7 +92,7 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
 type Renderer<'r> = Box<dyn Fn() -> io::Result<Vec<u8>> + Sync + 'r>;
 
 /// The result files, (name, renderer), in the order they are written: the four CSV/JSON files,
-/// then `trajectory.mcap` and the plots as `extras` asks.
+/// then `trajectory.mcap`, the plots and `trajectory.html` as `extras` asks.
 fn renderers<'r>(report: &'r Report, extras: Extras) -> Vec<(&'static str, Renderer<'r>)> {
     let chain = &report.problem.chain;
     let iterations = &report.solution.iterations;
@@ -125,6 +131,9 @@ fn renderers<'r>(report: &'r Report, extras: Extras) -> Vec<(&'static str, Rende
             EE_PATH_SVG,
             Box::new(|| Ok(plots::ee_path_svg(problem, report.dense)?.into_bytes())),
         ));
+    }
+    if extras.html {
+        files.push((TRAJECTORY_HTML, Box::new(|| html::trajectory_html(report))));
     }
     files
 }
@@ -185,6 +194,7 @@ mod tests {
         let none = Extras {
             mcap: false,
             plots: false,
+            html: false,
         };
         write_run(&dir, &report, none).unwrap();
         let mut names: Vec<String> = std::fs::read_dir(&dir)
@@ -226,6 +236,7 @@ mod tests {
                 "plots",
                 "summary.json",
                 "trajectory.csv",
+                "trajectory.html",
                 "trajectory.mcap"
             ]
         );
