@@ -8,10 +8,11 @@ class OrbitCamera {
     this.fovy = (40 * Math.PI) / 180;
     this.home = {
       target: center.slice(),
-      // Far enough that the sphere fits the vertical field of view, with a little room.
-      distance: (0.95 * radius) / Math.sin(this.fovy / 2),
+      // Nearly far enough for the sphere to fill the vertical field of view (it is the box's
+      // circumscribed sphere, so the things in it fit).
+      distance: (0.85 * radius) / Math.sin(this.fovy / 2),
       azimuth,
-      elevation: (24 * Math.PI) / 180,
+      elevation: (28 * Math.PI) / 180,
     };
     this.radius = radius;
     this.reset();

@@ -123,33 +123,39 @@ pub fn samples(problem: &Problem, dense: &DenseTrajectory, mesh_links: &[usize])
         }
         s.tightest.push(tightest.max(0.0));
 
-        for o in &problem.obstacles {
-            let least = problem
-                .capsules
-                .iter()
-                .zip(&ends)
-                .fold(f64::INFINITY, |m, (c, [a, b])| {
-                    m.min(segment_shape_signed_distance(a, b, &o.shape) - c.radius)
-                });
-            s.clearance.push(least);
-        }
-        if !problem.self_collision.is_empty() {
-            let gap = problem
-                .self_collision
-                .iter()
-                .fold(f64::INFINITY, |m, &[a, b]| {
-                    let (ca, cb) = (&problem.capsules[a], &problem.capsules[b]);
-                    let [a0, a1] = &ends[a];
-                    let [b0, b1] = &ends[b];
-                    m.min(segment_distance(a0, a1, b0, b1) - ca.radius - cb.radius)
-                });
-            s.self_gap.push(gap);
-        }
+        distances(problem, &ends, &mut s);
         let qd = nalgebra::DVector::from_column_slice(&dense.qd[i]);
         s.speed
             .push((point_jacobian(&frames, chain.dof(), &p) * qd).norm());
     }
     s
+}
+
+/// The clearance of every obstacle and the self-collision gap at one sample whose capsule
+/// segments are `ends`.
+fn distances(problem: &Problem, ends: &[[Vector3<f64>; 2]], s: &mut Samples) {
+    for o in &problem.obstacles {
+        let least = problem
+            .capsules
+            .iter()
+            .zip(ends)
+            .fold(f64::INFINITY, |m, (c, [a, b])| {
+                m.min(segment_shape_signed_distance(a, b, &o.shape) - c.radius)
+            });
+        s.clearance.push(least);
+    }
+    if !problem.self_collision.is_empty() {
+        let gap = problem
+            .self_collision
+            .iter()
+            .fold(f64::INFINITY, |m, &[a, b]| {
+                let (ca, cb) = (&problem.capsules[a], &problem.capsules[b]);
+                let [a0, a1] = &ends[a];
+                let [b0, b1] = &ends[b];
+                m.min(segment_distance(a0, a1, b0, b1) - ca.radius - cb.radius)
+            });
+        s.self_gap.push(gap);
+    }
 }
 
 impl Samples {

@@ -13,13 +13,15 @@
 //! so no text in it can close the block.
 //!
 //! **Hand-written WebGL 2, not three.js.** The page needs lit triangles in a few unit solids, a
-//! tube, lines, flat-shaded meshes, back-to-front transparency and an orbit camera: about 600
-//! lines of readable JavaScript (gl.js, camera.js, scene.js), 60 kB of page in all. three.js
-//! 0.187 on npm ships only ES modules (three.module.js 659 kB importing three.core.js 1.47 MB,
-//! no minified or classic build), so inlining it would need a bundler and minifier in the build
-//! and a generated blob of roughly 700 kB in the repository, ten times the viewer, updated with
-//! every release. The hand-written renderer keeps the file small, has no vendored code or
-//! licence to carry, and every line of it is ours to read and test.
+//! tube, lines, flat-shaded meshes, back-to-front transparency and an orbit camera: the
+//! renderer, its maths and the camera are 660 lines (math.js, gl.js, camera.js), the whole
+//! viewer with its scene, plots and controls 1 600 lines and 68 kB of page. three.js 0.187 on
+//! npm ships only ES modules (three.module.js, 659 kB, importing three.core.js, 1.47 MB; no
+//! minified and no classic build), so inlining it would take a bundler and a minifier in the
+//! build and a generated blob of some 700 kB in the repository — ten times the viewer, to be
+//! regenerated and re-licensed with every release — and still leave the scene, plots and
+//! controls to write. The hand-written renderer keeps the page small, carries no vendored code
+//! or licence, and every line of it is ours to read, review and test.
 //!
 //! **The data comes from Rust.** Every per-sample number — capsule ends, link poses, the
 //! end-effector pose, speeds, fractions of limits, clearances, window angles — is computed here
@@ -30,6 +32,10 @@
 //! ([`meshes`]). Nothing depends on the clock or the machine: the same run gives the same bytes.
 //!
 //! **Obstacles** are drawn from three unit solids by one function per shape ([`shapes`]).
+//!
+//! **Software WebGL.** Where the browser draws WebGL on the CPU (SwiftShader, llvmpipe: no GPU,
+//! as in a virtual machine or a headless browser) the page turns multisampling off, which there
+//! costs several times the frame time; everything else is the same.
 //!
 //! # What the page exposes
 //!

@@ -93,95 +93,101 @@ function drawLegend(scene) {
   legend.append(title, bar, ends);
 }
 
-function main() {
-  const api = { ready: false, errors: [], stats: null };
-  window.trajoptViewer = api;
-  window.addEventListener('error', (e) => api.errors.push(String(e.message)));
-
-  const data = JSON.parse(document.getElementById('trajopt-data').textContent);
-  const frames = decodeFrames(data.frames);
-  data.nodes.eeArray = decodeArray(data.nodes.ee);
-  for (const m of data.meshes) {
-    m.positionsArray = decodeArray(m.positions);
-    m.indicesArray = decodeArray(m.indices);
+/** The page's state and its parts: scene, camera, controls, plots, playback. */
+class Viewer {
+  constructor(data, api) {
+    this.data = data;
+    this.api = api;
+    this.frames = decodeFrames(data.frames);
+    data.nodes.eeArray = decodeArray(data.nodes.ee);
+    for (const m of data.meshes) {
+      m.positionsArray = decodeArray(m.positions);
+      m.indicesArray = decodeArray(m.indices);
+    }
+    fillHeader(data);
+    const f = this.frames;
+    this.tf = f.count ? f.time[f.count - 1] : 0;
+    this.canvas = document.getElementById('scene');
+    this.renderer = new Renderer(this.canvas);
+    this.scene = new Scene(this.renderer, data, f);
+    const c = data.extent.center;
+    // A three-quarter view from in front of the work (beyond it, seen from the base) and to its
+    // right: the robot behind its path, the path across the view.
+    const azimuth = (Math.hypot(c[0], c[1]) > 1e-6 ? Math.atan2(c[1], c[0]) : 0) - (35 * Math.PI) / 180;
+    this.camera = new OrbitCamera(c, data.extent.radius, azimuth);
+    this.ui = {
+      play: document.getElementById('play'),
+      time: document.getElementById('time'),
+      clock: document.getElementById('clock'),
+      speed: document.getElementById('speed'),
+      colour: document.getElementById('colour'),
+      capsules: document.getElementById('show-capsules'),
+      meshes: document.getElementById('show-meshes'),
+      labels: document.getElementById('show-labels'),
+      labelLayer: document.getElementById('labels'),
+    };
+    this.ui.time.max = String(this.tf);
+    document.getElementById('meshes-toggle').hidden = data.meshes.length === 0;
+    this.state = { t: 0, playing: false, last: null, dirty: true, layout: true, scheduled: false };
+    this.labelPool = [];
+    this.drawn = null;
+    this.plots = buildPlots(document.getElementById('plots'), data, f, (t) => {
+      this.pause();
+      this.seek(t);
+    });
+    this.wire();
+    drawLegend(this.scene);
   }
-  fillHeader(data);
 
-  const tf = frames.count ? frames.time[frames.count - 1] : 0;
-  const canvas = document.getElementById('scene');
-  const renderer = new Renderer(canvas);
-  const scene = new Scene(renderer, data, frames);
-  const c = data.extent.center;
-  // A three-quarter view from in front of the work (beyond it, seen from the base) and to its
-  // right: the robot behind its path, the path across the view.
-  const azimuth = (Math.hypot(c[0], c[1]) > 1e-6 ? Math.atan2(c[1], c[0]) : 0) - (35 * Math.PI) / 180;
-  const camera = new OrbitCamera(c, data.extent.radius, azimuth);
-
-  const ui = {
-    play: document.getElementById('play'),
-    time: document.getElementById('time'),
-    clock: document.getElementById('clock'),
-    speed: document.getElementById('speed'),
-    colour: document.getElementById('colour'),
-    capsules: document.getElementById('show-capsules'),
-    meshes: document.getElementById('show-meshes'),
-    labels: document.getElementById('show-labels'),
-  };
-  ui.time.max = String(tf);
-  document.getElementById('meshes-toggle').hidden = data.meshes.length === 0;
-
-  const state = { t: 0, playing: false, last: null, dirty: true };
-  const labelLayer = document.getElementById('labels');
-  const labelPool = [];
-  let drawn = null;
-
-  const plots = buildPlots(document.getElementById('plots'), data, frames, (t) => {
-    pause();
-    seek(t);
-  });
-
-  function render() {
+  /** Draws the scene, the labels and the plots at the current time, now. */
+  render() {
+    const { state, ui, renderer } = this;
     if (renderer.resize() || state.layout) {
       state.layout = false;
-      for (const p of plots) p.layout();
+      for (const p of this.plots) p.layout();
     }
-    const pose = scene.pose(state.t);
-    const items = scene.items(pose, { capsules: ui.capsules.checked, meshes: ui.meshes.checked });
-    const view = camera.view(canvas.width / canvas.height);
+    const pose = this.scene.pose(state.t);
+    const items = this.scene.items(pose, { capsules: ui.capsules.checked, meshes: ui.meshes.checked });
+    const view = this.camera.view(this.canvas.width / this.canvas.height);
     renderer.draw(items, view);
-    // What this frame drew, by kind: every tagged item went to a draw call.
+    this.drawn = { time: state.t, ee: pose.ee, capsules: pose.capsules, sample: pose.sample };
+    this.record(items);
+    this.placeLabels(this.scene.labels(pose), view.viewProj);
+    ui.time.value = String(state.t);
+    ui.clock.textContent = `t = ${fmt(state.t, 3)} / ${fmt(this.tf, 3)} s`;
+    ui.play.textContent = state.playing ? '❚❚' : '▶';
+    for (const p of this.plots) p.draw(state.t, pose.sample);
+    state.dirty = false;
+  }
+
+  /** What this frame drew, by kind (every tagged item went to a draw call), against the data. */
+  record(items) {
     const kinds = {};
     for (const it of items) {
       const [kind] = it.tag.split(':');
       (kinds[kind] = kinds[kind] || new Set()).add(it.tag);
     }
     const count = (kind) => (kinds[kind] ? kinds[kind].size : 0);
-    drawn = { time: state.t, ee: pose.ee, capsules: pose.capsules, sample: pose.sample };
-    api.stats = Object.assign(api.stats || {}, {
+    const d = this.data;
+    this.api.stats = Object.assign(this.api.stats || {}, {
       drawn: { capsules: count('capsule'), obstacles: count('obstacle'), meshes: count('mesh'), waypoints: count('waypoint'), windows: count('window'), nodes: count('node') },
-      data: { capsules: data.capsules.length, obstacles: data.obstacles.length, meshes: data.meshes.length, waypoints: data.waypoints.length, windows: data.windows.length, samples: frames.count },
-      finalTime: tf,
-      renderer: renderer.info.name,
-      antialias: renderer.antialias,
-      errors: api.errors,
+      data: { capsules: d.capsules.length, obstacles: d.obstacles.length, meshes: d.meshes.length, waypoints: d.waypoints.length, windows: d.windows.length, samples: this.frames.count },
+      finalTime: this.tf,
+      renderer: this.renderer.info.name,
+      antialias: this.renderer.antialias,
+      errors: this.api.errors,
     });
-    placeLabels(scene.labels(pose), view.viewProj);
-    ui.time.value = String(state.t);
-    ui.clock.textContent = `t = ${fmt(state.t, 3)} / ${fmt(tf, 3)} s`;
-    ui.play.textContent = state.playing ? '❚❚' : '▶';
-    const at = pose.sample;
-    for (const p of plots) p.draw(state.t, at);
-    state.dirty = false;
   }
 
-  function placeLabels(labels, viewProj) {
-    const w = canvas.clientWidth, h = canvas.clientHeight;
+  placeLabels(labels, viewProj) {
+    const w = this.canvas.clientWidth, h = this.canvas.clientHeight;
+    const pool = this.labelPool;
     labels.forEach((l, k) => {
-      if (!labelPool[k]) {
-        labelPool[k] = document.createElement('div');
-        labelLayer.appendChild(labelPool[k]);
+      if (!pool[k]) {
+        pool[k] = document.createElement('div');
+        this.ui.labelLayer.appendChild(pool[k]);
       }
-      const el = labelPool[k];
+      const el = pool[k];
       const p = m4Apply(viewProj, l.position);
       el.hidden = !(p[3] > 0);
       el.className = 'label ' + l.kind;
@@ -189,115 +195,133 @@ function main() {
       el.style.left = ((p[0] / p[3]) * 0.5 + 0.5) * w + 'px';
       el.style.top = (0.5 - (p[1] / p[3]) * 0.5) * h + 'px';
     });
-    for (let k = labels.length; k < labelPool.length; k++) labelPool[k].hidden = true;
+    for (let k = labels.length; k < pool.length; k++) pool[k].hidden = true;
   }
 
-  function frame(now) {
+  /** One animation frame: advance the time while playing, draw when something changed. */
+  frame(now) {
+    const state = this.state;
     state.scheduled = false;
     if (state.playing) {
       const dt = state.last === null ? 0 : (now - state.last) / 1000;
       state.last = now;
-      state.t += dt * Number(ui.speed.value);
-      if (state.t >= tf) {
-        state.t = tf;
+      state.t += dt * Number(this.ui.speed.value);
+      if (state.t >= this.tf) {
+        state.t = this.tf;
         state.playing = false;
       }
       state.dirty = true;
     }
-    if (state.dirty) render();
-    if (state.playing) schedule();
+    if (state.dirty) this.render();
+    if (state.playing) this.schedule();
   }
 
-  function schedule() {
-    if (!state.scheduled) {
-      state.scheduled = true;
-      requestAnimationFrame(frame);
+  schedule() {
+    if (!this.state.scheduled) {
+      this.state.scheduled = true;
+      requestAnimationFrame((now) => this.frame(now));
     }
   }
 
-  function redraw() {
-    state.dirty = true;
-    schedule();
+  redraw() {
+    this.state.dirty = true;
+    this.schedule();
   }
 
-  function seek(t) {
-    state.t = Math.max(0, Math.min(tf, Number(t) || 0));
-    render();
+  /** Shows time t (clamped to [0, t_f]), drawn before returning. */
+  seek(t) {
+    this.state.t = Math.max(0, Math.min(this.tf, Number(t) || 0));
+    this.render();
   }
 
-  function play() {
-    if (state.t >= tf) state.t = 0;
-    state.playing = true;
-    state.last = null;
-    redraw();
+  play() {
+    if (this.state.t >= this.tf) this.state.t = 0;
+    this.state.playing = true;
+    this.state.last = null;
+    this.redraw();
   }
 
-  function pause() {
-    state.playing = false;
-    redraw();
+  pause() {
+    this.state.playing = false;
+    this.redraw();
   }
 
   /** To the next (dir = 1) or previous (−1) sample time. */
-  function step(dir) {
-    pause();
-    const at = locate(frames.time, state.t);
+  step(dir) {
+    this.pause();
+    const f = this.frames;
+    const at = locate(f.time, this.state.t);
     let i = dir > 0 ? at.i + 1 : at.a > 0 ? at.i : at.i - 1;
-    if (dir > 0 && at.a === 1) i = frames.count - 1;
-    seek(frames.time[Math.max(0, Math.min(frames.count - 1, i))]);
+    if (dir > 0 && at.a === 1) i = f.count - 1;
+    this.seek(f.time[Math.max(0, Math.min(f.count - 1, i))]);
   }
 
-  ui.play.addEventListener('click', () => (state.playing ? pause() : play()));
-  document.getElementById('prev').addEventListener('click', () => step(-1));
-  document.getElementById('next').addEventListener('click', () => step(1));
-  ui.time.addEventListener('input', () => {
-    pause();
-    seek(ui.time.value);
-  });
-  ui.colour.addEventListener('change', () => {
-    scene.setColorMode(ui.colour.value);
-    drawLegend(scene);
-    redraw();
-  });
-  for (const box of [ui.capsules, ui.meshes]) box.addEventListener('change', redraw);
-  ui.labels.addEventListener('change', () => document.getElementById('stage').classList.toggle('hide-labels', !ui.labels.checked));
-  document.addEventListener('keydown', (e) => {
-    if (e.target instanceof HTMLInputElement && e.target.type !== 'checkbox' && e.target.type !== 'range') return;
-    if (e.key === ' ') {
-      e.preventDefault();
-      state.playing ? pause() : play();
-    } else if (e.key === 'ArrowRight') step(1);
-    else if (e.key === 'ArrowLeft') step(-1);
-    else if (e.key === 'Home') seek(0);
-    else if (e.key === 'End') seek(tf);
-  });
-  attachOrbitControls(canvas, camera, redraw);
-  new ResizeObserver(() => {
-    state.layout = true;
-    redraw();
-  }).observe(document.getElementById('stage'));
-  drawLegend(scene);
+  /** The controls, keys, camera input and resizing. */
+  wire() {
+    const ui = this.ui;
+    ui.play.addEventListener('click', () => (this.state.playing ? this.pause() : this.play()));
+    document.getElementById('prev').addEventListener('click', () => this.step(-1));
+    document.getElementById('next').addEventListener('click', () => this.step(1));
+    ui.time.addEventListener('input', () => {
+      this.pause();
+      this.seek(ui.time.value);
+    });
+    ui.colour.addEventListener('change', () => {
+      this.scene.setColorMode(ui.colour.value);
+      drawLegend(this.scene);
+      this.redraw();
+    });
+    for (const box of [ui.capsules, ui.meshes]) box.addEventListener('change', () => this.redraw());
+    ui.labels.addEventListener('change', () => document.getElementById('stage').classList.toggle('hide-labels', !ui.labels.checked));
+    document.addEventListener('keydown', (e) => {
+      // Focused controls keep their own keys (a button's space, a slider's arrows).
+      if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement || e.target instanceof HTMLButtonElement) return;
+      if (e.key === ' ') {
+        e.preventDefault();
+        this.state.playing ? this.pause() : this.play();
+      } else if (e.key === 'ArrowRight') this.step(1);
+      else if (e.key === 'ArrowLeft') this.step(-1);
+      else if (e.key === 'Home') this.seek(0);
+      else if (e.key === 'End') this.seek(this.tf);
+    });
+    attachOrbitControls(this.canvas, this.camera, () => this.redraw());
+    new ResizeObserver(() => {
+      this.state.layout = true;
+      this.redraw();
+    }).observe(document.getElementById('stage'));
+  }
+}
 
+function main() {
+  const api = { ready: false, errors: [], stats: null };
+  window.trajoptViewer = api;
+  window.addEventListener('error', (e) => api.errors.push(String(e.message)));
+  const viewer = new Viewer(JSON.parse(document.getElementById('trajopt-data').textContent), api);
   Object.assign(api, {
+    /** Shows time t, paused; returns what was drawn. */
     seek: (t) => {
-      pause();
-      seek(t);
+      viewer.pause();
+      viewer.seek(t);
       return api.drawn();
     },
-    play,
-    pause,
-    drawn: () => drawn && { time: drawn.time, ee: drawn.ee.slice(), capsules: drawn.capsules.map((e) => e.map((p) => p.slice())), sample: Object.assign({}, drawn.sample) },
+    play: () => viewer.play(),
+    pause: () => viewer.pause(),
+    /** Time, end-effector position and capsule ends of the last frame drawn. */
+    drawn: () => {
+      const d = viewer.drawn;
+      return d && { time: d.time, ee: d.ee.slice(), capsules: d.capsules.map((e) => e.map((p) => p.slice())), sample: Object.assign({}, d.sample) };
+    },
   });
-
   // `#t=1.25` opens paused at that time; otherwise the motion plays once from the start.
   const hash = /(?:^#|&)t=([0-9.eE+-]+)/.exec(location.hash);
-  state.layout = true;
-  seek(hash ? Number(hash[1]) : 0);
+  viewer.seek(hash ? Number(hash[1]) : 0);
   // The first frame is on screen once the GPU has finished it: reading a pixel waits for that.
-  renderer.gl.readPixels(0, 0, 1, 1, renderer.gl.RGBA, renderer.gl.UNSIGNED_BYTE, new Uint8Array(4));
+  const gl = viewer.renderer.gl;
+  gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
   api.stats.firstFrameMs = performance.now();
   api.ready = true;
   document.documentElement.setAttribute('data-ready', 'true');
-  if (!hash) play();
+  if (!hash) viewer.play();
 }
 
 try {
