@@ -235,8 +235,8 @@ for (const c of CASES) {
     assert.ok((await changed(start, middle)) > 0.005, 'the scene at t = 0 and at t_f / 2 look the same');
 
     if (c.name === 'reference' && process.env.UPDATE_README_SCREENSHOT) {
-      // The README's picture: the arm passing over the ball.
-      const shot = await open(file, `#t=${(0.68 * tf).toFixed(3)}`);
+      // The README's picture: the arm just past the ball.
+      const shot = await open(file, `#t=${(0.72 * tf).toFixed(3)}`);
       const path = join(REPO, 'docs/images/trajectory_html.png');
       mkdirSync(dirname(path), { recursive: true });
       writeFileSync(path, await shot.page.screenshot({ fullPage: true }));
