@@ -18,6 +18,10 @@
 //! | `speed` | 1 f32 | end-effector speed \|J_p q̇\| (m/s) |
 //! | `tightest` | 1 f32 | the largest of \|q̇\|/q̇_max, \|τ\|/τ_max and window angle / max angle |
 //!
+//! A trajectory of more than [`MAX_FRAMES`] samples is thinned to every k-th sample and the last
+//! (the page says so), so that a very fine `output.sample_period` cannot make a page too big to
+//! open; below that every sample is kept.
+//!
 //! Clearances are the solver's closed-form segment–shape distances
 //! ([`segment_shape_signed_distance`]), sampled: the verifier's dense search (the header's
 //! margins) may find a slightly smaller minimum between samples.
@@ -48,6 +52,23 @@ pub struct Samples {
     pub tightest: Vec<f64>,
 }
 
+/// Most samples a page holds.
+pub const MAX_FRAMES: usize = 20_000;
+
+/// The samples of `n` the page holds: all of them up to [`MAX_FRAMES`], else every k-th for the
+/// least k that fits (with the last sample added), in order.
+pub fn frame_indices(n: usize) -> Vec<usize> {
+    if n <= MAX_FRAMES {
+        return (0..n).collect();
+    }
+    let stride = (n - 1).div_ceil(MAX_FRAMES - 1);
+    let mut indices: Vec<usize> = (0..n).step_by(stride).collect();
+    if indices.last() != Some(&(n - 1)) {
+        indices.push(n - 1);
+    }
+    indices
+}
+
 /// `x / limit`, NaN for a limit that is not positive.
 fn fraction(x: f64, limit: f64) -> f64 {
     if limit > 0.0 { x / limit } else { f64::NAN }
@@ -70,7 +91,7 @@ pub fn samples(problem: &Problem, dense: &DenseTrajectory, mesh_links: &[usize])
         .iter()
         .map(|w| (node_time(w.start), node_time(w.end)))
         .collect();
-    for i in 0..n {
+    for i in frame_indices(n) {
         let t = dense.time[i];
         let frames = Frames::new(chain, &dense.q[i]);
         let ee = &dense.ee[i];
@@ -268,6 +289,19 @@ mod tests {
             .chain([turn.to_radians() / 1.0])
             .fold(0.0, f64::max);
         assert!((s.tightest[i] - tight).abs() < 1e-12);
+    }
+
+    #[test]
+    fn long_trajectories_are_thinned_to_at_most_max_frames_keeping_both_ends() {
+        assert_eq!(frame_indices(3), [0, 1, 2]);
+        assert_eq!(frame_indices(MAX_FRAMES).len(), MAX_FRAMES);
+        for n in [MAX_FRAMES + 1, 45_001, 123_457] {
+            let indices = frame_indices(n);
+            assert!(indices.len() <= MAX_FRAMES, "{n}: {}", indices.len());
+            assert!(indices.len() > MAX_FRAMES / 2, "{n}: {}", indices.len());
+            assert_eq!((indices[0], *indices.last().unwrap()), (0, n - 1));
+            assert!(indices.windows(2).all(|w| w[0] < w[1]));
+        }
     }
 
     #[test]

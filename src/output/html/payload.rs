@@ -13,7 +13,8 @@
 //!   "floor": z | null, "self_collision": { pairs, margin } | null,
 //!   "extent": { center, radius },                             // what the camera frames
 //!   "nodes": { time: f64 array, ee: f32 array },              // the solver's grid on the path
-//!   "mesh_links": [ link names ], "meshes": [see meshes.rs], "mesh_notes": [ text ],
+//!   "mesh_links": [ link names ], "meshes": [see meshes.rs],
+//!   "notes": [ text ],                                        // meshes left out, thinned samples
 //!   "frames": { see frames.rs } }
 //! ```
 //!
@@ -119,9 +120,22 @@ pub fn payload(report: &Report, meshes: &MeshSet) -> Value {
         "nodes": { "time": encode::f64s(&dense.node_time), "ee": encode::f32s(&node_ee) },
         "mesh_links": meshes.links.iter().map(|&l| chain.links()[l].name.clone()).collect::<Vec<_>>(),
         "meshes": meshes.meshes.iter().map(|m| m.to_json()).collect::<Vec<_>>(),
-        "mesh_notes": meshes.notes,
+        "notes": notes(dense.time.len(), meshes),
         "frames": samples.to_json(),
     })
+}
+
+/// What the page leaves out, to say so on it.
+fn notes(samples: usize, meshes: &MeshSet) -> Vec<String> {
+    let mut notes = meshes.notes.clone();
+    let kept = frames::frame_indices(samples).len();
+    if kept < samples {
+        notes.push(format!(
+            "the page holds {kept} of trajectory.csv's {samples} samples (at most {})",
+            frames::MAX_FRAMES
+        ));
+    }
+    notes
 }
 
 fn run(report: &Report) -> Value {

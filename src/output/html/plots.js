@@ -12,6 +12,7 @@ const MARGIN = { left: 46, right: 10, top: 8, bottom: 20 };
 function ticks(lo, hi, count) {
   const step = niceStep((hi - lo) / count);
   const out = [];
+  if (!(hi - lo < 1000 * step)) return { values: out, step };
   for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
   return { values: out, step };
 }

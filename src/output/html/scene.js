@@ -80,6 +80,7 @@ function quatAt(array, stride, offset, at) {
 
 /** A "nice" grid spacing near `x`: 1, 2 or 5 times a power of ten. */
 function niceStep(x) {
+  if (!(x > 0 && Number.isFinite(x))) return 1;
   const p = Math.pow(10, Math.floor(Math.log10(x)));
   const f = x / p;
   return (f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10) * p;
@@ -218,7 +219,7 @@ class Scene {
     const windows = [];
     for (let w = 0; w < this.nw; w++) {
       const spec = this.data.windows[w];
-      if (t >= spec.start_time - 1e-9 && t <= spec.end_time + 1e-9) {
+      if (Number.isFinite(spec.start_time) && t >= spec.start_time - 1e-9 && t <= spec.end_time + 1e-9) {
         windows.push({ index: w, angle: lerpRow(f.window_angle, this.nw, w, 1, at)[0] });
       }
     }

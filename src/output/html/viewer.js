@@ -66,7 +66,7 @@ function fillHeader(data) {
       `position error ${w.position_error} m of ${w.tolerance} m allowed, at t = ${w.time} s`);
   }
   const notes = document.getElementById('notes');
-  notes.textContent = data.mesh_notes.join(' · ');
+  notes.textContent = data.notes.join(' · ');
 }
 
 function drawLegend(scene) {
