@@ -83,7 +83,16 @@ fn push_pose(out: &mut Vec<f64>, pose: &Isometry3<f64>) {
 /// meshes need.
 pub fn samples(problem: &Problem, dense: &DenseTrajectory, mesh_links: &[usize]) -> Samples {
     let chain = &problem.chain;
-    let n = dense.time.len();
+    // Every per-sample row of a rollout has the same length; a shorter one ends the page there.
+    let n = [
+        dense.q.len(),
+        dense.qd.len(),
+        dense.tau.len(),
+        dense.ee.len(),
+    ]
+    .into_iter()
+    .fold(dense.time.len(), usize::min);
+    let at = |rows: &[f64], j: usize| rows.get(j).copied().unwrap_or(f64::NAN);
     let mut s = Samples::default();
     let node_time = |k: usize| dense.node_time.get(k).copied().unwrap_or(f64::NAN);
     let spans: Vec<(f64, f64)> = problem
@@ -124,8 +133,8 @@ pub fn samples(problem: &Problem, dense: &DenseTrajectory, mesh_links: &[usize])
             }
         };
         for j in 0..problem.nq() {
-            let qd = fraction(dense.qd[i][j], problem.limits.qd_max[j]);
-            let tau = fraction(dense.tau[i][j], problem.limits.tau_max[j]);
+            let qd = fraction(at(&dense.qd[i], j), at(&problem.limits.qd_max, j));
+            let tau = fraction(at(&dense.tau[i], j), at(&problem.limits.tau_max, j));
             s.qd_fraction.push(qd);
             s.tau_fraction.push(tau);
             tighter(qd);
@@ -145,9 +154,13 @@ pub fn samples(problem: &Problem, dense: &DenseTrajectory, mesh_links: &[usize])
         s.tightest.push(tightest.max(0.0));
 
         distances(problem, &ends, &mut s);
-        let qd = nalgebra::DVector::from_column_slice(&dense.qd[i]);
-        s.speed
-            .push((point_jacobian(&frames, chain.dof(), &p) * qd).norm());
+        let qd = &dense.qd[i];
+        s.speed.push(if qd.len() == chain.dof() {
+            let qd = nalgebra::DVector::from_column_slice(qd);
+            (point_jacobian(&frames, chain.dof(), &p) * qd).norm()
+        } else {
+            f64::NAN
+        });
     }
     s
 }

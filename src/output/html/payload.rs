@@ -203,8 +203,8 @@ fn joints(problem: &Problem) -> Vec<Value> {
             json!({
                 "name": joint.name,
                 "kind": joint.kind.as_str(),
-                "qd_max": problem.limits.qd_max[j],
-                "tau_max": problem.limits.tau_max[j],
+                "qd_max": problem.limits.qd_max.get(j),
+                "tau_max": problem.limits.tau_max.get(j),
             })
         })
         .collect()
