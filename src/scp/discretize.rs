@@ -19,7 +19,7 @@ use std::ops::{Deref, DerefMut};
 use nalgebra::{Matrix3xX, Vector3};
 
 use super::ScpSettings;
-use super::constraints::{Gradient, PathConstraint, PointKinematics, capsule_boxes};
+use super::constraints::{Constraint, Gradient, PathConstraint, PointKinematics, capsule_boxes};
 use super::interval::{IntervalPoint, IntervalRef};
 use super::layout::Layout;
 use super::quadrature::gauss_legendre;
@@ -214,7 +214,7 @@ impl Linearization {
 pub struct Discretizer<'a> {
     pub problem: &'a Problem,
     pub layout: Layout,
-    pub constraints: Vec<PathConstraint>,
+    pub constraints: Vec<Constraint>,
     /// (interval, constraint, scan sample) of each path row, in row order: the sample is
     /// `None` for the interval's worst point, or a fixed interior scan index.
     pub instances: Vec<(usize, usize, Option<usize>)>,
@@ -270,7 +270,7 @@ impl<T> Deref for Worst<'_, T> {
 
 impl<'a> Discretizer<'a> {
     pub fn new(problem: &'a Problem, settings: &ScpSettings) -> Self {
-        let constraints = PathConstraint::all(problem, settings);
+        let constraints = Constraint::all(problem, settings);
         let n_groups = 1 + problem.orientation_windows.len();
         let layout = Layout {
             nq: problem.nq(),
@@ -588,7 +588,7 @@ impl<'a> Discretizer<'a> {
     fn worst_point<'s>(
         &'s self,
         iv: &IntervalRef,
-        constraint: &PathConstraint,
+        constraint: &Constraint,
         samples: &'s [(IntervalPoint, PointKinematics)],
         t_final: f64,
     ) -> (Worst<'s, IntervalPoint>, Worst<'s, PointKinematics>, f64) {
@@ -782,16 +782,14 @@ mod tests {
         row
     }
 
-    fn kind(c: &PathConstraint) -> &'static str {
+    fn kind(c: &Constraint) -> &'static str {
         match c {
-            PathConstraint::JointUpper { .. } | PathConstraint::JointLower { .. } => "joint",
-            PathConstraint::VelocityUpper { .. } | PathConstraint::VelocityLower { .. } => {
-                "velocity"
-            }
-            PathConstraint::Floor(_) => "floor",
-            PathConstraint::Orientation(_) => "orientation",
-            PathConstraint::Obstacle(_) => "obstacle",
-            PathConstraint::SelfCollision(_) => "self-collision",
+            Constraint::Joint(_) => "joint",
+            Constraint::Velocity(_) => "velocity",
+            Constraint::Floor(_) => "floor",
+            Constraint::Orientation(_) => "orientation",
+            Constraint::Obstacle(_) => "obstacle",
+            Constraint::SelfCollision(_) => "self-collision",
         }
     }
 

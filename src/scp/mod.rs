@@ -19,6 +19,7 @@ use std::time::Instant;
 pub use settings::ScpSettings;
 pub use status::{IterationRecord, NodeTrajectory, ScpStatus, Solution};
 
+use constraints::PathConstraint;
 use discretize::{Discretizer, Linearization};
 use layout::Layout;
 use subproblem::{Scales, Subproblem, Weights};

@@ -288,20 +288,13 @@ impl Subproblem {
         let velocity = disc
             .instances
             .iter()
-            .map(|&(interval, c, _)| match disc.constraints[c] {
-                PathConstraint::VelocityUpper { joint, bound } => Some(VelocityRow {
+            .map(|&(interval, c, _)| {
+                disc.constraints[c].velocity_limit().map(|v| VelocityRow {
                     interval,
-                    joint,
-                    limit: bound,
-                    side: 1.0,
-                }),
-                PathConstraint::VelocityLower { joint, bound } => Some(VelocityRow {
-                    interval,
-                    joint,
-                    limit: -bound,
-                    side: -1.0,
-                }),
-                _ => None,
+                    joint: v.joint,
+                    limit: v.max,
+                    side: v.side.sign(),
+                })
             })
             .collect();
         Subproblem {

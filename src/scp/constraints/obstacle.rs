@@ -9,9 +9,9 @@
 use crate::kinematics::geometry::{
     Aabb, Shape, segment_shape_distance, segment_shape_signed_distance,
 };
-use crate::problem::{Keypoint, LinkCapsule, Obstacle};
+use crate::problem::{Keypoint, LinkCapsule, Obstacle, Problem};
 
-use super::{PointKinematics, clears, joints_moving};
+use super::{Gradient, PathConstraint, PointKinematics, clears, joints_moving};
 
 #[derive(Clone, Debug)]
 pub struct CapsuleClearance {
@@ -43,33 +43,46 @@ impl CapsuleClearance {
             reach: link.radius + shape.margin + margin,
         }
     }
+}
 
-    pub fn value(&self, at: &PointKinematics) -> f64 {
+impl PathConstraint for CapsuleClearance {
+    fn value(&self, at: &PointKinematics) -> f64 {
         let (a, b) = (at.position(&self.from), at.position(&self.to));
         self.reach - segment_shape_signed_distance(&a, &b, &self.shape)
     }
 
-    /// See [`super::PathConstraint::clearly_satisfied`].
-    pub fn clearly_satisfied(&self, capsule_boxes: &[Aabb]) -> bool {
-        self.bounds.is_some_and(|bounds| {
-            clears(capsule_boxes[self.capsule].gap_squared(&bounds), self.reach)
-        })
+    fn gradient(&self, at: &PointKinematics, grad: &mut Gradient) {
+        self.value_and_gradient(at, grad);
     }
 
-    /// Overwrites `grad_q` with ∂g/∂q and returns g, from the same nearest point.
-    pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) -> f64 {
+    /// g and ∂g/∂q from the same nearest point.
+    fn value_and_gradient(&self, at: &PointKinematics, grad: &mut Gradient) -> f64 {
+        grad.qd.fill(0.0);
         let (a, na) = at.keypoint(&self.from);
         let (b, nb) = at.keypoint(&self.to);
         let (d, s, normal) = segment_shape_distance(&a, &b, &self.shape);
-        for (j, g) in grad_q.iter_mut().enumerate() {
+        for (j, g) in grad.q.iter_mut().enumerate() {
             let dx = at.jacobian_column(j, na, &a) * (1.0 - s) + at.jacobian_column(j, nb, &b) * s;
             *g = -normal.dot(&dx);
         }
         self.reach - d
     }
 
-    /// See [`super::PathConstraint::joints`].
-    pub fn joints(&self, n: usize) -> usize {
+    fn describe(&self, problem: &Problem) -> String {
+        format!(
+            "clearance of capsule '{}' from obstacle '{}'",
+            problem.capsules[self.capsule].name, problem.obstacles[self.obstacle].name
+        )
+    }
+
+    fn joints(&self, n: usize) -> usize {
         joints_moving(&self.from, n).max(joints_moving(&self.to, n))
+    }
+
+    /// The capsule's box clear of the obstacle's (unbounded shapes never are).
+    fn clearly_satisfied(&self, capsule_boxes: &[Aabb]) -> bool {
+        self.bounds.is_some_and(|bounds| {
+            clears(capsule_boxes[self.capsule].gap_squared(&bounds), self.reach)
+        })
     }
 }

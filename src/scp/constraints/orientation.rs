@@ -19,9 +19,9 @@
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
-use crate::problem;
+use crate::problem::{self, Problem};
 
-use super::PointKinematics;
+use super::{Gradient, PathConstraint, PointKinematics};
 
 #[derive(Clone, Debug)]
 pub struct OrientationWindow {
@@ -31,7 +31,7 @@ pub struct OrientationWindow {
     from_target: UnitQuaternion<f64>,
     to_target: Matrix3<f64>,
     /// 2 sin(θ/2), for θ the bound minus the solver's angle margin: the bound on |u|.
-    pub radius: f64,
+    radius: f64,
 }
 
 impl OrientationWindow {
@@ -53,34 +53,58 @@ impl OrientationWindow {
     }
 
     /// u = 2v: the window is |u| ≤ `radius`.
-    pub fn vector(&self, at: &PointKinematics) -> Vector3<f64> {
+    fn vector(&self, at: &PointKinematics) -> Vector3<f64> {
         2.0 * self.error(at).1
     }
 
-    pub fn value(&self, at: &PointKinematics) -> f64 {
-        self.vector(at).norm() - self.radius
-    }
-
     /// Overwrites `columns` (one per joint) with ∂u/∂qⱼ.
-    pub fn vector_jacobian(&self, at: &PointKinematics, columns: &mut [Vector3<f64>]) {
+    fn vector_jacobian(&self, at: &PointKinematics, columns: &mut [Vector3<f64>]) {
         let (w, v) = self.error(at);
         for (column, twist) in columns.iter_mut().zip(at.twists()) {
             let omega = self.to_target * twist.fixed_rows::<3>(3);
             *column = w * omega + omega.cross(&v);
         }
     }
+}
+
+impl PathConstraint for OrientationWindow {
+    fn value(&self, at: &PointKinematics) -> f64 {
+        self.vector(at).norm() - self.radius
+    }
 
     /// ∂g/∂qⱼ = û · ∂u/∂qⱼ = w ω'ⱼ · v̂ (ω'ⱼ × v is normal to v); 0 at the target, where |u|
     /// has its kink.
-    pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) {
+    fn gradient(&self, at: &PointKinematics, grad: &mut Gradient) {
+        grad.qd.fill(0.0);
         let (w, v) = self.error(at);
         let length = v.norm();
-        for (g, twist) in grad_q.iter_mut().zip(at.twists()) {
+        for (g, twist) in grad.q.iter_mut().zip(at.twists()) {
             *g = if length == 0.0 {
                 0.0
             } else {
                 w * (self.to_target * twist.fixed_rows::<3>(3)).dot(&v) / length
             };
         }
+    }
+
+    fn describe(&self, problem: &Problem) -> String {
+        format!(
+            "orientation window '{}'",
+            problem.orientation_windows[self.window].name
+        )
+    }
+
+    fn window(&self) -> Option<usize> {
+        Some(self.window)
+    }
+
+    /// u and ∂u/∂q: the window is the ball |u| ≤ `radius`.
+    fn cone(
+        &self,
+        at: &PointKinematics,
+        columns: &mut [Vector3<f64>],
+    ) -> Option<(Vector3<f64>, f64)> {
+        self.vector_jacobian(at, columns);
+        Some((self.vector(at), self.radius))
     }
 }

@@ -6,9 +6,9 @@
 use nalgebra::Vector3;
 
 use crate::kinematics::geometry::{Aabb, closest_segment_parameters, segment_distance};
-use crate::problem::{Keypoint, LinkCapsule};
+use crate::problem::{Keypoint, LinkCapsule, Problem};
 
-use super::{PointKinematics, clears, joints_moving};
+use super::{Gradient, PathConstraint, PointKinematics, clears, joints_moving};
 
 #[derive(Clone, Debug)]
 pub struct CapsulePair {
@@ -27,21 +27,23 @@ impl CapsulePair {
             reach: a.radius + b.radius + margin,
         }
     }
+}
 
-    pub fn value(&self, at: &PointKinematics) -> f64 {
+impl PathConstraint for CapsulePair {
+    fn value(&self, at: &PointKinematics) -> f64 {
         let [[p0, p1], [q0, q1]] = &self.ends;
         let point = |k| at.position(k);
         self.reach - segment_distance(&point(p0), &point(p1), &point(q0), &point(q1))
     }
 
-    /// See [`super::PathConstraint::clearly_satisfied`].
-    pub fn clearly_satisfied(&self, capsule_boxes: &[Aabb]) -> bool {
-        let [a, b] = self.capsules.map(|c| &capsule_boxes[c]);
-        clears(a.gap_squared(b), self.reach)
+    fn gradient(&self, at: &PointKinematics, grad: &mut Gradient) {
+        self.value_and_gradient(at, grad);
     }
 
-    /// Overwrites `grad_q` with ∂g/∂q and returns g, from the same closest points.
-    pub fn gradient(&self, at: &PointKinematics, grad_q: &mut [f64]) -> f64 {
+    /// g and ∂g/∂q from the same closest points.
+    fn value_and_gradient(&self, at: &PointKinematics, grad: &mut Gradient) -> f64 {
+        grad.qd.fill(0.0);
+        let grad_q = &mut grad.q;
         let [[a0, a1], [b0, b1]] = &self.ends;
         let ((p0, np0), (p1, np1)) = (at.keypoint(a0), at.keypoint(a1));
         let ((q0, nq0), (q1, nq1)) = (at.keypoint(b0), at.keypoint(b1));
@@ -74,13 +76,23 @@ impl CapsulePair {
         self.reach - distance
     }
 
-    /// See [`super::PathConstraint::joints`].
-    pub fn joints(&self, n: usize) -> usize {
+    fn describe(&self, problem: &Problem) -> String {
+        let [a, b] = self.capsules.map(|c| &problem.capsules[c].name);
+        format!("self-collision of capsules '{a}' and '{b}'")
+    }
+
+    fn joints(&self, n: usize) -> usize {
         self.ends
             .iter()
             .flatten()
             .map(|k| joints_moving(k, n))
             .max()
             .unwrap_or(0)
+    }
+
+    /// The two capsules' boxes clear of each other.
+    fn clearly_satisfied(&self, capsule_boxes: &[Aabb]) -> bool {
+        let [a, b] = self.capsules.map(|c| &capsule_boxes[c]);
+        clears(a.gap_squared(b), self.reach)
     }
 }
