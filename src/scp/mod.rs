@@ -6,6 +6,7 @@ mod correction;
 mod discretize;
 mod init;
 mod interval;
+mod joint_vec;
 mod layout;
 mod quadrature;
 mod settings;
@@ -20,7 +21,7 @@ pub use settings::ScpSettings;
 pub use status::{IterationRecord, NodeTrajectory, ScpStatus, Solution};
 
 use constraints::PathConstraint;
-use discretize::{Discretizer, Linearization};
+use discretize::{Discretizer, Linearization, Workspace};
 use layout::Layout;
 use subproblem::{Scales, Subproblem, Weights};
 use trust_region::Verdict;
@@ -39,10 +40,11 @@ pub fn solve(
 ) -> Solution {
     let clock = Instant::now();
     let disc = Discretizer::new(problem, settings);
-    // A second discretiser (its own evaluation storage) judges a doubled step on another
-    // processor while this one judges the step itself.
-    let mut spare = (settings.step_doublings > 0 && crate::parallel::threads() > 1)
-        .then(|| Discretizer::new(problem, settings));
+    let mut ws = disc.workspace();
+    // A second workspace judges a doubled step on another processor while the first judges the
+    // step itself.
+    let mut spare =
+        (settings.step_doublings > 0 && crate::parallel::threads() > 1).then(|| disc.workspace());
     let layout = disc.layout;
     let guess = init::initial_guess(problem, &layout);
     let ms_initial_guess = ms(clock);
@@ -55,7 +57,7 @@ pub fn solve(
         trust: settings.trust_weight,
     };
     let mut z = guess.z;
-    let mut lin = disc.linearize(&z);
+    let mut lin = disc.linearize(&mut ws, &z);
     let mut records = Vec::new();
     // The step expected next, for the screening to look ahead along.
     let mut trend: Option<Vec<f64>> = None;
@@ -92,7 +94,7 @@ pub fn solve(
             settings,
             inv_inertia: &inv_inertia,
         };
-        let (candidate, doubled) = judged.candidates(&disc, spare.as_mut(), &z, &step.z);
+        let (candidate, doubled) = judged.candidates(&disc, (&mut ws, spare.as_mut()), &z, &step.z);
         record.ms_discretize = ms(t);
         let predicted = merit - step.model_merit;
         let actual = merit - candidate.merit;
@@ -112,7 +114,7 @@ pub fn solve(
             let mut taken = candidate;
             if actual > settings.rho[1] * predicted {
                 let t = Instant::now();
-                record.step_scale = judged.extend(&disc, &z, &step.z, &mut taken, doubled);
+                record.step_scale = judged.extend(&disc, &mut ws, &z, &step.z, &mut taken, doubled);
                 record.ms_discretize += ms(t);
                 // A step that held up at s times its length was s times too short, and the
                 // trust term's step goes as 1/weight.
@@ -187,7 +189,7 @@ struct Judged<'a> {
 
 impl Judged<'_> {
     /// The trajectory `z` after the second-order correction, with its merit.
-    fn candidate(&self, disc: &Discretizer, mut z: Vec<f64>) -> Candidate {
+    fn candidate(&self, disc: &Discretizer, ws: &mut Workspace, mut z: Vec<f64>) -> Candidate {
         let problem = disc.problem;
         if self.settings.second_order_correction {
             correction::make_consistent(
@@ -210,14 +212,21 @@ impl Judged<'_> {
                 problem.time.max_duration.min(h_max / longest),
             );
         }
-        let lin = disc.linearize(&z);
+        let lin = disc.linearize(ws, &z);
         let merit = self::merit(disc, self.sub, &lin, &z, self.scales, self.weights);
         Candidate { z, lin, merit }
     }
 
     /// The step from `z` to `end` scaled by `scale`, judged; `None` if it would make an
     /// interval's duration non-positive.
-    fn trial(&self, disc: &Discretizer, z: &[f64], end: &[f64], scale: f64) -> Option<Candidate> {
+    fn trial(
+        &self,
+        disc: &Discretizer,
+        ws: &mut Workspace,
+        z: &[f64],
+        end: &[f64],
+        scale: f64,
+    ) -> Option<Candidate> {
         let layout = &disc.layout;
         let trial: Vec<f64> = (z.iter().zip(end))
             .map(|(a, b)| a + scale * (b - a))
@@ -225,24 +234,24 @@ impl Judged<'_> {
         if (0..layout.n_intervals()).any(|k| trial[layout.r(k)] <= 0.0) {
             return None;
         }
-        Some(self.candidate(disc, trial))
+        Some(self.candidate(disc, ws, trial))
     }
 
-    /// The step to `end` judged, and, given a spare discretiser, the doubled step judged on
+    /// The step to `end` judged, and, given a spare workspace, the doubled step judged on
     /// another thread meanwhile (most accepted steps try it next: see [`Self::extend`]).
     fn candidates(
         &self,
         disc: &Discretizer,
-        spare: Option<&mut Discretizer>,
+        (ws, spare): (&mut Workspace, Option<&mut Workspace>),
         z: &[f64],
         end: &[f64],
     ) -> (Candidate, Option<Candidate>) {
         let Some(spare) = spare else {
-            return (self.candidate(disc, end.to_vec()), None);
+            return (self.candidate(disc, ws, end.to_vec()), None);
         };
         std::thread::scope(|scope| {
-            let doubled = scope.spawn(move || self.trial(spare, z, end, 2.0));
-            let candidate = self.candidate(disc, end.to_vec());
+            let doubled = scope.spawn(move || self.trial(disc, spare, z, end, 2.0));
+            let candidate = self.candidate(disc, ws, end.to_vec());
             (candidate, doubled.join().unwrap_or(None))
         })
     }
@@ -256,6 +265,7 @@ impl Judged<'_> {
     fn extend(
         &self,
         disc: &Discretizer,
+        ws: &mut Workspace,
         z: &[f64],
         end: &[f64],
         taken: &mut Candidate,
@@ -265,7 +275,7 @@ impl Judged<'_> {
         for _ in 0..self.settings.step_doublings {
             let trial = match doubled.take() {
                 Some(trial) => trial,
-                None => match self.trial(disc, z, end, 2.0 * scale) {
+                None => match self.trial(disc, ws, z, end, 2.0 * scale) {
                     Some(trial) => trial,
                     None => break,
                 },
@@ -504,7 +514,7 @@ mod tests {
             }
         }
         let scales = scales(&problem, &l, &z);
-        let lin = disc.linearize(&z);
+        let lin = disc.linearize(&mut disc.workspace(), &z);
         let ns = 2 * l.nq;
         let from_flow: f64 = (lin.defects.iter().enumerate())
             .map(|(i, d)| d.abs() / scales.state[i % ns])

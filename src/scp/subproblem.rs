@@ -38,9 +38,8 @@ use nalgebra::Vector3;
 
 use super::ScpSettings;
 use super::constraints::PathConstraint;
-use super::discretize::{
-    Cone, Discretizer, Linearization, NodeRow, PathRow, PerJoint, RowCoefficients,
-};
+use super::discretize::{Cone, Discretizer, Linearization, NodeRow, PathRow, RowCoefficients};
+use super::joint_vec::JointVec;
 use super::layout::Layout;
 use super::sparse::{Pattern, Triplets};
 use crate::problem::JointLimits;
@@ -876,7 +875,7 @@ fn path_cone_terms(l: &Layout, k: usize, cone: &Cone<RowCoefficients>) -> [Vec<(
 }
 
 /// The linearisation of a node row's cone vector, by component, on the node's q.
-fn node_cone_terms(l: &Layout, node: usize, cone: &Cone<PerJoint>) -> [Vec<(usize, f64)>; 3] {
+fn node_cone_terms(l: &Layout, node: usize, cone: &Cone<JointVec>) -> [Vec<(usize, f64)>; 3] {
     cone.coefficients
         .each_ref()
         .map(|c| (0..l.nq).map(|j| (l.q(node, j), c[j])).collect())
@@ -941,7 +940,7 @@ mod tests {
             ..settings.clone()
         };
         let disc = Discretizer::new(problem, &settings);
-        let lin = disc.linearize(z);
+        let lin = disc.linearize(&mut disc.workspace(), z);
         let start: Vec<f64> = z[disc.layout.node(0)][..disc.layout.nq].to_vec();
         let mut sub = Subproblem::new(&disc, &settings, &start);
         let scales = super::super::scales(problem, &disc.layout, z);
@@ -1035,7 +1034,7 @@ mod tests {
                 z[l.a(k, j)] += 300.0 * t * t * noise();
             }
         }
-        let lin = disc.linearize(&z);
+        let lin = disc.linearize(&mut disc.workspace(), &z);
         let defect = lin.defects.iter().fold(0.0, |m: f64, d| m.max(d.abs()));
         assert!(
             defect > 0.1,

@@ -4,187 +4,31 @@
 //! - Dynamics: the exact interval flow F and its derivatives ([`super::interval`]); defects
 //!   `x_{k+1} − F(z)` (multiple shooting).
 //! - Path constraints: on each interval, each constraint is scanned at `scan_points` and its
-//!   worst point refined; the row is the constraint's linearisation there. By the envelope
-//!   theorem that is the linearisation of the interval's maximum, so a feasible step keeps the
-//!   constraint at every instant, not only at samples.
+//!   worst point refined ([`scan`]); the row is the constraint's linearisation there ([`rows`]).
+//!   By the envelope theorem that is the linearisation of the interval's maximum, so a feasible
+//!   step keeps the constraint at every instant, not only at samples.
 //! - CTCS: `Δ_{g,k} = ∫ Σ max(0, g)² dt` over each interval by Gauss–Legendre quadrature, with
-//!   its gradient; the subproblem bounds each increment (the integrator state y_g would be
-//!   their running sum).
+//!   its gradient ([`ctcs`]); the subproblem bounds each increment.
 //! - Waypoints: the end-effector position and its Jacobian at each waypoint's node.
+//!
+//! Model ≠ data, as in Pinocchio: the [`Discretizer`] is immutable (the problem, the layout, the
+//! constraints and which rows they make), and every point is evaluated into a [`Workspace`]
+//! passed by the caller.
 
-use std::cell::{Ref, RefCell};
-use std::fmt;
-use std::ops::{Deref, DerefMut};
+mod ctcs;
+mod rows;
+mod scan;
 
-use nalgebra::{Matrix3xX, Vector3};
+pub use rows::{Cone, NodeRow, PathRow, RowCoefficients, WaypointPoint};
+pub use scan::Workspace;
 
 use super::ScpSettings;
-use super::constraints::{Constraint, Gradient, PathConstraint, PointKinematics, capsule_boxes};
+use super::constraints::{Constraint, PathConstraint};
 use super::interval::{IntervalPoint, IntervalRef};
 use super::layout::Layout;
 use super::quadrature::gauss_legendre;
-use crate::kinematics::geometry::Aabb;
-use crate::kinematics::point_jacobian;
+use crate::kinematics::{Frames, point_jacobian};
 use crate::problem::Problem;
-
-/// One value per joint, read as a slice. Stored inline for chains of up to
-/// [`PerJoint::INLINE`] joints, on the heap beyond: a linearisation makes thousands of rows,
-/// and four of these per row were most of its allocations.
-#[derive(Clone)]
-pub enum PerJoint {
-    Inline {
-        len: usize,
-        values: [f64; PerJoint::INLINE],
-    },
-    Heap(Vec<f64>),
-}
-
-impl PerJoint {
-    pub const INLINE: usize = 8;
-
-    fn zeros(n: usize) -> Self {
-        if n <= Self::INLINE {
-            PerJoint::Inline {
-                len: n,
-                values: [0.0; Self::INLINE],
-            }
-        } else {
-            PerJoint::Heap(vec![0.0; n])
-        }
-    }
-
-    fn from_slice(values: &[f64]) -> Self {
-        let mut out = PerJoint::zeros(values.len());
-        out.copy_from_slice(values);
-        out
-    }
-}
-
-impl Deref for PerJoint {
-    type Target = [f64];
-
-    fn deref(&self) -> &[f64] {
-        match self {
-            PerJoint::Inline { len, values } => &values[..*len],
-            PerJoint::Heap(values) => values,
-        }
-    }
-}
-
-impl DerefMut for PerJoint {
-    fn deref_mut(&mut self) -> &mut [f64] {
-        match self {
-            PerJoint::Inline { len, values } => &mut values[..*len],
-            PerJoint::Heap(values) => values,
-        }
-    }
-}
-
-impl fmt::Debug for PerJoint {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        self.deref().fmt(f)
-    }
-}
-
-/// Partial derivatives of a scalar on interval k with respect to that interval's variables
-/// (node k's q, w, a, node k+1's a, the fraction r_k) and the final time T.
-#[derive(Clone, Debug)]
-pub struct RowCoefficients {
-    pub q0: PerJoint,
-    pub w0: PerJoint,
-    pub a0: PerJoint,
-    pub a1: PerJoint,
-    pub r: f64,
-    pub t: f64,
-}
-
-impl RowCoefficients {
-    fn zeros(n: usize) -> Self {
-        RowCoefficients {
-            q0: PerJoint::zeros(n),
-            w0: PerJoint::zeros(n),
-            a0: PerJoint::zeros(n),
-            a1: PerJoint::zeros(n),
-            r: 0.0,
-            t: 0.0,
-        }
-    }
-
-    /// Whether any partial derivative is nonzero.
-    pub fn any_nonzero(&self) -> bool {
-        let nonzero = |v: &PerJoint| v.iter().any(|&x| x != 0.0);
-        nonzero(&self.q0)
-            || nonzero(&self.w0)
-            || nonzero(&self.a0)
-            || nonzero(&self.a1)
-            || self.r != 0.0
-            || self.t != 0.0
-    }
-
-    /// Adds `scale · ∂g/∂(interval variables)` by the chain rule through the scaled flow at
-    /// `point` (whose `qd` is w(σ)) and the physical velocity q̇ = w / T.
-    fn add_chain(&mut self, point: &IntervalPoint, grad: &Gradient, scale: f64, t_final: f64) {
-        let (q0, w0, a0, a1) = (&mut *self.q0, &mut *self.w0, &mut *self.a0, &mut *self.a1);
-        for j in 0..q0.len() {
-            // Most entries are zero (every joint but one for a limit, the joints after a
-            // keypoint's for a clearance) and would add exact zeros.
-            if grad.q[j] == 0.0 && grad.qd[j] == 0.0 {
-                continue;
-            }
-            let (gq, gw) = (grad.q[j] * scale, grad.qd[j] * scale / t_final);
-            q0[j] += gq;
-            w0[j] += gq * point.dq_dqd0 + gw;
-            a0[j] += gq * point.dq_dtau0[j] + gw * point.dqd_dtau0[j];
-            a1[j] += gq * point.dq_dtau1[j] + gw * point.dqd_dtau1[j];
-            self.r += gq * point.dq_dh[j] + gw * point.dqd_dh[j];
-            self.t -= gw * point.qd[j] / t_final;
-        }
-    }
-}
-
-/// One linearised path constraint: constraint `constraint` on interval `interval` at its worst
-/// point σ.
-#[derive(Clone, Debug)]
-pub struct PathRow {
-    pub interval: usize,
-    pub constraint: usize,
-    /// Where in the interval the row sits (σ = t/h ∈ [0, 1]).
-    pub sigma: f64,
-    /// The interval's maximum of g (≤ 0 satisfied).
-    pub value: f64,
-    pub coefficients: RowCoefficients,
-    /// For a bound on a vector's length, the vector's linearisation at the same point.
-    pub cone: Option<Box<Cone<RowCoefficients>>>,
-}
-
-/// The linearisation of `|u| ≤ radius` at a point ([`PathConstraint::cone`]): u and, per
-/// component, its partial derivatives (`C` as for the scalar row of the same point).
-#[derive(Clone, Debug)]
-pub struct Cone<C> {
-    pub u: Vector3<f64>,
-    pub radius: f64,
-    pub coefficients: [C; 3],
-}
-
-/// One linearised path constraint at a node: `value + ∂g/∂q δq_k + ∂g/∂w δw_k + ∂g/∂T δT ≤ 0`.
-#[derive(Clone, Debug)]
-pub struct NodeRow {
-    pub node: usize,
-    pub constraint: usize,
-    pub value: f64,
-    pub grad_q: PerJoint,
-    pub grad_w: PerJoint,
-    pub grad_t: f64,
-    /// For a bound on a vector's length (a function of q alone), ∂u/∂q at the node.
-    pub cone: Option<Box<Cone<PerJoint>>>,
-}
-
-/// End-effector position at a waypoint's node and its Jacobian.
-#[derive(Clone, Debug)]
-pub struct WaypointPoint {
-    pub position: Vector3<f64>,
-    pub jacobian: Matrix3xX<f64>,
-}
 
 /// The linearisation at one trajectory.
 #[derive(Clone, Debug)]
@@ -215,57 +59,14 @@ pub struct Discretizer<'a> {
     pub problem: &'a Problem,
     pub layout: Layout,
     pub constraints: Vec<Constraint>,
-    /// (interval, constraint, scan sample) of each path row, in row order: the sample is
-    /// `None` for the interval's worst point, or a fixed interior scan index.
+    /// (interval, constraint, scan sample) of each path row, in row order (so by interval): the
+    /// sample is `None` for the interval's worst point, or a fixed interior scan index.
     pub instances: Vec<(usize, usize, Option<usize>)>,
-    /// (node, constraint) pairs that get a node row, in row order.
+    /// (node, constraint) pairs that get a node row, in row order (so by node).
     pub node_instances: Vec<(usize, usize)>,
     inv_inertia: Vec<f64>,
     scan: usize,
     quadrature: Vec<(f64, f64)>,
-    /// Storage every linearisation reuses, so that evaluating points allocates nothing.
-    workspace: RefCell<Workspace>,
-    /// The refined worst point of the row at hand, evaluated in place by [`Self::worst_point`]
-    /// (rows are made one at a time).
-    refined: RefCell<(IntervalPoint, PointKinematics)>,
-    /// The scan values of the row at hand.
-    values: RefCell<Vec<f64>>,
-}
-
-/// The points [`Discretizer::linearize`] evaluates in place, interval after interval.
-struct Workspace {
-    samples: Vec<(IntervalPoint, PointKinematics)>,
-    gauss_point: (IntervalPoint, PointKinematics),
-    /// The capsules' bounding boxes at the quadrature point.
-    boxes: Vec<Aabb>,
-    node: PointKinematics,
-    /// A cone constraint's Jacobian columns ∂u/∂qⱼ.
-    columns: Vec<Vector3<f64>>,
-}
-
-/// Storage for [`Discretizer::evaluate_into`].
-fn unevaluated(problem: &Problem) -> (IntervalPoint, PointKinematics) {
-    (
-        IntervalPoint::zeros(problem.nq()),
-        PointKinematics::unevaluated(&problem.chain),
-    )
-}
-
-/// A worst point: one of the scan samples, or the refined point the discretizer holds.
-enum Worst<'a, T> {
-    Sample(&'a T),
-    Refined(Ref<'a, T>),
-}
-
-impl<T> Deref for Worst<'_, T> {
-    type Target = T;
-
-    fn deref(&self) -> &T {
-        match self {
-            Worst::Sample(t) => t,
-            Worst::Refined(t) => t,
-        }
-    }
 }
 
 impl<'a> Discretizer<'a> {
@@ -303,15 +104,6 @@ impl<'a> Discretizer<'a> {
                 }
             }
         }
-        let workspace = Workspace {
-            samples: (0..=settings.scan_points)
-                .map(|_| unevaluated(problem))
-                .collect(),
-            gauss_point: unevaluated(problem),
-            boxes: Vec::with_capacity(problem.capsules.len()),
-            node: PointKinematics::unevaluated(&problem.chain),
-            columns: vec![Vector3::zeros(); problem.nq()],
-        };
         Discretizer {
             problem,
             layout,
@@ -321,9 +113,6 @@ impl<'a> Discretizer<'a> {
             inv_inertia: problem.inertia.iter().map(|i| 1.0 / i).collect(),
             scan: settings.scan_points,
             quadrature: gauss_legendre(settings.quadrature_points),
-            workspace: RefCell::new(workspace),
-            refined: RefCell::new(unevaluated(problem)),
-            values: RefCell::new(Vec::with_capacity(settings.scan_points + 1)),
         }
     }
 
@@ -343,122 +132,61 @@ impl<'a> Discretizer<'a> {
         }
     }
 
-    /// Linearises everything at z.
-    pub fn linearize(&self, z: &[f64]) -> Linearization {
+    /// Linearises everything at z, evaluating its points in `ws`.
+    pub fn linearize(&self, ws: &mut Workspace, z: &[f64]) -> Linearization {
         let l = &self.layout;
-        let n = l.nq;
-        let chain = &self.problem.chain;
-        let mut flows = Vec::with_capacity(l.n_intervals());
-        let mut ctcs = vec![(0.0, RowCoefficients::zeros(n)); l.n_groups * l.n_intervals()];
+        let t_final = z[l.t_final()];
+        let flows = self.flows(z);
         let mut path = Vec::with_capacity(self.instances.len());
         let mut nodes = Vec::with_capacity(self.node_instances.len());
-        let mut node_instances = &self.node_instances[..];
-        let mut grad = Gradient::zeros(n);
-        let mut instance = self.instances.iter().peekable();
-        let t_final = z[l.t_final()];
-        let mut workspace = self.workspace.borrow_mut();
-        let Workspace {
-            samples,
-            gauss_point,
-            boxes,
-            node: at,
-            columns,
-        } = &mut *workspace;
+        let mut ctcs = vec![(0.0, RowCoefficients::zeros(l.nq)); l.n_groups * l.n_intervals()];
         for k in 0..l.n_intervals() {
             let iv = self.interval(z, k);
-            flows.push(iv.point(1.0));
-            // Scan, then refine each constraint's worst point.
-            for (i, sample) in samples.iter_mut().enumerate() {
-                self.evaluate_into(&iv, i as f64 / self.scan as f64, t_final, n, sample);
-                sample.1.update_twists(chain);
-            }
+            self.scan(&mut ws.samples, &iv, t_final);
             // Node k is the first sample: σ = 0 reproduces its q and w exactly.
-            let node = &samples[0].1;
-            node_instances = self.push_node_rows(
-                k,
-                node,
-                node_instances,
-                t_final,
-                (&mut grad, columns),
-                &mut nodes,
-            );
-            while let Some(&&(ki, c, sample)) = instance.peek() {
-                if ki != k {
-                    break;
-                }
-                instance.next();
-                let constraint = &self.constraints[c];
-                let (point, at, value) = match sample {
-                    None => self.worst_point(&iv, constraint, samples, t_final),
-                    Some(i) => {
-                        let (point, at) = &samples[i];
-                        (
-                            Worst::Sample(point),
-                            Worst::Sample(at),
-                            constraint.value(at),
-                        )
-                    }
-                };
-                let mut coefficients = RowCoefficients::zeros(n);
-                constraint.gradient(&at, &mut grad);
-                coefficients.add_chain(&point, &grad, 1.0, t_final);
-                let cone = constraint.cone(&at, columns).map(|(u, radius)| {
-                    let mut component = |i: usize| {
-                        let mut c = RowCoefficients::zeros(n);
-                        grad.qd.iter_mut().for_each(|v| *v = 0.0);
-                        for (g, column) in grad.q.iter_mut().zip(columns.iter()) {
-                            *g = column[i];
-                        }
-                        c.add_chain(&point, &grad, 1.0, t_final);
-                        c
-                    };
-                    let coefficients = [component(0), component(1), component(2)];
-                    Box::new(Cone {
-                        u,
-                        radius,
-                        coefficients,
-                    })
-                });
-                path.push(PathRow {
-                    interval: k,
-                    constraint: c,
-                    sigma: point.sigma,
-                    value,
-                    coefficients,
-                    cone,
-                });
-            }
-            // CTCS quadrature.
-            for &(sigma, weight) in &self.quadrature {
-                self.evaluate_into(&iv, sigma, t_final, n, gauss_point);
-                let (point, at) = &mut *gauss_point;
-                capsule_boxes(&self.problem.capsules, at, boxes);
-                for constraint in self
-                    .constraints
-                    .iter()
-                    .filter(|c| c.applies_on(self.problem, k))
-                {
-                    // Only violations count: most capsules are clear by their boxes alone.
-                    if constraint.clearly_satisfied(boxes) {
-                        continue;
-                    }
-                    let g = constraint.value(at);
-                    if g <= 0.0 {
-                        continue;
-                    }
-                    let (delta, coefficients) =
-                        &mut ctcs[constraint.ctcs_group() * l.n_intervals() + k];
-                    // Δ = T r Σ wᵢ max(0, gᵢ)² (dt = T r dσ).
-                    let r = iv.h;
-                    *delta += t_final * r * weight * g * g;
-                    coefficients.r += t_final * weight * g * g;
-                    coefficients.t += r * weight * g * g;
-                    at.update_twists(chain);
-                    constraint.gradient(at, &mut grad);
-                    coefficients.add_chain(point, &grad, t_final * r * weight * 2.0 * g, t_final);
-                }
-            }
+            self.node_rows(k, &ws.samples[0].at, &mut ws.scratch, t_final, &mut nodes);
+            self.path_rows(ws, &iv, k, t_final, &mut path);
+            self.ctcs(ws, &iv, k, t_final, &mut ctcs);
         }
+        // The last node is no interval's first sample.
+        self.last_node(&mut ws.node, z);
+        let last = l.n_nodes - 1;
+        self.node_rows(last, &ws.node, &mut ws.scratch, t_final, &mut nodes);
+        Linearization {
+            defects: self.defects(z, &flows),
+            flows,
+            ctcs,
+            path,
+            nodes,
+            waypoints: self.waypoints(z),
+        }
+    }
+
+    /// The path-row instances of interval k.
+    fn interval_instances(&self, k: usize) -> &[(usize, usize, Option<usize>)] {
+        let start = self.instances.partition_point(|&(i, _, _)| i < k);
+        let end = self.instances.partition_point(|&(i, _, _)| i <= k);
+        &self.instances[start..end]
+    }
+
+    /// The node-row instances of node k.
+    fn node_instances_of(&self, k: usize) -> &[(usize, usize)] {
+        let start = self.node_instances.partition_point(|&(i, _)| i < k);
+        let end = self.node_instances.partition_point(|&(i, _)| i <= k);
+        &self.node_instances[start..end]
+    }
+
+    /// Each interval's flow at σ = 1: its end state and the derivatives.
+    fn flows(&self, z: &[f64]) -> Vec<IntervalPoint> {
+        (0..self.layout.n_intervals())
+            .map(|k| self.interval(z, k).point(1.0))
+            .collect()
+    }
+
+    /// The multiple-shooting defects `x_{k+1} − F(z)`, interval by interval, q then q̇.
+    fn defects(&self, z: &[f64], flows: &[IntervalPoint]) -> Vec<f64> {
+        let l = &self.layout;
+        let n = l.nq;
         let mut defects = Vec::with_capacity(l.n_intervals() * 2 * n);
         for (k, flow) in flows.iter().enumerate() {
             for j in 0..n {
@@ -468,170 +196,37 @@ impl<'a> Discretizer<'a> {
                 defects.push(z[l.w(k + 1, j)] - flow.qd[j]);
             }
         }
-        // The last node is no interval's first sample.
-        let last = l.n_nodes - 1;
-        let x = &z[l.node(last)];
+        defects
+    }
+
+    /// The kinematics of the last node, with their twists, into `at`.
+    fn last_node(&self, at: &mut super::constraints::PointKinematics, z: &[f64]) {
+        let l = &self.layout;
+        let (n, t_final) = (l.nq, z[l.t_final()]);
+        let chain = &self.problem.chain;
+        let x = &z[l.node(l.n_nodes - 1)];
         at.update(chain, &x[..n], x[n..2 * n].iter().map(|w| w / t_final), n);
         at.update_twists(chain);
-        self.push_node_rows(
-            last,
-            at,
-            node_instances,
-            t_final,
-            (&mut grad, columns),
-            &mut nodes,
-        );
-        let waypoints = self
-            .problem
+    }
+
+    /// The end-effector position and its Jacobian at each waypoint's node.
+    fn waypoints(&self, z: &[f64]) -> Vec<WaypointPoint> {
+        let l = &self.layout;
+        let n = l.nq;
+        let chain = &self.problem.chain;
+        self.problem
             .waypoints
             .iter()
             .map(|w| {
                 let q = &z[l.node(w.node)][..n];
-                let frames = crate::kinematics::Frames::new(chain, q);
+                let frames = Frames::new(chain, q);
                 let position = frames.ee.translation.vector;
                 WaypointPoint {
                     position,
                     jacobian: point_jacobian(&frames, n, &position),
                 }
             })
-            .collect();
-        Linearization {
-            flows,
-            defects,
-            ctcs,
-            path,
-            nodes,
-            waypoints,
-        }
-    }
-
-    /// Appends the rows of node k, whose kinematics are `at`, from the leading entries of
-    /// `instances` (node k's); returns the rest.
-    fn push_node_rows<'i>(
-        &self,
-        k: usize,
-        at: &PointKinematics,
-        instances: &'i [(usize, usize)],
-        t_final: f64,
-        (grad, columns): (&mut Gradient, &mut [Vector3<f64>]),
-        rows: &mut Vec<NodeRow>,
-    ) -> &'i [(usize, usize)] {
-        let count = instances.iter().take_while(|&&(node, _)| node == k).count();
-        for &(_, c) in &instances[..count] {
-            let constraint = &self.constraints[c];
-            let value = constraint.value_and_gradient(at, grad);
-            let cone = constraint.cone(at, columns).map(|(u, radius)| {
-                let component = |i: usize| {
-                    let mut c = PerJoint::zeros(columns.len());
-                    for (v, column) in c.iter_mut().zip(columns.iter()) {
-                        *v = column[i];
-                    }
-                    c
-                };
-                Box::new(Cone {
-                    u,
-                    radius,
-                    coefficients: [component(0), component(1), component(2)],
-                })
-            });
-            let mut grad_w = PerJoint::from_slice(&grad.qd);
-            grad_w.iter_mut().for_each(|g| *g /= t_final);
-            rows.push(NodeRow {
-                node: k,
-                constraint: c,
-                value,
-                grad_q: PerJoint::from_slice(&grad.q),
-                grad_w,
-                grad_t: -grad.qd.iter().zip(&at.qd).map(|(g, v)| g * v).sum::<f64>() / t_final,
-                cone,
-            });
-        }
-        &instances[count..]
-    }
-
-    /// The scaled interval point at σ and the kinematics of its physical state (the tests'
-    /// reference; the solver evaluates in place).
-    #[cfg(test)]
-    fn evaluate(
-        &self,
-        iv: &IntervalRef,
-        sigma: f64,
-        t_final: f64,
-    ) -> (IntervalPoint, PointKinematics) {
-        let mut out = unevaluated(self.problem);
-        self.evaluate_into(iv, sigma, t_final, self.layout.nq, &mut out);
-        out.1.update_twists(&self.problem.chain);
-        out
-    }
-
-    /// [`Self::evaluate`] into `out`, with the kinematics of the first `joints` joints only and
-    /// without their twists (see [`PointKinematics::update_twists`]).
-    fn evaluate_into(
-        &self,
-        iv: &IntervalRef,
-        sigma: f64,
-        t_final: f64,
-        joints: usize,
-        out: &mut (IntervalPoint, PointKinematics),
-    ) {
-        let (point, at) = out;
-        iv.point_into(sigma, point);
-        let velocity = point.qd.iter().map(|w| w / t_final);
-        at.update(&self.problem.chain, &point.q, velocity, joints);
-    }
-
-    /// The scan's largest value of `constraint`, refined by the vertex of the parabola through it
-    /// and its neighbours when that is larger still. Constraints with node rows are searched
-    /// between the nodes only, so that the interval's row holds a third place. A refined point
-    /// is evaluated for `constraint` alone (see [`PathConstraint::joints`]) into storage of the
-    /// discretizer: drop it before the next call.
-    fn worst_point<'s>(
-        &'s self,
-        iv: &IntervalRef,
-        constraint: &Constraint,
-        samples: &'s [(IntervalPoint, PointKinematics)],
-        t_final: f64,
-    ) -> (Worst<'s, IntervalPoint>, Worst<'s, PointKinematics>, f64) {
-        // The best sample in range, its value and its neighbours' (into a reused buffer).
-        let (best, b, neighbours) = {
-            let mut values = self.values.borrow_mut();
-            values.clear();
-            values.extend(samples.iter().map(|(_, at)| constraint.value(at)));
-            let range = if constraint.single_joint().is_some() {
-                0..values.len()
-            } else {
-                1..values.len() - 1
-            };
-            let best = range
-                .max_by(|&a, &b| values[a].total_cmp(&values[b]))
-                .unwrap_or(0);
-            let neighbours =
-                (best > 0 && best + 1 < values.len()).then(|| (values[best - 1], values[best + 1]));
-            (best, values[best], neighbours)
-        };
-        if let Some((a, c)) = neighbours {
-            let curvature = a - 2.0 * b + c;
-            if curvature < 0.0 {
-                let offset = 0.5 * (a - c) / curvature;
-                let sigma = (best as f64 + offset.clamp(-1.0, 1.0)) / self.scan as f64;
-                let joints = constraint.joints(self.layout.nq);
-                let v = {
-                    let mut refined = self.refined.borrow_mut();
-                    self.evaluate_into(iv, sigma, t_final, joints, &mut refined);
-                    let v = constraint.value(&refined.1);
-                    if v > b {
-                        refined.1.update_twists(&self.problem.chain);
-                    }
-                    v
-                };
-                if v > b {
-                    let (p, k) = Ref::map_split(self.refined.borrow(), |(p, k)| (p, k));
-                    return (Worst::Refined(p), Worst::Refined(k), v);
-                }
-            }
-        }
-        let (point, at) = &samples[best];
-        (Worst::Sample(point), Worst::Sample(at), b)
+            .collect()
     }
 }
 
@@ -656,7 +251,10 @@ mod tests {
     //! sample staying the argmax), FD of `value` itself must match too, which checks the
     //! envelope property on the real output.
 
+    use super::super::constraints::PointKinematics;
+    use super::scan::Sample;
     use super::*;
+    use nalgebra::Vector3;
 
     /// The initial guess, perturbed by a fixed pseudo-random pattern of a few per cent of each
     /// quantity's scale, so that no derivative is special (no zero velocities, no symmetric
@@ -738,9 +336,10 @@ mod tests {
     fn row_sigmas(disc: &Discretizer, z: &[f64], k: usize) -> Vec<(usize, f64, f64)> {
         let t_final = z[disc.layout.t_final()];
         let iv = disc.interval(z, k);
-        let samples: Vec<(IntervalPoint, PointKinematics)> = (0..=disc.scan)
+        let samples: Vec<Sample> = (0..=disc.scan)
             .map(|i| disc.evaluate(&iv, i as f64 / disc.scan as f64, t_final))
             .collect();
+        let mut ws = disc.workspace();
         disc.instances
             .iter()
             .enumerate()
@@ -749,10 +348,20 @@ mod tests {
                 let constraint = &disc.constraints[c];
                 let (sigma, value) = match sample {
                     None => {
-                        let (p, _, v) = disc.worst_point(&iv, constraint, &samples, t_final);
-                        (p.sigma, v)
+                        let (worst, v) = disc.worst_point(
+                            &iv,
+                            constraint,
+                            &samples,
+                            &mut ws.refined,
+                            &mut ws.values,
+                            t_final,
+                        );
+                        (worst.point.sigma, v)
                     }
-                    Some(i) => (i as f64 / disc.scan as f64, constraint.value(&samples[i].1)),
+                    Some(i) => (
+                        i as f64 / disc.scan as f64,
+                        constraint.value(&samples[i].at),
+                    ),
                 };
                 (row, sigma, value)
             })
@@ -801,7 +410,8 @@ mod tests {
         let nz = l.n_trajectory();
         let n = l.nq;
         let z = perturbed_guess(&problem, &disc);
-        let lin = disc.linearize(&z);
+        let mut ws = disc.workspace();
+        let lin = disc.linearize(&mut ws, &z);
         let at_z = Outputs::of(&lin);
         assert_eq!(lin.path.len(), disc.instances.len());
         assert_eq!(lin.nodes.len(), disc.node_instances.len());
@@ -832,8 +442,8 @@ mod tests {
             zp[i] += h;
             zm[i] -= h;
             let (op, om) = (
-                Outputs::of(&disc.linearize(&zp)),
-                Outputs::of(&disc.linearize(&zm)),
+                Outputs::of(&disc.linearize(&mut ws, &zp)),
+                Outputs::of(&disc.linearize(&mut ws, &zm)),
             );
             jac.push(Outputs::central(&op, &om, h));
             steps.push(h);
@@ -897,7 +507,8 @@ mod tests {
             for &(i, analytic) in &entries {
                 let h = steps[i];
                 let g_at = |zz: &[f64]| {
-                    let (_, at) = disc.evaluate(&disc.interval(zz, k), sigma, zz[l.t_final()]);
+                    let Sample { at, .. } =
+                        disc.evaluate(&disc.interval(zz, k), sigma, zz[l.t_final()]);
                     constraint.value(&at)
                 };
                 let (mut zp, mut zm) = (z.clone(), z.clone());
@@ -909,7 +520,8 @@ mod tests {
             // The cone vector of a length bound, component by component, at the same σ.
             if let Some(cone) = &r.cone {
                 let u_at = |zz: &[f64]| {
-                    let (_, at) = disc.evaluate(&disc.interval(zz, k), sigma, zz[l.t_final()]);
+                    let Sample { at, .. } =
+                        disc.evaluate(&disc.interval(zz, k), sigma, zz[l.t_final()]);
                     let mut columns = vec![Vector3::zeros(); n];
                     constraint.cone(&at, &mut columns).expect("a cone").0
                 };
@@ -1033,28 +645,6 @@ mod tests {
                     });
                 }
             }
-        }
-    }
-}
-
-#[cfg(test)]
-mod per_joint_tests {
-    use super::PerJoint;
-
-    #[test]
-    fn reads_and_writes_like_a_slice_inline_and_on_the_heap() {
-        for n in [0, 3, PerJoint::INLINE, PerJoint::INLINE + 1, 20] {
-            let values: Vec<f64> = (0..n).map(|j| j as f64 - 0.5).collect();
-            let mut v = PerJoint::from_slice(&values);
-            assert_eq!(v.len(), n);
-            assert_eq!(matches!(v, PerJoint::Heap(_)), n > PerJoint::INLINE);
-            assert_eq!(&v[..], &values[..]);
-            v.iter_mut().for_each(|x| *x *= 2.0);
-            assert_eq!(v.iter().sum::<f64>(), 2.0 * values.iter().sum::<f64>());
-            assert_eq!(
-                format!("{v:?}"),
-                format!("{:?}", values.iter().map(|x| 2.0 * x).collect::<Vec<_>>())
-            );
         }
     }
 }
