@@ -339,7 +339,7 @@ fn iterations_without_timings(text: &str) -> Vec<Vec<String>> {
     std::iter::once(text.lines().next().unwrap())
         .chain(lines)
         .map(|l| {
-            // No field of this file is quoted unless the Clarabel status needs it; it never
+            // No field of this file is quoted unless the subproblem status needs it; it never
             // contains a comma, so a plain split is exact.
             let fields: Vec<&str> = l.split(',').collect();
             assert_eq!(fields.len(), header.len(), "{l}");

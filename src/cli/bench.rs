@@ -2,7 +2,7 @@
 //!
 //! Two measurements: the whole `trajopt solve PROBLEM` process, run N times as a child process
 //! (median, min, max wall time), and in-process solves for each grid density, with the median
-//! time per SCP iteration split into discretisation, assembly and Clarabel.
+//! time per SCP iteration split into discretisation, assembly and the conic solver.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -55,7 +55,7 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
     );
     println!();
     println!(
-        "nodes/segment  nodes  iterations  final time s  solve ms  per iteration ms: discretize  assemble  clarabel  total"
+        "nodes/segment  nodes  iterations  final time s  solve ms  per iteration ms: discretize  assemble     conic  total"
     );
     let base_density = density(&problem);
     for &nps in &args.nodes_per_segment {
@@ -73,7 +73,7 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
         let (d, a, c) = (
             per(|r| r.ms_discretize),
             per(|r| r.ms_assemble),
-            per(|r| r.ms_clarabel),
+            per(|r| r.ms_conic),
         );
         println!(
             "{nps:>13}  {:>5}  {:>10}  {:>12.4}  {solve_ms:>8.1}  {d:>28.2}  {a:>8.2}  {c:>8.2}  {:>5.2}   {}",

@@ -158,14 +158,14 @@ pub const ITERATION_COLUMNS: [&str; 15] = [
     "accepted",
     "step_scale",
     "trust_weight",
-    "clarabel_status",
-    "clarabel_iterations",
+    "subproblem_status",
+    "subproblem_iterations",
     "ms_discretize",
     "ms_assemble",
-    "ms_clarabel",
+    "ms_conic",
 ];
 
-/// `iterations.csv`: every [`IterationRecord`] field, `accepted` as 0/1, `clarabel_status` as
+/// `iterations.csv`: every [`IterationRecord`] field, `accepted` as 0/1, `subproblem_status` as
 /// text (quoted only if it needs to be).
 pub fn iterations_csv(records: &[IterationRecord]) -> String {
     let mut out = String::new();
@@ -183,16 +183,16 @@ pub fn iterations_csv(records: &[IterationRecord]) -> String {
             accepted,
             step_scale,
             trust_weight,
-            clarabel_status,
-            clarabel_iterations,
+            subproblem_status,
+            subproblem_iterations,
             ms_discretize,
             ms_assemble,
-            ms_clarabel,
+            ms_conic,
         } = r;
         let mut row = String::new();
         let _ = write!(
             row,
-            "{iteration},{},{},{},{},{},{},{},{},{},{},{clarabel_iterations},{},{},{}",
+            "{iteration},{},{},{},{},{},{},{},{},{},{},{subproblem_iterations},{},{},{}",
             number(*cost),
             number(*trust_step),
             number(*virtual_control),
@@ -202,10 +202,10 @@ pub fn iterations_csv(records: &[IterationRecord]) -> String {
             u8::from(*accepted),
             number(*step_scale),
             number(*trust_weight),
-            text(clarabel_status),
+            text(&subproblem_status.to_string()),
             number(*ms_discretize),
             number(*ms_assemble),
-            number(*ms_clarabel),
+            number(*ms_conic),
         );
         out.push_str(&row);
         out.push('\n');
@@ -216,6 +216,7 @@ pub fn iterations_csv(records: &[IterationRecord]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scp::ConicStatus;
     use crate::verify::{rollout, test_problem};
 
     fn parse(csv: &str) -> (Vec<String>, Vec<Vec<String>>) {
@@ -324,15 +325,15 @@ mod tests {
                 iteration: 0,
                 cost: 1.5,
                 accepted: true,
-                clarabel_status: "Solved".into(),
-                clarabel_iterations: 12,
+                subproblem_status: ConicStatus::Solved,
+                subproblem_iterations: 12,
                 ..Default::default()
             },
             IterationRecord {
                 iteration: 1,
                 cost: 1.25,
                 accepted: false,
-                clarabel_status: "AlmostSolved".into(),
+                subproblem_status: ConicStatus::AlmostSolved,
                 actual_reduction: -0.0,
                 ..Default::default()
             },

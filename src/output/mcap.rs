@@ -72,8 +72,8 @@ pub struct ScpIteration {
     pub accepted: bool,
     pub step_scale: f64,
     pub trust_weight: f64,
-    pub clarabel_status: String,
-    pub clarabel_iterations: u32,
+    pub subproblem_status: String,
+    pub subproblem_iterations: u32,
 }
 
 impl From<&IterationRecord> for ScpIteration {
@@ -89,8 +89,8 @@ impl From<&IterationRecord> for ScpIteration {
             accepted: r.accepted,
             step_scale: r.step_scale,
             trust_weight: r.trust_weight,
-            clarabel_status: r.clarabel_status.clone(),
-            clarabel_iterations: r.clarabel_iterations,
+            subproblem_status: r.subproblem_status.to_string(),
+            subproblem_iterations: r.subproblem_iterations,
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Successive convexification: the penalised-trust-region (PTR) loop with continuous-time
-//! constraint satisfaction (CTCS), convex subproblems solved by Clarabel.
+//! constraint satisfaction (CTCS), convex subproblems solved by a conic solver (`conic/`).
 
+mod conic;
 mod constraints;
 mod correction;
 mod discretize;
@@ -17,6 +18,7 @@ mod trust_region;
 
 use std::time::Instant;
 
+pub use conic::ConicStatus;
 pub use settings::ScpSettings;
 pub use status::{IterationRecord, NodeTrajectory, ScpStatus, Solution};
 
@@ -75,14 +77,14 @@ pub fn solve(
         record.ms_assemble = ms(t);
         let t = Instant::now();
         let step = subproblem.solve(&disc, &z, &lin, &scales, &weights);
-        record.ms_clarabel = ms(t);
-        record.clarabel_status = step.status.clone();
-        record.clarabel_iterations = step.iterations;
-        if !step.solved {
+        record.ms_conic = ms(t);
+        record.subproblem_status = step.status;
+        record.subproblem_iterations = step.iterations;
+        if !step.solved() {
             observe(&record);
             records.push(record);
             status = Some(ScpStatus::SubproblemFailed {
-                clarabel_status: step.status,
+                subproblem_status: step.status,
             });
             break;
         }
@@ -261,7 +263,7 @@ impl Judged<'_> {
     /// is the first doubling if [`Self::candidates`] judged it already. The trust weight that
     /// keeps the model honest also holds the long descent along the limits to steps the
     /// dynamics would allow twice or four times over; a doubled step costs one linearisation,
-    /// where a subproblem costs a few dozen Clarabel iterations.
+    /// where a subproblem costs a few dozen interior-point iterations.
     fn extend(
         &self,
         disc: &Discretizer,

@@ -1,7 +1,7 @@
 //! Sparse matrices from triplets pushed in a deterministic order: the compressed-column
 //! structure is recomputed only when the triplets' coordinates change.
 
-use clarabel::algebra::CscMatrix;
+use super::conic::CscMatrix;
 
 /// Triplets (row, column, value) pushed in a deterministic order.
 #[derive(Default)]
@@ -99,18 +99,18 @@ impl Pattern {
     }
 
     /// The matrix with `t`'s values in this pattern (explicit zeros kept).
-    pub fn matrix(&self, t: &Triplets) -> CscMatrix<f64> {
+    pub fn matrix(&self, t: &Triplets) -> CscMatrix {
         let mut nzval = vec![0.0; self.rowval.len()];
         for (i, &v) in t.vals.iter().enumerate() {
             nzval[self.slot[i]] += v;
         }
-        CscMatrix::new(
-            self.n_rows,
-            self.n_cols,
-            self.colptr.clone(),
-            self.rowval.clone(),
+        CscMatrix {
+            n_rows: self.n_rows,
+            n_cols: self.n_cols,
+            colptr: self.colptr.clone(),
+            rowval: self.rowval.clone(),
             nzval,
-        )
+        }
     }
 }
 

@@ -1,6 +1,8 @@
 //! What the solver returns: a [`Solution`] with its [`ScpStatus`] and one [`IterationRecord`] per
 //! iteration. Non-convergence is a status, not an error.
 
+use super::conic::ConicStatus;
+
 /// How the SCP loop ended.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ScpStatus {
@@ -13,8 +15,8 @@ pub enum ScpStatus {
     Infeasible { violated: String },
     /// The trust region shrank to its limit without an acceptable step.
     TrustRegionCollapsed { violated: String },
-    /// Clarabel could not solve a subproblem.
-    SubproblemFailed { clarabel_status: String },
+    /// The conic solver could not solve a subproblem.
+    SubproblemFailed { subproblem_status: ConicStatus },
 }
 
 impl ScpStatus {
@@ -47,8 +49,8 @@ impl ScpStatus {
                     "no acceptable step even with the tightest trust region; still violated: {violated}"
                 )
             }
-            ScpStatus::SubproblemFailed { clarabel_status } => {
-                format!("Clarabel could not solve the convex subproblem ({clarabel_status})")
+            ScpStatus::SubproblemFailed { subproblem_status } => {
+                format!("the convex subproblem could not be solved ({subproblem_status})")
             }
         }
     }
@@ -75,11 +77,16 @@ pub struct IterationRecord {
     pub step_scale: f64,
     /// Trust-region weight used for this iteration.
     pub trust_weight: f64,
-    pub clarabel_status: String,
-    pub clarabel_iterations: u32,
+    /// How the conic solver ended the subproblem's last solve.
+    pub subproblem_status: ConicStatus,
+    /// The conic solver's iterations, over every solve of the subproblem (screening may add
+    /// rows and solve again).
+    pub subproblem_iterations: u32,
+    /// Wall-clock milliseconds: linearising and judging the candidates, assembling the
+    /// subproblem, and solving it.
     pub ms_discretize: f64,
     pub ms_assemble: f64,
-    pub ms_clarabel: f64,
+    pub ms_conic: f64,
 }
 
 /// The trajectory at the nodes: the solver's answer.

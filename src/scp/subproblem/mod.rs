@@ -1,4 +1,5 @@
-//! The convex subproblem at a reference trajectory z̄, as a sparse SOCP for Clarabel:
+//! The convex subproblem at a reference trajectory z̄, as a sparse SOCP (solved by a
+//! [`super::conic`] backend):
 //!
 //! ```text
 //! minimise  λ_cost T + λ_vb Σ b + w Σ ((z − z̄)/S)²
@@ -30,16 +31,12 @@
 //! involve the joints beyond it; where a CTCS integrand is zero, so is its gradient), so the
 //! sparsity pattern follows the trajectory, in a deterministic row and column order.
 
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
-
 mod rows;
 mod screen;
 mod velocity_cone;
 
 use super::ScpSettings;
+use super::conic::{self, Cone, ConicProblem, ConicSolution, ConicSolver, ConicStatus, CscMatrix};
 use super::constraints::PathConstraint;
 use super::discretize::{Discretizer, Linearization};
 use super::layout::Layout;
@@ -76,10 +73,17 @@ pub struct Step {
     pub buffer: f64,
     /// ‖(z − z̄)/S‖₂.
     pub trust_step: f64,
-    pub status: String,
-    pub solved: bool,
-    /// Clarabel iterations, summed over the solves the screening needed.
+    /// The conic solver's status of the last solve.
+    pub status: ConicStatus,
+    /// The conic solver's iterations, summed over the solves the screening needed.
     pub iterations: u32,
+}
+
+impl Step {
+    /// Whether the subproblem was solved (else `z` is the reference, unchanged).
+    pub fn solved(&self) -> bool {
+        self.status.is_solved()
+    }
 }
 
 /// Builds and solves subproblems of one problem.
@@ -112,8 +116,7 @@ pub struct Subproblem {
     /// Cones of the carried length-bound rows (orientation windows), path rows then node rows.
     n_length_cones: usize,
     n_velocity_cones: usize,
-    max_iterations: u32,
-    tolerance: f64,
+    solver: Box<dyn ConicSolver>,
     epsilon: f64,
     margin: f64,
     /// The fixed starting configuration.
@@ -160,8 +163,7 @@ impl Subproblem {
             n_nonneg: 0,
             n_length_cones: 0,
             n_velocity_cones: 0,
-            max_iterations: settings.clarabel_max_iterations,
-            tolerance: settings.clarabel_tolerance,
+            solver: conic::solver(settings),
             epsilon: settings.ctcs_epsilon,
             margin: settings.margin_distance,
             start: start.to_vec(),
@@ -211,7 +213,6 @@ impl Subproblem {
                     buffer: 0.0,
                     trust_step: 0.0,
                     status: solved.status,
-                    solved: false,
                     iterations,
                 };
             };
@@ -223,8 +224,15 @@ impl Subproblem {
         }
     }
 
-    /// One Clarabel solve of the rows carried now.
-    fn solve_carried(&mut self, z: &[f64], scales: &Scales, weights: &Weights) -> Solved {
+    /// One solve of the rows carried now.
+    fn solve_carried(&mut self, z: &[f64], scales: &Scales, weights: &Weights) -> ConicSolution {
+        let problem = self.conic_problem(z, scales, weights);
+        self.solver.solve(problem)
+    }
+
+    /// The carried rows as a conic problem: the objective ½xᵀPx + cᵀx (the trust region
+    /// w Σ ((z − z̄)/S)² and the linear costs), A and b, and their cones.
+    fn conic_problem(&mut self, z: &[f64], scales: &Scales, weights: &Weights) -> ConicProblem {
         let l = self.layout;
         let n_rows = self.b.len();
         if self.a_pattern.as_ref().is_none_or(|p| !p.matches(&self.a)) {
@@ -232,9 +240,8 @@ impl Subproblem {
         }
         let a = match &self.a_pattern {
             Some(p) => p.matrix(&self.a),
-            None => CscMatrix::zeros((n_rows, self.n_vars)),
+            None => CscMatrix::zeros(n_rows, self.n_vars),
         };
-        // Objective ½xᵀPx + cᵀx: trust region w Σ ((z − z̄)/S)² and the linear costs.
         let mut p_diag = vec![0.0; self.n_vars];
         let mut c = vec![0.0; self.n_vars];
         for (i, &s) in scales.trajectory.iter().enumerate() {
@@ -248,54 +255,23 @@ impl Subproblem {
         for v in c.iter_mut().take(self.sos_base).skip(self.waypoint_base) {
             *v = weights.buffer;
         }
-        let p = diagonal(&p_diag);
-        let mut cones = vec![
-            SupportedConeT::ZeroConeT(self.n_zero),
-            SupportedConeT::NonnegativeConeT(self.n_nonneg),
-        ];
+        let mut cones = vec![Cone::Zero(self.n_zero), Cone::Nonnegative(self.n_nonneg)];
+        let waypoints = self.buffer_base - self.waypoint_base;
+        cones.extend(std::iter::repeat_n(Cone::SecondOrder(4), waypoints));
         cones.extend(std::iter::repeat_n(
-            SupportedConeT::SecondOrderConeT(4),
-            self.buffer_base - self.waypoint_base,
-        ));
-        cones.extend(std::iter::repeat_n(
-            SupportedConeT::SecondOrderConeT(4),
+            Cone::SecondOrder(4),
             self.n_length_cones,
         ));
         cones.extend(std::iter::repeat_n(
-            SupportedConeT::SecondOrderConeT(3),
+            Cone::SecondOrder(3),
             self.n_velocity_cones,
         ));
-        let settings = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .max_iter(self.max_iterations)
-            .presolve_enable(false)
-            .tol_gap_abs(self.tolerance)
-            .tol_gap_rel(self.tolerance)
-            .tol_feas(self.tolerance)
-            // Refinement doubled the time per solve without changing a single SCP step here.
-            .iterative_refinement_enable(false)
-            .build();
-        let failed = |status: &str| Solved {
-            x: None,
-            status: status.to_string(),
-            iterations: 0,
-        };
-        let Ok(settings) = settings else {
-            return failed("bad settings");
-        };
-        let Ok(mut solver) = DefaultSolver::new(&p, &c, &a, &self.b, &cones, settings) else {
-            return failed("rejected data");
-        };
-        solver.solve();
-        let solution = &solver.solution;
-        let solved = matches!(
-            solution.status,
-            SolverStatus::Solved | SolverStatus::AlmostSolved
-        );
-        Solved {
-            x: solved.then(|| solution.x.clone()),
-            status: format!("{:?}", solution.status),
-            iterations: solution.iterations,
+        ConicProblem {
+            p: CscMatrix::diagonal(&p_diag),
+            q: c,
+            a,
+            b: self.b.clone(),
+            cones,
         }
     }
 
@@ -306,7 +282,7 @@ impl Subproblem {
         x: &[f64],
         scales: &Scales,
         weights: &Weights,
-        status: String,
+        status: ConicStatus,
         iterations: u32,
     ) -> Step {
         let l = self.layout;
@@ -330,23 +306,9 @@ impl Subproblem {
             buffer,
             trust_step,
             status,
-            solved: true,
             iterations,
         }
     }
-}
-
-/// One Clarabel solve: the primal solution if it solved.
-struct Solved {
-    x: Option<Vec<f64>>,
-    status: String,
-    iterations: u32,
-}
-
-/// The diagonal P as an upper-triangular CSC matrix.
-fn diagonal(values: &[f64]) -> CscMatrix<f64> {
-    let n = values.len();
-    CscMatrix::new(n, n, (0..=n).collect(), (0..n).collect(), values.to_vec())
 }
 
 #[cfg(test)]
@@ -365,7 +327,7 @@ mod tests {
         trend: Option<&[f64]>,
         threshold: f64,
     ) -> (Step, usize) {
-        // Clarabel's own tolerance, so that screened and full solves agree far below the
+        // The conic solver's own tolerance, so that screened and full solves agree far below the
         // differences a wrongly screened row makes.
         let settings = ScpSettings {
             screen_threshold: threshold,
@@ -385,7 +347,7 @@ mod tests {
         };
         sub.assemble(&disc, z, trend, &lin);
         let step = sub.solve(&disc, z, &lin, &scales, &weights);
-        assert!(step.solved, "{}", step.status);
+        assert!(step.solved(), "{}", step.status);
         (step, sub.b.len())
     }
 
@@ -420,7 +382,7 @@ mod tests {
             for threshold in [settings.screen_threshold, 0.0, -1e9] {
                 let (screened, rows) = step_at(problem, &settings, &z, trend, threshold);
                 assert!(rows < full_rows / 2, "{rows} of {full_rows} rows carried");
-                // In the trust region's units (a = T² τ is in the hundreds). Clarabel's 1e-8 gap
+                // In the trust region's units (a = T² τ is in the hundreds). The solver's 1e-8 gap
                 // leaves directions the trust term barely curves known to ~1e-5; a binding row
                 // left out moves the step by 1e-2 and more (by 1 for the weak motors).
                 let scales = super::super::scales(problem, &disc.layout, &z);
@@ -474,6 +436,6 @@ mod tests {
             "the scramble left defects of only {defect:.2e}"
         );
         let (step, _) = step_at(&problem, &settings, &z, None, settings.screen_threshold);
-        assert!(step.solved, "{}", step.status);
+        assert!(step.solved(), "{}", step.status);
     }
 }

@@ -56,7 +56,7 @@ impl Subproblem {
     pub(super) fn velocity_cone(&mut self, v: VelocityRow, t: usize, buffer: usize, z: &[f64]) {
         let [mut alpha, beta, gamma] = self.velocity_polynomial(v, z);
         alpha.1.push((buffer, 1.0));
-        // s₀ = α + γ + t, s₁ = β − t, s₂ = α − γ − t; Clarabel wants s = rhs − A x.
+        // s₀ = α + γ + t, s₁ = β − t, s₂ = α − γ − t; the rows are s = rhs − A x.
         let combine = |parts: &[(&AffineTerm, f64)], t_coef: f64| {
             let constant: f64 = parts.iter().map(|(p, w)| p.0 * w).sum();
             let mut cols: Vec<(usize, f64)> = vec![(t, -t_coef)];
