@@ -1,6 +1,16 @@
 //! Successive convexification: the penalised-trust-region (PTR) loop with continuous-time
 //! constraint satisfaction (CTCS), convex subproblems solved by a conic solver (`conic/`).
+//!
+//! From the initial guess (`init.rs`), each iteration ([`Ptr::iteration`]):
+//! 1. convexifies at the reference z: its linearisation (`discretize/`, path constraints from
+//!    `constraints/`) becomes the convex subproblem (`subproblem/`), screened and solved;
+//! 2. judges the step on the nonlinear problem: the candidate is corrected, linearised and
+//!    valued by the exact-penalty merit (`candidate.rs`, `merit.rs`), the trust region accepts
+//!    or rejects it (`trust_region.rs`), and an accepted, well-predicted step is extended;
+//! 3. stops when z is stationary and feasible; stationary but infeasible, it weighs the
+//!    violations ten times more, up to a limit.
 
+mod candidate;
 mod conic;
 mod constraints;
 mod correction;
@@ -9,6 +19,7 @@ mod init;
 mod interval;
 mod joint_vec;
 mod layout;
+mod merit;
 mod quadrature;
 mod settings;
 mod sparse;
@@ -22,10 +33,11 @@ pub use conic::ConicStatus;
 pub use settings::ScpSettings;
 pub use status::{IterationRecord, NodeTrajectory, ScpStatus, Solution};
 
-use constraints::PathConstraint;
+use candidate::Judge;
 use discretize::{Discretizer, Linearization, Workspace};
+use init::InitialGuess;
 use layout::Layout;
-use subproblem::{Scales, Subproblem, Weights};
+use subproblem::{Scales, Step, Subproblem, Weights};
 use trust_region::Verdict;
 
 use crate::problem::Problem;
@@ -42,67 +54,144 @@ pub fn solve(
 ) -> Solution {
     let clock = Instant::now();
     let disc = Discretizer::new(problem, settings);
-    let mut ws = disc.workspace();
-    // A second workspace judges a doubled step on another processor while the first judges the
-    // step itself.
-    let mut spare =
-        (settings.step_doublings > 0 && crate::parallel::threads() > 1).then(|| disc.workspace());
-    let layout = disc.layout;
-    let guess = init::initial_guess(problem, &layout);
+    let guess = init::initial_guess(problem, &disc.layout);
     let ms_initial_guess = ms(clock);
-    let inv_inertia: Vec<f64> = problem.inertia.iter().map(|i| 1.0 / i).collect();
-    let mut subproblem = Subproblem::new(&disc, settings, &guess.start);
-    let mut weights = Weights {
-        cost: settings.lam_cost,
-        virtual_control: settings.lam_vc,
-        buffer: settings.lam_vb,
-        trust: settings.trust_weight,
-    };
-    let mut z = guess.z;
-    let mut lin = disc.linearize(&mut ws, &z);
+    let mut ptr = Ptr::new(&disc, settings, guess);
     let mut records = Vec::new();
-    // The step expected next, for the screening to look ahead along.
-    let mut trend: Option<Vec<f64>> = None;
     let mut status = None;
     for iteration in 1..=settings.max_iterations {
+        let (record, ended) = ptr.iteration(iteration);
+        observe(&record);
+        records.push(record);
+        if ended.is_some() {
+            status = ended;
+            break;
+        }
+    }
+    let status = status.unwrap_or_else(|| ScpStatus::IterationLimit {
+        violated: ptr.violated(),
+    });
+    Solution {
+        status,
+        nodes: node_trajectory(&disc.layout, &ptr.z),
+        iterations: records,
+        ms_initial_guess,
+    }
+}
+
+/// The state of the PTR loop: the reference trajectory z with its linearisation, the weights,
+/// and what the next iteration reuses.
+struct Ptr<'a> {
+    disc: &'a Discretizer<'a>,
+    settings: &'a ScpSettings,
+    subproblem: Subproblem,
+    weights: Weights,
+    z: Vec<f64>,
+    lin: Linearization,
+    /// Where linearisations evaluate their points, and a second workspace that judges a
+    /// doubled step on another processor while the first judges the step itself.
+    ws: Workspace,
+    spare: Option<Workspace>,
+    /// The step expected next, for the screening to look ahead along.
+    trend: Option<Vec<f64>>,
+    inv_inertia: Vec<f64>,
+}
+
+impl<'a> Ptr<'a> {
+    fn new(disc: &'a Discretizer<'a>, settings: &'a ScpSettings, guess: InitialGuess) -> Self {
+        let problem = disc.problem;
+        let mut ws = disc.workspace();
+        let spare = (settings.step_doublings > 0 && crate::parallel::threads() > 1)
+            .then(|| disc.workspace());
+        let lin = disc.linearize(&mut ws, &guess.z);
+        Ptr {
+            disc,
+            settings,
+            subproblem: Subproblem::new(disc, settings, &guess.start),
+            weights: Weights::initial(settings),
+            z: guess.z,
+            lin,
+            ws,
+            spare,
+            trend: None,
+            inv_inertia: problem.inertia.iter().map(|i| 1.0 / i).collect(),
+        }
+    }
+
+    /// One iteration: convexify at z and solve the subproblem, judge its step on the nonlinear
+    /// problem and take it or not, then decide whether to stop. Returns the iteration's record
+    /// and, if the loop ends here, how.
+    fn iteration(&mut self, iteration: usize) -> (IterationRecord, Option<ScpStatus>) {
         let mut record = IterationRecord {
             iteration,
-            trust_weight: weights.trust,
+            trust_weight: self.weights.trust,
             ..Default::default()
         };
-        let scales = scales(problem, &layout, &z);
-        let merit = self::merit(&disc, &subproblem, &lin, &z, &scales, &weights);
+        let scales = merit::scales(self.disc.problem, &self.disc.layout, &self.z);
+        let step = self.solve_subproblem(&scales, &mut record);
+        if !step.solved() {
+            let status = ScpStatus::SubproblemFailed {
+                subproblem_status: step.status,
+            };
+            return (record, Some(status));
+        }
+        let (verdict, stationary, next_trust) = self.judge_step(&step, &scales, &mut record);
+        let ended = self.ended(verdict, stationary);
+        self.weights.trust = next_trust;
+        (record, ended)
+    }
+
+    /// The subproblem at z, screened, assembled and solved.
+    fn solve_subproblem(&mut self, scales: &Scales, record: &mut IterationRecord) -> Step {
         let t = Instant::now();
-        subproblem.assemble(&disc, &z, trend.as_deref(), &lin);
+        let (disc, z) = (self.disc, &self.z);
+        self.subproblem
+            .assemble(disc, z, self.trend.as_deref(), &self.lin);
         record.ms_assemble = ms(t);
         let t = Instant::now();
-        let step = subproblem.solve(&disc, &z, &lin, &scales, &weights);
+        let step = self
+            .subproblem
+            .solve(disc, z, &self.lin, scales, &self.weights);
         record.ms_conic = ms(t);
         record.subproblem_status = step.status;
         record.subproblem_iterations = step.iterations;
-        if !step.solved() {
-            observe(&record);
-            records.push(record);
-            status = Some(ScpStatus::SubproblemFailed {
-                subproblem_status: step.status,
-            });
-            break;
-        }
+        step
+    }
+
+    /// Judges the step on the nonlinear problem (its merit against the model's) and takes it if
+    /// accepted, extended while it keeps paying off; returns the trust region's verdict, whether
+    /// z is stationary for the penalised problem, and the next trust weight.
+    fn judge_step(
+        &mut self,
+        step: &Step,
+        scales: &Scales,
+        record: &mut IterationRecord,
+    ) -> (Verdict, bool, f64) {
+        let (disc, settings) = (self.disc, self.settings);
+        let merit = merit::merit(
+            disc,
+            &self.subproblem,
+            &self.lin,
+            &self.z,
+            scales,
+            &self.weights,
+        );
         let t = Instant::now();
-        let judged = Judged {
-            sub: &subproblem,
-            scales: &scales,
-            weights: &weights,
+        let judge = Judge {
+            sub: &self.subproblem,
+            scales,
+            weights: &self.weights,
             settings,
-            inv_inertia: &inv_inertia,
+            inv_inertia: &self.inv_inertia,
         };
-        let (candidate, doubled) = judged.candidates(&disc, (&mut ws, spare.as_mut()), &z, &step.z);
+        let workspaces = (&mut self.ws, self.spare.as_mut());
+        let (candidate, doubled) = judge.candidates(disc, workspaces, &self.z, &step.z);
         record.ms_discretize = ms(t);
         let predicted = merit - step.model_merit;
         let actual = merit - candidate.merit;
-        record.cost = total_time(&layout, &candidate.z);
+        record.cost = total_time(&disc.layout, &candidate.z);
         record.trust_step = step.trust_step;
-        record.virtual_control = step_defect(&disc, &step.z, &scales);
+        record.virtual_control = merit::step_defect(disc, &step.z, scales);
         record.buffer = step.buffer;
         record.predicted_reduction = predicted;
         record.actual_reduction = actual;
@@ -110,187 +199,74 @@ pub fn solve(
         // Stationary for the penalised problem: done if feasible, else weigh violations more.
         let stationary = predicted.abs() <= settings.tol_reduction * merit.abs().max(1.0);
         let (verdict, mut next_trust) =
-            trust_region::judge(settings, predicted, actual, weights.trust);
+            trust_region::judge(settings, predicted, actual, self.weights.trust);
         record.accepted = verdict == Verdict::Accept;
         if record.accepted {
             let mut taken = candidate;
             if actual > settings.rho[1] * predicted {
                 let t = Instant::now();
-                record.step_scale = judged.extend(&disc, &mut ws, &z, &step.z, &mut taken, doubled);
+                record.step_scale =
+                    judge.extend(disc, &mut self.ws, &self.z, &step.z, &mut taken, doubled);
                 record.ms_discretize += ms(t);
                 // A step that held up at s times its length was s times too short, and the
                 // trust term's step goes as 1/weight.
                 next_trust = (next_trust / record.step_scale).max(settings.trust_weight_bounds[0]);
-                record.cost = total_time(&layout, &taken.z);
+                record.cost = total_time(&disc.layout, &taken.z);
             }
             // The next step, expected as long as the subproblem's step at the next weight:
             // the one taken, times the weight it was solved at over the next.
-            let growth = weights.trust / (next_trust * record.step_scale);
-            trend = Some(
-                (taken.z.iter().zip(&z))
+            let growth = self.weights.trust / (next_trust * record.step_scale);
+            self.trend = Some(
+                (taken.z.iter().zip(&self.z))
                     .map(|(a, b)| growth * (a - b))
                     .collect(),
             );
-            z = taken.z;
-            lin = taken.lin;
+            self.z = taken.z;
+            self.lin = taken.lin;
         }
-        observe(&record);
-        records.push(record);
-        let violation = violations(&disc, &subproblem, &lin, &z, settings);
+        (verdict, stationary, next_trust)
+    }
+
+    /// How the loop ends after an iteration, if it does: converged when stationary and
+    /// feasible; when stationary but infeasible, the penalty weights grow tenfold, up to their
+    /// limit; a rejected step at the tightest trust region ends it too.
+    fn ended(&mut self, verdict: Verdict, stationary: bool) -> Option<ScpStatus> {
+        let settings = self.settings;
+        let violation = self.violation();
         if stationary {
             match violation {
-                None => {
-                    status = Some(ScpStatus::Converged);
-                    break;
+                None => Some(ScpStatus::Converged),
+                Some(_) if self.weights.buffer < settings.lam_vb * PENALTY_GROWTH_LIMIT => {
+                    self.weights.virtual_control *= 10.0;
+                    self.weights.buffer *= 10.0;
+                    None
                 }
-                Some(_) if weights.buffer < settings.lam_vb * PENALTY_GROWTH_LIMIT => {
-                    weights.virtual_control *= 10.0;
-                    weights.buffer *= 10.0;
-                }
-                Some(violated) => {
-                    status = Some(ScpStatus::Infeasible { violated });
-                    break;
-                }
+                Some(violated) => Some(ScpStatus::Infeasible { violated }),
             }
-        } else if verdict == Verdict::Reject && weights.trust >= settings.trust_weight_bounds[1] {
-            status = Some(ScpStatus::TrustRegionCollapsed {
-                violated: violation
-                    .unwrap_or_else(|| "nothing (feasible, but not stationary)".into()),
-            });
-            break;
+        } else if verdict == Verdict::Reject
+            && self.weights.trust >= settings.trust_weight_bounds[1]
+        {
+            let violated = violation.unwrap_or_else(|| NOTHING_VIOLATED.into());
+            Some(ScpStatus::TrustRegionCollapsed { violated })
+        } else {
+            None
         }
-        weights.trust = next_trust;
     }
-    let status = status.unwrap_or_else(|| ScpStatus::IterationLimit {
-        violated: violations(&disc, &subproblem, &lin, &z, settings)
-            .unwrap_or_else(|| "nothing (feasible, but not stationary)".into()),
-    });
-    Solution {
-        status,
-        nodes: node_trajectory(&layout, &z),
-        iterations: records,
-        ms_initial_guess,
+
+    /// The worst violation at z, if any.
+    fn violation(&self) -> Option<String> {
+        let (disc, sub) = (self.disc, &self.subproblem);
+        merit::violations(disc, sub, &self.lin, &self.z, self.settings)
+    }
+
+    /// What is still violated at z, for a status.
+    fn violated(&self) -> String {
+        self.violation().unwrap_or_else(|| NOTHING_VIOLATED.into())
     }
 }
 
-/// A judged candidate: corrected, linearised, with its merit.
-struct Candidate {
-    z: Vec<f64>,
-    lin: Linearization,
-    merit: f64,
-}
-
-/// What judging candidates of one iteration needs.
-struct Judged<'a> {
-    sub: &'a Subproblem,
-    scales: &'a Scales,
-    weights: &'a Weights,
-    settings: &'a ScpSettings,
-    inv_inertia: &'a [f64],
-}
-
-impl Judged<'_> {
-    /// The trajectory `z` after the second-order correction, with its merit.
-    fn candidate(&self, disc: &Discretizer, ws: &mut Workspace, mut z: Vec<f64>) -> Candidate {
-        let problem = disc.problem;
-        if self.settings.second_order_correction {
-            correction::make_consistent(
-                &disc.layout,
-                &mut z,
-                self.inv_inertia,
-                &problem.limits.tau_max,
-            );
-            let layout = &disc.layout;
-            let [h_min, h_max] = problem.interval_bounds();
-            let longest = (0..layout.n_intervals())
-                .map(|k| z[layout.r(k)])
-                .fold(0.0, f64::max);
-            correction::slow_down_to_limits(
-                layout,
-                &mut z,
-                self.inv_inertia,
-                &problem.limits.qd_max,
-                h_min,
-                problem.time.max_duration.min(h_max / longest),
-            );
-        }
-        let lin = disc.linearize(ws, &z);
-        let merit = self::merit(disc, self.sub, &lin, &z, self.scales, self.weights);
-        Candidate { z, lin, merit }
-    }
-
-    /// The step from `z` to `end` scaled by `scale`, judged; `None` if it would make an
-    /// interval's duration non-positive.
-    fn trial(
-        &self,
-        disc: &Discretizer,
-        ws: &mut Workspace,
-        z: &[f64],
-        end: &[f64],
-        scale: f64,
-    ) -> Option<Candidate> {
-        let layout = &disc.layout;
-        let trial: Vec<f64> = (z.iter().zip(end))
-            .map(|(a, b)| a + scale * (b - a))
-            .collect();
-        if (0..layout.n_intervals()).any(|k| trial[layout.r(k)] <= 0.0) {
-            return None;
-        }
-        Some(self.candidate(disc, ws, trial))
-    }
-
-    /// The step to `end` judged, and, given a spare workspace, the doubled step judged on
-    /// another thread meanwhile (most accepted steps try it next: see [`Self::extend`]).
-    fn candidates(
-        &self,
-        disc: &Discretizer,
-        (ws, spare): (&mut Workspace, Option<&mut Workspace>),
-        z: &[f64],
-        end: &[f64],
-    ) -> (Candidate, Option<Candidate>) {
-        let Some(spare) = spare else {
-            return (self.candidate(disc, ws, end.to_vec()), None);
-        };
-        std::thread::scope(|scope| {
-            let doubled = scope.spawn(move || self.trial(disc, spare, z, end, 2.0));
-            let candidate = self.candidate(disc, ws, end.to_vec());
-            (candidate, doubled.join().unwrap_or(None))
-        })
-    }
-
-    /// Doubles an accepted, well-predicted step from `z` to `end` while the merit keeps
-    /// falling, at most `step_doublings` times, and returns the scale taken (1: none); `doubled`
-    /// is the first doubling if [`Self::candidates`] judged it already. The trust weight that
-    /// keeps the model honest also holds the long descent along the limits to steps the
-    /// dynamics would allow twice or four times over; a doubled step costs one linearisation,
-    /// where a subproblem costs a few dozen interior-point iterations.
-    fn extend(
-        &self,
-        disc: &Discretizer,
-        ws: &mut Workspace,
-        z: &[f64],
-        end: &[f64],
-        taken: &mut Candidate,
-        mut doubled: Option<Candidate>,
-    ) -> f64 {
-        let mut scale = 1.0;
-        for _ in 0..self.settings.step_doublings {
-            let trial = match doubled.take() {
-                Some(trial) => trial,
-                None => match self.trial(disc, ws, z, end, 2.0 * scale) {
-                    Some(trial) => trial,
-                    None => break,
-                },
-            };
-            if trial.merit >= taken.merit {
-                break;
-            }
-            *taken = trial;
-            scale *= 2.0;
-        }
-        scale
-    }
-}
+/// What an unconverged status names when z is feasible.
+const NOTHING_VIOLATED: &str = "nothing (feasible, but not stationary)";
 
 fn ms(since: Instant) -> f64 {
     since.elapsed().as_secs_f64() * 1e3
@@ -298,162 +274,6 @@ fn ms(since: Instant) -> f64 {
 
 fn total_time(layout: &Layout, z: &[f64]) -> f64 {
     z[layout.t_final()]
-}
-
-/// Scales of the trust region and of the dynamics defects at the reference z: half the joint
-/// range, the velocity and torque limits in scaled units (T̄ q̇_max, T̄² τ_max), and the
-/// reference's own time fractions and final time (relative trust region: the linearisation
-/// error in r grows with δr/r).
-fn scales(problem: &Problem, layout: &Layout, z: &[f64]) -> Scales {
-    let n = layout.nq;
-    let limits = &problem.limits;
-    let t_final = z[layout.t_final()];
-    let range = |j: usize| (0.5 * (limits.q_max[j] - limits.q_min[j])).max(1e-3);
-    let mut trajectory = vec![0.0; layout.n_trajectory()];
-    for k in 0..layout.n_nodes {
-        for j in 0..n {
-            trajectory[layout.q(k, j)] = range(j);
-            trajectory[layout.w(k, j)] = limits.qd_max[j] * t_final;
-            trajectory[layout.a(k, j)] = limits.tau_max[j] * t_final * t_final;
-        }
-    }
-    for k in 0..layout.n_intervals() {
-        trajectory[layout.r(k)] = z[layout.r(k)];
-    }
-    trajectory[layout.t_final()] = t_final;
-    let mut state: Vec<f64> = (0..n).map(range).collect();
-    state.extend(limits.qd_max.iter().map(|v| v * t_final));
-    Scales { trajectory, state }
-}
-
-/// The virtual control the subproblem's step would need: the L1 norm of its scaled defects on
-/// the exact dynamics (the subproblem holds only their linearisation in r).
-fn step_defect(disc: &Discretizer, z: &[f64], scales: &Scales) -> f64 {
-    let layout = &disc.layout;
-    let n = layout.nq;
-    let mut total = 0.0;
-    for k in 0..layout.n_intervals() {
-        let end = disc.interval(z, k).point(1.0);
-        for j in 0..n {
-            total += (z[layout.q(k + 1, j)] - end.q[j]).abs() / scales.state[j]
-                + (z[layout.w(k + 1, j)] - end.qd[j]).abs() / scales.state[n + j];
-        }
-    }
-    total
-}
-
-/// The exact-penalty merit Φ = λ_cost t_f + λ_vc Σ |defect|/S + λ_vb Σ max(0, g).
-fn merit(
-    disc: &Discretizer,
-    sub: &Subproblem,
-    lin: &Linearization,
-    z: &[f64],
-    scales: &Scales,
-    w: &Weights,
-) -> f64 {
-    let ns = 2 * disc.layout.nq;
-    let defects: f64 = lin
-        .defects
-        .iter()
-        .enumerate()
-        .map(|(i, d)| d.abs() / scales.state[i % ns])
-        .sum();
-    let path: f64 = lin.path_violation()
-        + lin
-            .ctcs
-            .iter()
-            .map(|(delta, _)| (delta - sub.ctcs_epsilon()).max(0.0))
-            .sum::<f64>();
-    let waypoints: f64 = waypoint_excess(disc, sub, lin)
-        .iter()
-        .map(|e| e.max(0.0))
-        .sum();
-    w.cost * total_time(&disc.layout, z)
-        + w.virtual_control * defects
-        + w.buffer * (path + waypoints)
-}
-
-/// Distance beyond the solver's target radius, per waypoint (≤ 0 inside).
-fn waypoint_excess(disc: &Discretizer, sub: &Subproblem, lin: &Linearization) -> Vec<f64> {
-    disc.problem
-        .waypoints
-        .iter()
-        .zip(&lin.waypoints)
-        .map(|(w, at)| (at.position - w.position).norm() - sub.waypoint_target(w.tolerance))
-        .collect()
-}
-
-/// `None` if z is feasible to tolerance, else a description of the worst violation.
-fn violations(
-    disc: &Discretizer,
-    sub: &Subproblem,
-    lin: &Linearization,
-    z: &[f64],
-    s: &ScpSettings,
-) -> Option<String> {
-    let layout = &disc.layout;
-    let mut worst: Option<(f64, String)> = None;
-    let mut note = |amount: f64, what: String| {
-        if worst.as_ref().is_none_or(|(a, _)| amount > *a) {
-            worst = Some((amount, what));
-        }
-    };
-    let ns = 2 * layout.nq;
-    for (i, d) in lin.defects.iter().enumerate() {
-        let component = i % ns;
-        let scale = if component < layout.nq {
-            0.5 * (disc.problem.limits.q_max[component] - disc.problem.limits.q_min[component])
-        } else {
-            disc.problem.limits.qd_max[component - layout.nq] * z[layout.t_final()]
-        };
-        if d.abs() / scale > s.tol_defect {
-            note(
-                d.abs() / scale / s.tol_defect,
-                format!("dynamics on interval {} (defect {:.2e})", i / ns, d.abs()),
-            );
-        }
-    }
-    for row in &lin.path {
-        if row.value > s.tol_constraint {
-            let what = disc.constraints[row.constraint].describe(disc.problem);
-            note(
-                row.value / s.tol_constraint,
-                format!(
-                    "{what} at t = {:.3} s (by {:.3e})",
-                    z[layout.t_final()]
-                        * ((0..row.interval).map(|k| z[layout.r(k)]).sum::<f64>()
-                            + row.sigma * z[layout.r(row.interval)]),
-                    row.value
-                ),
-            );
-        }
-    }
-    for row in &lin.nodes {
-        if row.value > s.tol_constraint {
-            let what = disc.constraints[row.constraint].describe(disc.problem);
-            note(
-                row.value / s.tol_constraint,
-                format!("{what} at node {} (by {:.3e})", row.node, row.value),
-            );
-        }
-    }
-    for (w, excess) in disc
-        .problem
-        .waypoints
-        .iter()
-        .zip(waypoint_excess(disc, sub, lin))
-    {
-        if excess > s.tol_constraint {
-            note(
-                excess / s.tol_constraint,
-                format!(
-                    "waypoint '{}' at node {} (missed by {:.3e} m)",
-                    w.name, w.node, excess
-                ),
-            );
-        }
-    }
-    worst.map(|(_, what)| what)
 }
 
 /// The physical node trajectory: q̇ = w / T, τ = a / T², h = T r.
@@ -494,38 +314,4 @@ fn reference_problem() -> (Problem, ScpSettings) {
         "/problems/fr3v2_pick_place.toml"
     )))
     .unwrap_or_else(|e| panic!("{e}"))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The step's virtual control (iterations.csv) is the L1 norm of the defects the
-    /// linearisation reports, each in its state component's scale.
-    #[test]
-    fn step_defect_is_the_scaled_l1_norm_of_the_defects() {
-        let (problem, settings) = reference_problem();
-        let disc = Discretizer::new(&problem, &settings);
-        let l = disc.layout;
-        let mut z = init::initial_guess(&problem, &l).z;
-        // Break the dynamics everywhere: shift every node's w and a by different amounts.
-        for k in 0..l.n_nodes {
-            for j in 0..l.nq {
-                z[l.w(k, j)] += 0.01 * (k + j) as f64;
-                z[l.a(k, j)] -= 0.3 * (k * j) as f64;
-            }
-        }
-        let scales = scales(&problem, &l, &z);
-        let lin = disc.linearize(&mut disc.workspace(), &z);
-        let ns = 2 * l.nq;
-        let from_flow: f64 = (lin.defects.iter().enumerate())
-            .map(|(i, d)| d.abs() / scales.state[i % ns])
-            .sum();
-        let reported = step_defect(&disc, &z, &scales);
-        assert!(from_flow > 1e-2, "the fixture must break the dynamics");
-        assert!(
-            (reported - from_flow).abs() < 1e-12 * from_flow,
-            "{reported} vs {from_flow}"
-        );
-    }
 }

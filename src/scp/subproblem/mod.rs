@@ -53,6 +53,18 @@ pub struct Weights {
     pub trust: f64,
 }
 
+impl Weights {
+    /// The weights of the first iteration.
+    pub fn initial(settings: &ScpSettings) -> Self {
+        Weights {
+            cost: settings.lam_cost,
+            virtual_control: settings.lam_vc,
+            buffer: settings.lam_vb,
+            trust: settings.trust_weight,
+        }
+    }
+}
+
 /// Scales that make the solver's quantities comparable: trust-region steps and dynamics defects
 /// are measured in units of these.
 #[derive(Clone, Debug)]
@@ -338,13 +350,8 @@ mod tests {
         let lin = disc.linearize(&mut disc.workspace(), z);
         let start: Vec<f64> = z[disc.layout.node(0)][..disc.layout.nq].to_vec();
         let mut sub = Subproblem::new(&disc, &settings, &start);
-        let scales = super::super::scales(problem, &disc.layout, z);
-        let weights = Weights {
-            cost: settings.lam_cost,
-            virtual_control: settings.lam_vc,
-            buffer: settings.lam_vb,
-            trust: settings.trust_weight,
-        };
+        let scales = super::super::merit::scales(problem, &disc.layout, z);
+        let weights = Weights::initial(&settings);
         sub.assemble(&disc, z, trend, &lin);
         let step = sub.solve(&disc, z, &lin, &scales, &weights);
         assert!(step.solved(), "{}", step.status);
@@ -385,7 +392,7 @@ mod tests {
                 // In the trust region's units (a = T² τ is in the hundreds). The solver's 1e-8 gap
                 // leaves directions the trust term barely curves known to ~1e-5; a binding row
                 // left out moves the step by 1e-2 and more (by 1 for the weak motors).
-                let scales = super::super::scales(problem, &disc.layout, &z);
+                let scales = super::super::merit::scales(problem, &disc.layout, &z);
                 let worst = (screened.z.iter().zip(&full.z).zip(&scales.trajectory))
                     .map(|((a, b), s)| (a - b).abs() / s.max(1.0))
                     .fold(0.0, f64::max);
