@@ -1,25 +1,51 @@
 //! Helpers shared by the unit tests: one central-difference routine for every derivative test
-//! (as Pinocchio's `finite-differences.cpp`), and one way to compare an analytic value with it.
+//! (as Pinocchio's `finite-differences.cpp`) — a Jacobian, a derivative, a partial derivative,
+//! and the perturbed points themselves for tests that need more than values there — and one way
+//! to compare an analytic value with it.
 
 use nalgebra::DMatrix;
 
+/// The central-difference step for an entry of size `x`: `step · max(|x|, 1)`, relative to the
+/// entry's size.
+pub fn step_for(x: f64, step: f64) -> f64 {
+    step * x.abs().max(1.0)
+}
+
+/// The pairs of points a central difference in each coordinate of `x` evaluates, for tests that
+/// look at more than the function's values there: `(j, h_j, x + h_j e_j, x − h_j e_j)` with
+/// `h_j` from [`step_for`].
+pub fn perturbations(
+    x: &[f64],
+    step: f64,
+) -> impl Iterator<Item = (usize, f64, Vec<f64>, Vec<f64>)> {
+    (0..x.len()).map(move |j| {
+        let h = step_for(x[j], step);
+        let (mut plus, mut minus) = (x.to_vec(), x.to_vec());
+        plus[j] += h;
+        minus[j] -= h;
+        (j, h, plus, minus)
+    })
+}
+
+/// `(plus − minus) / 2h`, entry by entry: the central difference of values at `x ± h e_j`.
+pub fn central(plus: &[f64], minus: &[f64], h: f64) -> Vec<f64> {
+    assert_eq!(plus.len(), minus.len(), "f changed its output length");
+    plus.iter()
+        .zip(minus)
+        .map(|(p, m)| (p - m) / (2.0 * h))
+        .collect()
+}
+
 /// Central-difference Jacobian of `f` at `x`: entry (i, j) ≈ ∂f_i/∂x_j, from
-/// `(f(x + h_j e_j) − f(x − h_j e_j)) / 2h_j` with the step `h_j = step · max(|x_j|, 1)`
-/// relative to the entry's size.
+/// `(f(x + h_j e_j) − f(x − h_j e_j)) / 2h_j` (see [`perturbations`]).
 pub fn jacobian(mut f: impl FnMut(&[f64]) -> Vec<f64>, x: &[f64], step: f64) -> DMatrix<f64> {
     let m = f(x).len();
     let mut out = DMatrix::zeros(m, x.len());
-    let mut xp = x.to_vec();
-    for j in 0..x.len() {
-        let h = step * x[j].abs().max(1.0);
-        xp[j] = x[j] + h;
-        let plus = f(&xp);
-        xp[j] = x[j] - h;
-        let minus = f(&xp);
-        xp[j] = x[j];
-        assert_eq!(plus.len(), m, "f changed its output length");
-        for i in 0..m {
-            out[(i, j)] = (plus[i] - minus[i]) / (2.0 * h);
+    for (j, h, plus, minus) in perturbations(x, step) {
+        let column = central(&f(&plus), &f(&minus), h);
+        assert_eq!(column.len(), m, "f changed its output length");
+        for (i, v) in column.into_iter().enumerate() {
+            out[(i, j)] = v;
         }
     }
     out
@@ -27,8 +53,21 @@ pub fn jacobian(mut f: impl FnMut(&[f64]) -> Vec<f64>, x: &[f64], step: f64) -> 
 
 /// Central-difference derivative of a scalar function of one variable.
 pub fn derivative(mut f: impl FnMut(f64) -> f64, x: f64, step: f64) -> f64 {
-    let h = step * x.abs().max(1.0);
+    let h = step_for(x, step);
     (f(x + h) - f(x - h)) / (2.0 * h)
+}
+
+/// Central-difference partial derivative ∂f/∂x_j of a scalar function of a vector.
+pub fn partial(mut f: impl FnMut(&[f64]) -> f64, x: &[f64], j: usize, step: f64) -> f64 {
+    let mut at = x.to_vec();
+    derivative(
+        |v| {
+            at[j] = v;
+            f(&at)
+        },
+        x[j],
+        step,
+    )
 }
 
 /// Asserts `|analytic − fd| ≤ rtol · max(|analytic|, |fd|) + atol`, naming `what` on failure.
@@ -80,6 +119,24 @@ mod tests {
             0.0,
             || "exp".into(),
         );
+    }
+
+    #[test]
+    fn partials_and_perturbations_agree_with_the_jacobian() {
+        let f = |v: &[f64]| v[0] * v[1].exp() + v[2] * v[2];
+        let x = [0.7, -1.2, 3.0];
+        let j = jacobian(|v| vec![f(v)], &x, 1e-6);
+        for k in 0..3 {
+            assert_eq!(partial(f, &x, k, 1e-6), j[(0, k)]);
+        }
+        let exact = [x[1].exp(), x[0] * x[1].exp(), 2.0 * x[2]];
+        for (k, h, plus, minus) in perturbations(&x, 1e-6) {
+            assert_eq!(h, step_for(x[k], 1e-6));
+            assert_eq!((plus[k], minus[k]), (x[k] + h, x[k] - h));
+            assert!((0..3).all(|i| i == k || (plus[i], minus[i]) == (x[i], x[i])));
+            let fd = central(&[f(&plus)], &[f(&minus)], h)[0];
+            assert_close(exact[k], fd, 1e-8, 1e-8, || format!("∂f/∂x{k}"));
+        }
     }
 
     #[test]

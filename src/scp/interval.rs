@@ -97,6 +97,8 @@ impl IntervalRef<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing;
+    use nalgebra::DMatrix;
 
     /// q₀, q̇₀, τ₀, τ₁, I⁻¹ of a two-joint interval.
     fn reference() -> [Vec<f64>; 5] {
@@ -142,52 +144,55 @@ mod tests {
         }
     }
 
+    /// The full Jacobian of (q(σ), q̇(σ)) with respect to (q₀, q̇₀, τ₀, τ₁, h), by central
+    /// differences: the entries the point names, and exact zeros between joints.
     #[test]
     fn derivatives_match_finite_differences() {
         let [q0, qd0, t0, t1, minv] = reference();
-        let h = 0.37;
-        let sigma = 0.63;
-        let eps = 1e-6;
-        let eval = |qd0: &[f64], t0: &[f64], t1: &[f64], h: f64| {
-            IntervalRef {
-                q0: &q0,
-                qd0,
-                tau0: t0,
-                tau1: t1,
-                h,
+        let (n, h, sigma) = (2, 0.37, 0.63);
+        // x = (q₀, q̇₀, τ₀, τ₁, h).
+        let x: Vec<f64> = [&q0[..], &qd0, &t0, &t1, &[h]].concat();
+        let state = |x: &[f64]| {
+            let p = IntervalRef {
+                q0: &x[..n],
+                qd0: &x[n..2 * n],
+                tau0: &x[2 * n..3 * n],
+                tau1: &x[3 * n..4 * n],
+                h: x[4 * n],
                 inv_inertia: &minv,
             }
-            .point(sigma)
+            .point(sigma);
+            [p.q, p.qd].concat()
         };
-        let p = eval(&qd0, &t0, &t1, h);
-        let central = |f: &dyn Fn(f64) -> IntervalPoint| {
-            let (a, b) = (f(eps), f(-eps));
-            (
-                (0..2)
-                    .map(|j| (a.q[j] - b.q[j]) / (2.0 * eps))
-                    .collect::<Vec<_>>(),
-                (0..2)
-                    .map(|j| (a.qd[j] - b.qd[j]) / (2.0 * eps))
-                    .collect::<Vec<_>>(),
-            )
-        };
-        let (dq, dqd) = central(&|e| eval(&qd0, &t0, &t1, h + e));
-        for j in 0..2 {
-            assert!((dq[j] - p.dq_dh[j]).abs() < 1e-8);
-            assert!((dqd[j] - p.dqd_dh[j]).abs() < 1e-8);
+        let fd = testing::jacobian(state, &x, 1e-6);
+        let p = IntervalRef {
+            q0: &q0,
+            qd0: &qd0,
+            tau0: &t0,
+            tau1: &t1,
+            h,
+            inv_inertia: &minv,
         }
-        for j in 0..2 {
-            let bump = |v: &[f64], e: f64| {
-                let mut w = v.to_vec();
-                w[j] += e;
-                w
-            };
-            let (dq, _) = central(&|e| eval(&bump(&qd0, e), &t0, &t1, h));
-            assert!((dq[j] - p.dq_dqd0).abs() < 1e-8);
-            let (dq, dqd) = central(&|e| eval(&qd0, &bump(&t0, e), &t1, h));
-            assert!((dq[j] - p.dq_dtau0[j]).abs() < 1e-8 && (dqd[j] - p.dqd_dtau0[j]).abs() < 1e-8);
-            let (dq, dqd) = central(&|e| eval(&qd0, &t0, &bump(&t1, e), h));
-            assert!((dq[j] - p.dq_dtau1[j]).abs() < 1e-8 && (dqd[j] - p.dqd_dtau1[j]).abs() < 1e-8);
+        .point(sigma);
+        let mut analytic = DMatrix::zeros(2 * n, 4 * n + 1);
+        for j in 0..n {
+            let (q, qd) = (j, n + j);
+            analytic[(q, j)] = 1.0;
+            analytic[(q, n + j)] = p.dq_dqd0;
+            analytic[(q, 2 * n + j)] = p.dq_dtau0[j];
+            analytic[(q, 3 * n + j)] = p.dq_dtau1[j];
+            analytic[(q, 4 * n)] = p.dq_dh[j];
+            analytic[(qd, n + j)] = 1.0;
+            analytic[(qd, 2 * n + j)] = p.dqd_dtau0[j];
+            analytic[(qd, 3 * n + j)] = p.dqd_dtau1[j];
+            analytic[(qd, 4 * n)] = p.dqd_dh[j];
         }
+        testing::assert_matrix_close(
+            &analytic,
+            &fd,
+            1e-7,
+            1e-8,
+            "∂(q, q̇)(σ)/∂(q₀, q̇₀, τ₀, τ₁, h)",
+        );
     }
 }

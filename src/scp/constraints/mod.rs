@@ -275,50 +275,44 @@ mod tests {
     use crate::kinematics::geometry::Shape;
     use crate::kinematics::{Chain, test_chain};
     use crate::problem::{Keypoint, LinkCapsule, Obstacle, OrientationWindow as Window};
-    use nalgebra::UnitQuaternion;
+    use crate::testing;
+    use nalgebra::{DMatrix, UnitQuaternion};
 
-    /// Central differences of g over q and q̇ against the analytic gradient.
+    /// Central differences of g over (q, q̇), and of a length bound's vector u over q, against
+    /// the analytic gradient and columns; `value_and_gradient` agrees with both.
     fn check_gradient(c: &Constraint, chain: &Chain, q: &[f64], qd: &[f64]) {
         let n = q.len();
+        let what = format!("{c:?}");
         let at = PointKinematics::new(chain, q, qd);
         let mut grad = Gradient::zeros(n);
         c.gradient(&at, &mut grad);
-        let eps = 1e-6;
-        for j in 0..n {
-            let (mut qp, mut qm) = (q.to_vec(), q.to_vec());
-            qp[j] += eps;
-            qm[j] -= eps;
-            let fd = (c.value(&PointKinematics::new(chain, &qp, qd))
-                - c.value(&PointKinematics::new(chain, &qm, qd)))
-                / (2.0 * eps);
-            assert!(
-                (fd - grad.q[j]).abs() < 1e-7,
-                "{c:?}: ∂/∂q{j} fd {fd} vs {}",
-                grad.q[j]
-            );
-            let (mut vp, mut vm) = (qd.to_vec(), qd.to_vec());
-            vp[j] += eps;
-            vm[j] -= eps;
-            let fd = (c.value(&PointKinematics::new(chain, q, &vp))
-                - c.value(&PointKinematics::new(chain, q, &vm)))
-                / (2.0 * eps);
-            assert!((fd - grad.qd[j]).abs() < 1e-7, "{c:?}: ∂/∂q̇{j}");
+        let value = |x: &[f64]| vec![c.value(&PointKinematics::new(chain, &x[..n], &x[n..]))];
+        let fd = testing::jacobian(value, &[q, qd].concat(), 1e-6);
+        let analytic = DMatrix::from_row_slice(1, 2 * n, &[&grad.q[..], &grad.qd].concat());
+        testing::assert_matrix_close(&analytic, &fd, 0.0, 1e-7, &what);
+
+        let mut both = Gradient::zeros(n);
+        let v = c.value_and_gradient(&at, &mut both);
+        testing::assert_close(v, c.value(&at), 0.0, 1e-12, || format!("{what}: value"));
+        assert_eq!((both.q, both.qd), (grad.q, grad.qd), "{what}");
+
+        let mut columns = vec![Vector3::zeros(); n];
+        if c.cone(&at, &mut columns).is_some() {
+            let u = |q: &[f64]| {
+                let mut scratch = vec![Vector3::zeros(); n];
+                let at = PointKinematics::new(chain, q, qd);
+                c.cone(&at, &mut scratch)
+                    .map_or(vec![], |(u, _)| u.as_slice().to_vec())
+            };
+            let fd = testing::jacobian(u, q, 1e-6);
+            let analytic = DMatrix::from_fn(3, n, |i, j| columns[j][i]);
+            testing::assert_matrix_close(&analytic, &fd, 0.0, 1e-7, &format!("{what}: ∂u/∂q"));
         }
     }
 
-    #[test]
-    fn every_constraint_gradient_matches_finite_differences() {
-        let (model, q) = test_chain::skewed_arm();
-        let chain = Chain::from_model(&model, None).expect("test chain");
-        let qd: Vec<f64> = (0..q.len()).map(|j| 0.3 - 0.1 * j as f64).collect();
-        let window = Window {
-            name: "w".into(),
-            start: 0,
-            end: 1,
-            target: UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0),
-            max_angle: 0.5,
-        };
-        let obstacles = [
+    /// An obstacle of every shape.
+    fn obstacles() -> [Obstacle; 4] {
+        [
             Obstacle::sphere("o", Vector3::new(0.1, 0.2, 0.5), 0.05),
             Obstacle {
                 name: "pipe".into(),
@@ -346,8 +340,12 @@ mod tests {
                 },
                 margin: 0.0,
             },
-        ];
-        let capsules = [
+        ]
+    }
+
+    /// Capsules from a joint to a joint, to the end-effector, and from the base.
+    fn capsules() -> [LinkCapsule; 3] {
+        [
             LinkCapsule {
                 name: "a".into(),
                 from: Keypoint::Joint(1),
@@ -366,7 +364,24 @@ mod tests {
                 to: Keypoint::Joint(0),
                 radius: 0.03,
             },
-        ];
+        ]
+    }
+
+    /// The test arm at a generic configuration and velocity, and one constraint of every kind
+    /// (an obstacle of every shape against three capsules; self-collision between two skew
+    /// links and against a degenerate point capsule).
+    fn every_kind() -> (Chain, Vec<f64>, Vec<f64>, Vec<Constraint>) {
+        let (model, q) = test_chain::skewed_arm();
+        let chain = Chain::from_model(&model, None).expect("test chain");
+        let qd: Vec<f64> = (0..q.len()).map(|j| 0.3 - 0.1 * j as f64).collect();
+        let window = Window {
+            name: "w".into(),
+            start: 0,
+            end: 1,
+            target: UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0),
+            max_angle: 0.5,
+        };
+        let (obstacles, capsules) = (obstacles(), capsules());
         let mut all = vec![
             Constraint::Joint(limits::JointLimit {
                 joint: 2,
@@ -414,6 +429,12 @@ mod tests {
             &point,
             0.0,
         )));
+        (chain, q, qd, all)
+    }
+
+    #[test]
+    fn every_constraint_gradient_matches_finite_differences() {
+        let (chain, q, qd, all) = every_kind();
         for c in &all {
             check_gradient(c, &chain, &q, &qd);
         }

@@ -254,7 +254,11 @@ mod tests {
     use super::super::constraints::PointKinematics;
     use super::scan::Sample;
     use super::*;
+    use crate::testing::{self, central, perturbations};
     use nalgebra::Vector3;
+
+    /// The FD step, relative to each entry's size (a = T² τ is in the hundreds, r about 0.1).
+    const STEP: f64 = 1e-6;
 
     /// The initial guess, perturbed by a fixed pseudo-random pattern of a few per cent of each
     /// quantity's scale, so that no derivative is special (no zero velocities, no symmetric
@@ -278,20 +282,10 @@ mod tests {
         z
     }
 
-    /// FD step of entry i: relative to its size (a = T² τ is in the hundreds, r about 0.1).
-    fn step(z: &[f64], i: usize) -> f64 {
-        1e-6 * z[i].abs().max(1.0)
-    }
-
     /// Relative agreement to 1e-5, with an absolute floor for the rounding noise of a central
     /// difference of a quantity of size `size` with step h (≈ 1e-15 · size / h, kept 100×).
-    fn assert_close(analytic: f64, fd: f64, size: f64, h: f64, what: &dyn Fn() -> String) {
-        let tol = 1e-5 * analytic.abs().max(fd.abs()) + 1e-13 * size.abs().max(1.0) / h;
-        assert!(
-            (analytic - fd).abs() <= tol,
-            "{}: analytic {analytic:e} vs fd {fd:e} (tol {tol:e})",
-            what()
-        );
+    fn assert_close(analytic: f64, fd: f64, size: f64, h: f64, what: impl Fn() -> String) {
+        testing::assert_close(analytic, fd, 1e-5, 1e-13 * size.abs().max(1.0) / h, what);
     }
 
     /// Every scalar of a linearisation that has an analytic derivative, flattened.
@@ -318,16 +312,14 @@ mod tests {
             }
         }
 
+        /// The central differences of every output.
         fn central(plus: &Outputs, minus: &Outputs, h: f64) -> Outputs {
-            let d = |a: &[f64], b: &[f64]| -> Vec<f64> {
-                a.iter().zip(b).map(|(a, b)| (a - b) / (2.0 * h)).collect()
-            };
             Outputs {
-                defects: d(&plus.defects, &minus.defects),
-                path: d(&plus.path, &minus.path),
-                nodes: d(&plus.nodes, &minus.nodes),
-                ctcs: d(&plus.ctcs, &minus.ctcs),
-                waypoints: d(&plus.waypoints, &minus.waypoints),
+                defects: central(&plus.defects, &minus.defects, h),
+                path: central(&plus.path, &minus.path, h),
+                nodes: central(&plus.nodes, &minus.nodes, h),
+                ctcs: central(&plus.ctcs, &minus.ctcs, h),
+                waypoints: central(&plus.waypoints, &minus.waypoints, h),
             }
         }
     }
@@ -402,249 +394,290 @@ mod tests {
         }
     }
 
+    /// The linearisation at z and one sweep over z: FD of every output with respect to every
+    /// entry, and whether each path row's worst point stayed put under both perturbations.
+    struct Sweep<'a> {
+        disc: &'a Discretizer<'a>,
+        z: Vec<f64>,
+        lin: Linearization,
+        /// `jac[i]`: the central differences of every output along z[i], with step `steps[i]`.
+        jac: Vec<Outputs>,
+        steps: Vec<f64>,
+        /// The worst point σ of each path row at z.
+        sigma_of: Vec<f64>,
+        /// `sigma_fixed[row][i]`: the row's σ is the same at z ± h e_i.
+        sigma_fixed: Vec<Vec<bool>>,
+    }
+
+    impl<'a> Sweep<'a> {
+        fn new(disc: &'a Discretizer<'a>, z: Vec<f64>) -> Self {
+            let l = disc.layout;
+            let mut ws = disc.workspace();
+            let lin = disc.linearize(&mut ws, &z);
+            assert_eq!(lin.path.len(), disc.instances.len());
+            assert_eq!(lin.nodes.len(), disc.node_instances.len());
+            // Worst points at z, and a check that they reproduce the rows' values exactly.
+            let sigmas = |z: &[f64]| -> Vec<(usize, f64, f64)> {
+                (0..l.n_intervals())
+                    .flat_map(|k| row_sigmas(disc, z, k))
+                    .collect()
+            };
+            let mut sigma_of = vec![f64::NAN; lin.path.len()];
+            for (row, sigma, value) in sigmas(&z) {
+                assert_eq!(value, lin.path[row].value, "row {row}: worst point");
+                sigma_of[row] = sigma;
+            }
+            let nz = l.n_trajectory();
+            let (mut jac, mut steps) = (Vec::with_capacity(nz), Vec::with_capacity(nz));
+            let mut sigma_fixed = vec![vec![false; nz]; lin.path.len()];
+            for (i, h, zp, zm) in perturbations(&z, STEP) {
+                let (op, om) = (
+                    Outputs::of(&disc.linearize(&mut ws, &zp)),
+                    Outputs::of(&disc.linearize(&mut ws, &zm)),
+                );
+                jac.push(Outputs::central(&op, &om, h));
+                steps.push(h);
+                for (&(row, a, _), &(_, b, _)) in sigmas(&zp).iter().zip(&sigmas(&zm)) {
+                    sigma_fixed[row][i] = a == sigma_of[row] && b == sigma_of[row];
+                }
+            }
+            Sweep {
+                disc,
+                z,
+                lin,
+                jac,
+                steps,
+                sigma_of,
+                sigma_fixed,
+            }
+        }
+
+        /// One output's FD row over z.
+        fn fd_row(&self, get: impl Fn(&Outputs) -> f64) -> Vec<f64> {
+            self.jac.iter().map(get).collect()
+        }
+
+        /// Asserts an analytic row (dense over z) against an output's FD row.
+        fn assert_row(
+            &self,
+            analytic: &[f64],
+            get: impl Fn(&Outputs) -> f64,
+            size: f64,
+            what: impl Fn(usize) -> String,
+        ) {
+            let fd = self.fd_row(get);
+            for (i, (&a, &f)) in analytic.iter().zip(&fd).enumerate() {
+                assert_close(a, f, size, self.steps[i], || what(i));
+            }
+        }
+
+        /// Central difference of `f` along z[i].
+        fn partial(&self, f: impl Fn(&[f64]) -> f64, i: usize) -> f64 {
+            testing::partial(f, &self.z, i, STEP)
+        }
+
+        /// Dynamics: defect = x_{k+1} − F(q_k, w_k, a_k, a_{k+1}, r_k), so ∂defect = −∂F, +1 on
+        /// x_{k+1}, and 0 on everything else (T included).
+        fn check_defects(&self) {
+            let l = self.disc.layout;
+            let (n, nz) = (l.nq, l.n_trajectory());
+            for (k, f) in self.lin.flows.iter().enumerate() {
+                for j in 0..n {
+                    let q_entries = [
+                        (l.q(k + 1, j), 1.0),
+                        (l.q(k, j), -1.0),
+                        (l.w(k, j), -f.dq_dqd0),
+                        (l.a(k, j), -f.dq_dtau0[j]),
+                        (l.a(k + 1, j), -f.dq_dtau1[j]),
+                        (l.r(k), -f.dq_dh[j]),
+                    ];
+                    let w_entries = [
+                        (l.w(k + 1, j), 1.0),
+                        (l.w(k, j), -1.0),
+                        (l.a(k, j), -f.dqd_dtau0[j]),
+                        (l.a(k + 1, j), -f.dqd_dtau1[j]),
+                        (l.r(k), -f.dqd_dh[j]),
+                    ];
+                    for (component, entries) in [(j, &q_entries[..]), (n + j, &w_entries[..])] {
+                        let d = k * 2 * n + component;
+                        let size = self.lin.defects[d];
+                        self.assert_row(
+                            &dense(nz, entries),
+                            |o| o.defects[d],
+                            size,
+                            |i| {
+                                format!("defect {d} (interval {k}, component {component}) / z[{i}]")
+                            },
+                        );
+                    }
+                }
+            }
+        }
+
+        /// Path rows: (a) rigorously, against FD of g at the row's own fixed σ, on the interval's
+        /// variables and T, and so the cone vector of a length bound; (b) the value depends on
+        /// nothing outside the interval and T; (c) the envelope: where the worst point stays
+        /// put, FD of the value itself matches.
+        fn check_path_rows(&self) {
+            let (disc, l) = (self.disc, self.disc.layout);
+            let nz = l.n_trajectory();
+            let mut covered = std::collections::BTreeMap::new();
+            let (mut envelope_checks, mut cones_checked) = (0, 0);
+            for (row, r) in self.lin.path.iter().enumerate() {
+                let (k, sigma) = (r.interval, self.sigma_of[row]);
+                let constraint = &disc.constraints[r.constraint];
+                let what = |i: usize| {
+                    format!(
+                        "path row {row} ({}, interval {k}, σ = {sigma}) / z[{i}]",
+                        constraint.describe(disc.problem)
+                    )
+                };
+                let at = |zz: &[f64]| disc.evaluate(&disc.interval(zz, k), sigma, zz[l.t_final()]);
+                let entries = coefficient_entries(&l, k, &r.coefficients);
+                for &(i, analytic) in &entries {
+                    let fd = self.partial(|zz| constraint.value(&at(zz).at), i);
+                    assert_close(analytic, fd, r.value, self.steps[i], || what(i));
+                }
+                if let Some(cone) = &r.cone {
+                    let u = |zz: &[f64]| cone_vector(constraint, &at(zz).at);
+                    assert_eq!(u(&self.z), cone.u, "{}", what(0));
+                    for (component, c) in cone.coefficients.iter().enumerate() {
+                        for (i, analytic) in coefficient_entries(&l, k, c) {
+                            let fd = self.partial(|zz| u(zz)[component], i);
+                            assert_close(analytic, fd, cone.u[component], self.steps[i], || {
+                                format!("cone u[{component}] of {}", what(i))
+                            });
+                        }
+                    }
+                    cones_checked += 1;
+                }
+                let analytic = dense(nz, &entries);
+                let fd = self.fd_row(|o| o.path[row]);
+                for i in 0..nz {
+                    if entries.iter().all(|&(e, _)| e != i) {
+                        assert_eq!(fd[i], 0.0, "{}", what(i));
+                    } else if self.sigma_fixed[row][i] {
+                        assert_close(analytic[i], fd[i], r.value, self.steps[i], || what(i));
+                        envelope_checks += 1;
+                    }
+                }
+                *covered.entry(kind(constraint)).or_insert(0) += 1;
+            }
+            for k in ["joint", "velocity", "floor", "orientation", "obstacle"] {
+                assert!(covered.get(k).copied().unwrap_or(0) > 0, "no {k} rows");
+            }
+            assert!(
+                envelope_checks > 100,
+                "only {envelope_checks} envelope checks"
+            );
+            assert!(cones_checked > 0, "no path row with a cone");
+        }
+
+        /// Node rows: the value at node k's (q, w/T); a cone's vector depends on q alone.
+        fn check_node_rows(&self) {
+            let (disc, l) = (self.disc, self.disc.layout);
+            let (n, nz) = (l.nq, l.n_trajectory());
+            let mut node_cones_checked = 0;
+            for (row, r) in self.lin.nodes.iter().enumerate() {
+                let constraint = &disc.constraints[r.constraint];
+                if let Some(cone) = &r.cone {
+                    let u = |zz: &[f64]| {
+                        let x = &zz[l.node(r.node)];
+                        let at = PointKinematics::new(&disc.problem.chain, &x[..n], &x[n..2 * n]);
+                        cone_vector(constraint, &at)
+                    };
+                    assert_eq!(u(&self.z), cone.u);
+                    for (component, c) in cone.coefficients.iter().enumerate() {
+                        for j in 0..n {
+                            let i = l.q(r.node, j);
+                            let fd = self.partial(|zz| u(zz)[component], i);
+                            assert_close(c[j], fd, cone.u[component], self.steps[i], || {
+                                format!("node row {row}: cone u[{component}] / q[{j}]")
+                            });
+                        }
+                    }
+                    node_cones_checked += 1;
+                }
+                let mut entries: Vec<(usize, f64)> = (0..n)
+                    .flat_map(|j| [(l.q(r.node, j), r.grad_q[j]), (l.w(r.node, j), r.grad_w[j])])
+                    .collect();
+                entries.push((l.t_final(), r.grad_t));
+                self.assert_row(
+                    &dense(nz, &entries),
+                    |o| o.nodes[row],
+                    r.value,
+                    |i| {
+                        format!(
+                            "node row {row} ({} at node {}) / z[{i}]",
+                            constraint.describe(disc.problem),
+                            r.node
+                        )
+                    },
+                );
+            }
+            assert!(node_cones_checked > 0, "no node row with a cone");
+        }
+
+        /// CTCS increments where they are nonzero (the guess grazes the obstacle and more).
+        fn check_ctcs(&self) {
+            let l = self.disc.layout;
+            let mut nonzero_group0 = 0;
+            for (index, (delta, c)) in self.lin.ctcs.iter().enumerate() {
+                if *delta == 0.0 {
+                    continue;
+                }
+                let (g, k) = (index / l.n_intervals(), index % l.n_intervals());
+                if g == 0 {
+                    nonzero_group0 += 1;
+                }
+                let analytic = dense(l.n_trajectory(), &coefficient_entries(&l, k, c));
+                self.assert_row(
+                    &analytic,
+                    |o| o.ctcs[index],
+                    *delta,
+                    |i| format!("CTCS Δ (group {g}, interval {k}) = {delta:e} / z[{i}]"),
+                );
+            }
+            assert!(nonzero_group0 > 0, "no nonzero group-0 CTCS increment");
+        }
+
+        /// Waypoints: the EE position at the waypoint's node, its Jacobian in q.
+        fn check_waypoints(&self) {
+            let l = self.disc.layout;
+            let waypoints = self.disc.problem.waypoints.iter().zip(&self.lin.waypoints);
+            for (w, (waypoint, point)) in waypoints.enumerate() {
+                for axis in 0..3 {
+                    let entries: Vec<(usize, f64)> = (0..l.nq)
+                        .map(|j| (l.q(waypoint.node, j), point.jacobian[(axis, j)]))
+                        .collect();
+                    let analytic = dense(l.n_trajectory(), &entries);
+                    let size = point.position[axis];
+                    self.assert_row(
+                        &analytic,
+                        |o| o.waypoints[3 * w + axis],
+                        size,
+                        |i| format!("waypoint {w} ('{}') axis {axis} / z[{i}]", waypoint.name),
+                    );
+                }
+            }
+        }
+    }
+
+    /// The vector u of a length bound at `at`.
+    fn cone_vector(constraint: &Constraint, at: &PointKinematics) -> Vector3<f64> {
+        let mut columns = vec![Vector3::zeros(); at.q.len()];
+        constraint.cone(at, &mut columns).expect("a cone").0
+    }
+
     #[test]
     fn linearization_matches_finite_differences() {
         let (problem, settings) = super::super::reference_problem();
         let disc = Discretizer::new(&problem, &settings);
-        let l = disc.layout;
-        let nz = l.n_trajectory();
-        let n = l.nq;
-        let z = perturbed_guess(&problem, &disc);
-        let mut ws = disc.workspace();
-        let lin = disc.linearize(&mut ws, &z);
-        let at_z = Outputs::of(&lin);
-        assert_eq!(lin.path.len(), disc.instances.len());
-        assert_eq!(lin.nodes.len(), disc.node_instances.len());
-
-        // Worst points at z, and a check that they reproduce the rows' values exactly.
-        let sigmas: Vec<(usize, f64, f64)> = (0..l.n_intervals())
-            .flat_map(|k| row_sigmas(&disc, &z, k))
-            .collect();
-        for &(row, _, value) in &sigmas {
-            assert_eq!(value, lin.path[row].value, "row {row}: worst point");
-        }
-        let sigma_of: Vec<f64> = {
-            let mut s = vec![f64::NAN; lin.path.len()];
-            for &(row, sigma, _) in &sigmas {
-                s[row] = sigma;
-            }
-            s
-        };
-
-        // The sweep: FD of every output with respect to every z entry (jac[i] = column i), and
-        // whether each path row's worst point stayed put under both perturbations of entry i.
-        let mut jac = Vec::with_capacity(nz);
-        let mut steps = Vec::with_capacity(nz);
-        let mut sigma_fixed = vec![vec![false; nz]; lin.path.len()];
-        for i in 0..nz {
-            let h = step(&z, i);
-            let (mut zp, mut zm) = (z.clone(), z.clone());
-            zp[i] += h;
-            zm[i] -= h;
-            let (op, om) = (
-                Outputs::of(&disc.linearize(&mut ws, &zp)),
-                Outputs::of(&disc.linearize(&mut ws, &zm)),
-            );
-            jac.push(Outputs::central(&op, &om, h));
-            steps.push(h);
-            for k in 0..l.n_intervals() {
-                let (sp, sm) = (row_sigmas(&disc, &zp, k), row_sigmas(&disc, &zm, k));
-                for (&(row, a, _), &(_, b, _)) in sp.iter().zip(&sm) {
-                    sigma_fixed[row][i] = a == sigma_of[row] && b == sigma_of[row];
-                }
-            }
-        }
-        let fd_row = |get: &dyn Fn(&Outputs) -> f64| -> Vec<f64> { jac.iter().map(get).collect() };
-
-        // Dynamics: defect = x_{k+1} − F(q_k, w_k, a_k, a_{k+1}, r_k), so ∂defect = −∂F, +1 on
-        // x_{k+1}, and 0 on everything else (T and the CTCS states included).
-        for (k, f) in lin.flows.iter().enumerate() {
-            for j in 0..n {
-                let q_entries = [
-                    (l.q(k + 1, j), 1.0),
-                    (l.q(k, j), -1.0),
-                    (l.w(k, j), -f.dq_dqd0),
-                    (l.a(k, j), -f.dq_dtau0[j]),
-                    (l.a(k + 1, j), -f.dq_dtau1[j]),
-                    (l.r(k), -f.dq_dh[j]),
-                ];
-                let w_entries = [
-                    (l.w(k + 1, j), 1.0),
-                    (l.w(k, j), -1.0),
-                    (l.a(k, j), -f.dqd_dtau0[j]),
-                    (l.a(k + 1, j), -f.dqd_dtau1[j]),
-                    (l.r(k), -f.dqd_dh[j]),
-                ];
-                for (component, entries) in [(j, &q_entries[..]), (n + j, &w_entries[..])] {
-                    let d = k * 2 * n + component;
-                    let analytic = dense(nz, entries);
-                    let fd = fd_row(&|o| o.defects[d]);
-                    for i in 0..nz {
-                        assert_close(analytic[i], fd[i], at_z.defects[d], steps[i], &|| {
-                            format!("defect {d} (interval {k}, component {component}) / z[{i}]")
-                        });
-                    }
-                }
-            }
-        }
-
-        // Path rows.
-        let mut covered = std::collections::BTreeMap::new();
-        let mut envelope_checks = 0;
-        let mut cones_checked = 0;
-        for (row, r) in lin.path.iter().enumerate() {
-            let k = r.interval;
-            let constraint = &disc.constraints[r.constraint];
-            let sigma = sigma_of[row];
-            let what = |i: usize| {
-                format!(
-                    "path row {row} ({}, interval {k}, σ = {sigma}) / z[{i}]",
-                    constraint.describe(&problem)
-                )
-            };
-            let entries = coefficient_entries(&l, k, &r.coefficients);
-            // (a) Rigorous: FD of g at the row's own fixed σ, on the interval's variables and T.
-            for &(i, analytic) in &entries {
-                let h = steps[i];
-                let g_at = |zz: &[f64]| {
-                    let Sample { at, .. } =
-                        disc.evaluate(&disc.interval(zz, k), sigma, zz[l.t_final()]);
-                    constraint.value(&at)
-                };
-                let (mut zp, mut zm) = (z.clone(), z.clone());
-                zp[i] += h;
-                zm[i] -= h;
-                let fd = (g_at(&zp) - g_at(&zm)) / (2.0 * h);
-                assert_close(analytic, fd, r.value, h, &|| what(i));
-            }
-            // The cone vector of a length bound, component by component, at the same σ.
-            if let Some(cone) = &r.cone {
-                let u_at = |zz: &[f64]| {
-                    let Sample { at, .. } =
-                        disc.evaluate(&disc.interval(zz, k), sigma, zz[l.t_final()]);
-                    let mut columns = vec![Vector3::zeros(); n];
-                    constraint.cone(&at, &mut columns).expect("a cone").0
-                };
-                assert_eq!(u_at(&z), cone.u, "{}", what(0));
-                for (component, c) in cone.coefficients.iter().enumerate() {
-                    for (i, analytic) in coefficient_entries(&l, k, c) {
-                        let h = steps[i];
-                        let (mut zp, mut zm) = (z.clone(), z.clone());
-                        zp[i] += h;
-                        zm[i] -= h;
-                        let fd = (u_at(&zp)[component] - u_at(&zm)[component]) / (2.0 * h);
-                        assert_close(analytic, fd, cone.u[component], h, &|| {
-                            format!("cone u[{component}] of {}", what(i))
-                        });
-                    }
-                }
-                cones_checked += 1;
-            }
-            // (b) The row's value depends on nothing outside the interval and T.
-            let analytic = dense(nz, &entries);
-            let fd = fd_row(&|o| o.path[row]);
-            for i in 0..nz {
-                if entries.iter().all(|&(e, _)| e != i) {
-                    assert_eq!(fd[i], 0.0, "{}", what(i));
-                } else if sigma_fixed[row][i] {
-                    // (c) Envelope: where the worst point stays put, FD of the value matches.
-                    assert_close(analytic[i], fd[i], r.value, steps[i], &|| what(i));
-                    envelope_checks += 1;
-                }
-            }
-            *covered.entry(kind(constraint)).or_insert(0) += 1;
-        }
-        for k in ["joint", "velocity", "floor", "orientation", "obstacle"] {
-            assert!(covered.get(k).copied().unwrap_or(0) > 0, "no {k} rows");
-        }
-        assert!(
-            envelope_checks > 100,
-            "only {envelope_checks} envelope checks"
-        );
-        assert!(cones_checked > 0, "no path row with a cone");
-
-        // Node rows: value at node k's (q, w/T); a cone's vector depends on q alone.
-        let mut node_cones_checked = 0;
-        for (row, r) in lin.nodes.iter().enumerate() {
-            if let Some(cone) = &r.cone {
-                let u_at = |zz: &[f64]| {
-                    let x = &zz[l.node(r.node)];
-                    let at = PointKinematics::new(&problem.chain, &x[..n], &x[n..2 * n]);
-                    let mut columns = vec![Vector3::zeros(); n];
-                    disc.constraints[r.constraint]
-                        .cone(&at, &mut columns)
-                        .expect("a cone")
-                        .0
-                };
-                assert_eq!(u_at(&z), cone.u);
-                for (component, c) in cone.coefficients.iter().enumerate() {
-                    for j in 0..n {
-                        let i = l.q(r.node, j);
-                        let h = steps[i];
-                        let (mut zp, mut zm) = (z.clone(), z.clone());
-                        zp[i] += h;
-                        zm[i] -= h;
-                        let fd = (u_at(&zp)[component] - u_at(&zm)[component]) / (2.0 * h);
-                        assert_close(c[j], fd, cone.u[component], h, &|| {
-                            format!("node row {row}: cone u[{component}] / q[{j}]")
-                        });
-                    }
-                }
-                node_cones_checked += 1;
-            }
-            let mut entries: Vec<(usize, f64)> = (0..n)
-                .flat_map(|j| [(l.q(r.node, j), r.grad_q[j]), (l.w(r.node, j), r.grad_w[j])])
-                .collect();
-            entries.push((l.t_final(), r.grad_t));
-            let analytic = dense(nz, &entries);
-            let fd = fd_row(&|o| o.nodes[row]);
-            for i in 0..nz {
-                assert_close(analytic[i], fd[i], r.value, steps[i], &|| {
-                    format!(
-                        "node row {row} ({} at node {}) / z[{i}]",
-                        disc.constraints[r.constraint].describe(&problem),
-                        r.node
-                    )
-                });
-            }
-        }
-
-        assert!(node_cones_checked > 0, "no node row with a cone");
-
-        // CTCS increments where they are nonzero (the guess grazes the obstacle and more).
-        let mut nonzero_group0 = 0;
-        for (index, (delta, c)) in lin.ctcs.iter().enumerate() {
-            if *delta == 0.0 {
-                continue;
-            }
-            let (g, k) = (index / l.n_intervals(), index % l.n_intervals());
-            if g == 0 {
-                nonzero_group0 += 1;
-            }
-            let analytic = dense(nz, &coefficient_entries(&l, k, c));
-            let fd = fd_row(&|o| o.ctcs[index]);
-            for i in 0..nz {
-                assert_close(analytic[i], fd[i], *delta, steps[i], &|| {
-                    format!("CTCS Δ (group {g}, interval {k}) = {delta:e} / z[{i}]")
-                });
-            }
-        }
-        assert!(nonzero_group0 > 0, "no nonzero group-0 CTCS increment");
-
-        // Waypoints: EE position at the waypoint's node, Jacobian in q.
-        for (w, (waypoint, point)) in problem.waypoints.iter().zip(&lin.waypoints).enumerate() {
-            for axis in 0..3 {
-                let entries: Vec<(usize, f64)> = (0..n)
-                    .map(|j| (l.q(waypoint.node, j), point.jacobian[(axis, j)]))
-                    .collect();
-                let analytic = dense(nz, &entries);
-                let fd = fd_row(&|o| o.waypoints[3 * w + axis]);
-                for i in 0..nz {
-                    assert_close(analytic[i], fd[i], point.position[axis], steps[i], &|| {
-                        format!("waypoint {w} ('{}') axis {axis} / z[{i}]", waypoint.name)
-                    });
-                }
-            }
-        }
+        let sweep = Sweep::new(&disc, perturbed_guess(&problem, &disc));
+        sweep.check_defects();
+        sweep.check_path_rows();
+        sweep.check_node_rows();
+        sweep.check_ctcs();
+        sweep.check_waypoints();
     }
 }
