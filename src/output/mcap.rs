@@ -295,15 +295,14 @@ const CAPSULE_COLOR: (f64, f64, f64, f64) = (0.55, 0.6, 0.7, 0.8);
 
 /// `/robot` at one sample: every capsule as a cylinder and two spheres in `world`.
 fn robot_scene(report: &Report, frames: &Frames, ns: u64) -> SceneUpdate {
-    let chain = &report.problem.chain;
     let (r, g, b, a) = CAPSULE_COLOR;
     let entities = report
         .problem
         .capsules
         .iter()
         .map(|c| {
-            let p0 = c.from.position(chain, frames);
-            let p1 = c.to.position(chain, frames);
+            let p0 = c.from.position(frames);
+            let p1 = c.to.position(frames);
             let (cylinder, spheres) = capsule(&p0, &p1, c.radius, color(r, g, b, a));
             SceneEntity {
                 cylinders: vec![cylinder],
@@ -806,8 +805,8 @@ mod tests {
         let v = |p: &Vector3| nalgebra::Vector3::new(p.x, p.y, p.z);
         for (e, c) in scene.entities.iter().zip(&problem.capsules) {
             assert_eq!(e.id, format!("capsule:{}", c.name));
-            let p0 = c.from.position(chain, &frames);
-            let p1 = c.to.position(chain, &frames);
+            let p0 = c.from.position(&frames);
+            let p1 = c.to.position(&frames);
             let cyl = &e.cylinders[0];
             let pose = cyl.pose.unwrap();
             let o = pose.orientation.unwrap();
@@ -826,7 +825,7 @@ mod tests {
             assert!((ends[0] - p0).norm() < 1e-12 && (ends[1] - p1).norm() < 1e-12);
         }
         // The EE keypoint is where /tf puts the ee frame.
-        let ee = crate::problem::Keypoint::Ee.position(chain, &frames);
+        let ee = crate::problem::Keypoint::Ee.position(&frames);
         assert!((ee - dense.ee[i].translation.vector).norm() < 1e-12);
     }
 

@@ -127,18 +127,29 @@ pub enum Keypoint {
 }
 
 impl Keypoint {
-    /// World position at the configuration of `frames`.
-    pub fn position(&self, chain: &Chain, frames: &crate::kinematics::Frames) -> Vector3<f64> {
+    /// World position at the configuration of `frames`, which must hold the poses of at least
+    /// the [`Self::joints_moving`] first joints.
+    #[inline]
+    pub fn position(&self, frames: &crate::kinematics::Frames) -> Vector3<f64> {
         match *self {
             Keypoint::Base => Vector3::zeros(),
             // A point on joint i's axis moves with the joints before it only.
-            Keypoint::Joint(i) => {
-                (frames.prefix[i] * nalgebra::Point3::from(chain.joints()[i].anchor_home)).coords
-            }
+            Keypoint::Joint(i) => frames.anchors[i],
             Keypoint::Ee => frames.ee.translation.vector,
             Keypoint::Link { n_joints, home, .. } => {
                 (frames.prefix[n_joints] * nalgebra::Point3::from(home)).coords
             }
+        }
+    }
+
+    /// The number of leading joints (of an `n`-joint chain) that move the keypoint.
+    #[inline]
+    pub fn joints_moving(&self, n: usize) -> usize {
+        match *self {
+            Keypoint::Base => 0,
+            Keypoint::Joint(i) => i,
+            Keypoint::Ee => n,
+            Keypoint::Link { n_joints, .. } => n_joints,
         }
     }
 

@@ -772,12 +772,7 @@ fn self_collision_pairs(
         excluded.push([a.min(b), a.max(b)]);
     }
     let frames = crate::kinematics::Frames::new(chain, seed);
-    let segment = |c: &LinkCapsule| {
-        (
-            c.from.position(chain, &frames),
-            c.to.position(chain, &frames),
-        )
-    };
+    let segment = |c: &LinkCapsule| (c.from.position(&frames), c.to.position(&frames));
     let (mut pairs, mut skipped) = (Vec::new(), Vec::new());
     for a in 0..capsules.len() {
         for b in a + 1..capsules.len() {

@@ -312,12 +312,7 @@ mod tests {
             let ends: Vec<[Vector3<f64>; 2]> = problem
                 .capsules
                 .iter()
-                .map(|c| {
-                    [
-                        c.from.position(chain, &frames),
-                        c.to.position(chain, &frames),
-                    ]
-                })
+                .map(|c| [c.from.position(&frames), c.to.position(&frames)])
                 .collect();
             let distances = clearance
                 .iter_mut()

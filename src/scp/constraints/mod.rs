@@ -26,7 +26,6 @@ use crate::problem::Problem;
 use super::ScpSettings;
 
 pub use limits::{Side, VelocityLimit};
-use point::joints_moving;
 pub use point::{PointKinematics, capsule_boxes};
 
 /// One kind of path constraint. Only `value`, `gradient` and `describe` have no default.

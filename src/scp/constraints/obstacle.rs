@@ -11,7 +11,7 @@ use crate::kinematics::geometry::{
 };
 use crate::problem::{Keypoint, LinkCapsule, Obstacle, Problem};
 
-use super::{Gradient, PathConstraint, PointKinematics, clears, joints_moving};
+use super::{Gradient, PathConstraint, PointKinematics, clears};
 
 #[derive(Clone, Debug)]
 pub struct CapsuleClearance {
@@ -76,7 +76,7 @@ impl PathConstraint for CapsuleClearance {
     }
 
     fn joints(&self, n: usize) -> usize {
-        joints_moving(&self.from, n).max(joints_moving(&self.to, n))
+        self.from.joints_moving(n).max(self.to.joints_moving(n))
     }
 
     /// The capsule's box clear of the obstacle's (unbounded shapes never are).

@@ -1,6 +1,6 @@
 //! The kinematics of one trajectory point, evaluated once and read by every constraint there.
 
-use nalgebra::{Point3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{UnitQuaternion, Vector3, Vector6};
 
 use crate::kinematics::geometry::Aabb;
 use crate::kinematics::{Chain, Frames, point_jacobian_column};
@@ -71,22 +71,15 @@ impl PointKinematics {
     /// World position of a keypoint.
     pub(super) fn position(&self, key: &Keypoint) -> Vector3<f64> {
         debug_assert!(
-            joints_moving(key, self.q.len()) <= self.joints,
+            key.joints_moving(self.q.len()) <= self.joints,
             "{key:?} beyond the evaluated joints"
         );
-        match *key {
-            Keypoint::Base => Vector3::zeros(),
-            Keypoint::Joint(i) => self.frames.anchors[i],
-            Keypoint::Ee => self.frames.ee.translation.vector,
-            Keypoint::Link { n_joints, home, .. } => {
-                (self.frames.prefix[n_joints] * Point3::from(home)).coords
-            }
-        }
+        key.position(&self.frames)
     }
 
     /// World position of a keypoint and the number of joints that move it.
     pub(super) fn keypoint(&self, key: &Keypoint) -> (Vector3<f64>, usize) {
-        (self.position(key), joints_moving(key, self.q.len()))
+        (self.position(key), key.joints_moving(self.q.len()))
     }
 
     /// Column j of the Jacobian of a keypoint at `p` moved by the first `moved_by` joints (zero
@@ -127,14 +120,4 @@ pub fn capsule_boxes(capsules: &[LinkCapsule], at: &PointKinematics, boxes: &mut
             .iter()
             .map(|c| Aabb::of_segment(&at.position(&c.from), &at.position(&c.to))),
     );
-}
-
-/// The number of leading joints (of `n`) that move a keypoint.
-pub(super) fn joints_moving(key: &Keypoint, n: usize) -> usize {
-    match *key {
-        Keypoint::Base => 0,
-        Keypoint::Joint(i) => i,
-        Keypoint::Ee => n,
-        Keypoint::Link { n_joints, .. } => n_joints,
-    }
 }

@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 use crate::kinematics::geometry::{Aabb, closest_segment_parameters, segment_distance};
 use crate::problem::{Keypoint, LinkCapsule, Problem};
 
-use super::{Gradient, PathConstraint, PointKinematics, clears, joints_moving};
+use super::{Gradient, PathConstraint, PointKinematics, clears};
 
 #[derive(Clone, Debug)]
 pub struct CapsulePair {
@@ -85,7 +85,7 @@ impl PathConstraint for CapsulePair {
         self.ends
             .iter()
             .flatten()
-            .map(|k| joints_moving(k, n))
+            .map(|k| k.joints_moving(n))
             .max()
             .unwrap_or(0)
     }
