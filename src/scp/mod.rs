@@ -1,7 +1,7 @@
 //! Successive convexification: the penalised-trust-region (PTR) loop with continuous-time
 //! constraint satisfaction (CTCS), convex subproblems solved by a conic solver (`conic/`).
 //!
-//! From the initial guess (`init.rs`), each iteration ([`Ptr::iteration`]):
+//! From the initial guess (`init.rs`), each iteration (`Ptr::iteration`):
 //! 1. convexifies at the reference z: its linearisation (`discretize/`, path constraints from
 //!    `constraints/`) becomes the convex subproblem (`subproblem/`), screened and solved;
 //! 2. judges the step on the nonlinear problem: the candidate is corrected, linearised and

@@ -13,7 +13,7 @@
 //! so the subproblem keeps the ball itself, the cone `|ū + J_u δq| ≤ 2 sin(θ_max/2)`
 //! ([`OrientationWindow::vector`]); only u's own, mild, nonlinearity is left.
 //!
-//! With dR/dqⱼ = [ωⱼ]× R (ωⱼ the angular part of the j-th space-Jacobian column), the error
+//! With dR/dqⱼ = \[ωⱼ\]× R (ωⱼ the angular part of the j-th space-Jacobian column), the error
 //! moves as `[ω'ⱼ]× R_targetᵀ R` with `ω'ⱼ = R_targetᵀ ωⱼ`, so the quaternion moves as
 //! `½ (0, ω'ⱼ) ⊗ (w, v)` and `∂u/∂qⱼ = w ω'ⱼ + ω'ⱼ × v`.
 

@@ -81,8 +81,9 @@ impl Discretizer<'_> {
         out
     }
 
-    /// [`Self::evaluate`] into `out`, with the kinematics of the first `joints` joints only and
-    /// without their twists (see [`PointKinematics::update_twists`]).
+    /// The scaled interval point at σ and the kinematics of its physical state, into `out`: of
+    /// the first `joints` joints only, without their twists (see
+    /// [`PointKinematics::update_twists`]).
     pub(super) fn evaluate_into(
         &self,
         iv: &IntervalRef,
