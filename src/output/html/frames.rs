@@ -113,12 +113,7 @@ pub fn samples(problem: &Problem, dense: &DenseTrajectory, mesh_links: &[usize])
         let ends: Vec<[Vector3<f64>; 2]> = problem
             .capsules
             .iter()
-            .map(|c| {
-                [
-                    c.from.position(chain, &frames),
-                    c.to.position(chain, &frames),
-                ]
-            })
+            .map(|c| [c.from.position(&frames), c.to.position(&frames)])
             .collect();
         s.capsules
             .extend(ends.iter().flatten().flat_map(|v| [v.x, v.y, v.z]));

@@ -172,7 +172,7 @@ fn capsule_ends_are_the_keypoints_to_f32_precision() {
         let frames = crate::kinematics::Frames::new(chain, q);
         for (c, capsule) in problem.capsules.iter().enumerate() {
             for (k, key) in [capsule.from, capsule.to].iter().enumerate() {
-                let p = key.position(chain, &frames);
+                let p = key.position(&frames);
                 let o = (i * nc + c) * 6 + 3 * k;
                 let page_p = Vector3::new(ends[o], ends[o + 1], ends[o + 2]);
                 assert!((page_p - p).norm() < 1e-6, "sample {i} capsule {c}");
