@@ -123,10 +123,10 @@ fn reference_problem_resolves_to_the_example() {
     assert_eq!(p.obstacles.len(), 1);
     assert_eq!(
         p.obstacles[0].shape,
-        trajopt::problem::Shape::Sphere {
+        trajopt::problem::Shape::Sphere(trajopt::geometry::Sphere {
             center: Vector3::new(0.45, 0.0, 0.28),
             radius: 0.055
-        }
+        })
     );
     use Keypoint::{Base, Ee, Joint as J};
     let capsules: Vec<(Keypoint, Keypoint, f64)> = p

@@ -7,7 +7,6 @@
 pub mod capsules;
 mod chain;
 mod fk;
-pub mod geometry;
 mod jacobian;
 pub mod se3;
 pub mod so3;
@@ -16,6 +15,9 @@ pub use capsules::{LinkCapsuleGeom, link_capsules};
 pub use chain::{Chain, ChainJoint, ChainLink};
 pub use fk::{Frames, fk, self_test, tree_fk, tree_fk_ee};
 pub use jacobian::{angular_jacobian, point_jacobian, point_jacobian_column, space_jacobian};
+
+/// The geometry that lived here before [`crate::geometry`], kept so older paths compile.
+pub use crate::geometry;
 
 pub mod ik;
 #[cfg(test)]

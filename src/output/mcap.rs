@@ -44,9 +44,10 @@ use foxglove::{Context, Encode, FoxgloveError, McapWriteOptions, PartialMetadata
 use nalgebra::{Isometry3, UnitQuaternion};
 
 use super::Report;
+use crate::geometry::{Capsule, Cuboid, HalfSpace, Shape, Sphere};
 use crate::kinematics::{Chain, Frames};
 use crate::model::{GeomShape, RobotModel};
-use crate::problem::{Obstacle, Shape};
+use crate::problem::Obstacle;
 use crate::scp::IterationRecord;
 
 /// Log time of trajectory time 0: 2026-01-01T00:00:00Z in nanoseconds since the Unix epoch.
@@ -246,11 +247,11 @@ fn obstacle_entity(o: &Obstacle, ns: u64) -> SceneEntity {
     let red = color(0.9, 0.2, 0.2, 0.5);
     let base = entity(ns, format!("obstacle:{}", o.name));
     match &o.shape {
-        Shape::Sphere { center, radius } => SceneEntity {
+        Shape::Sphere(Sphere { center, radius }) => SceneEntity {
             spheres: vec![sphere(center, 2.0 * radius, red)],
             ..base
         },
-        Shape::Capsule { a, b, radius } => {
+        Shape::Capsule(Capsule { a, b, radius }) => {
             let (cylinder, spheres) = capsule(a, b, *radius, red);
             SceneEntity {
                 cylinders: vec![cylinder],
@@ -258,11 +259,11 @@ fn obstacle_entity(o: &Obstacle, ns: u64) -> SceneEntity {
                 ..base
             }
         }
-        Shape::Box {
+        Shape::Box(Cuboid {
             center,
             half_extents,
             rotation,
-        } => SceneEntity {
+        }) => SceneEntity {
             cubes: vec![CubePrimitive {
                 pose: Some(pose(
                     center,
@@ -273,7 +274,7 @@ fn obstacle_entity(o: &Obstacle, ns: u64) -> SceneEntity {
             }],
             ..base
         },
-        Shape::HalfSpace { point, normal } => SceneEntity {
+        Shape::HalfSpace(HalfSpace { point, normal }) => SceneEntity {
             cubes: vec![CubePrimitive {
                 pose: Some(pose(
                     &(point - normal * (SLAB_THICKNESS / 2.0)),
@@ -435,7 +436,6 @@ fn log_messages(report: &Report, ns: u64) -> Vec<Log> {
     out
 }
 
-/// Every message of the recording with its log time, in writing order.
 /// A mesh of a chain link, for `/robot`: drawn as a model primitive locked to the link frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinkMesh {
@@ -520,6 +520,7 @@ fn mesh_scene(report: &Report, ns: u64) -> SceneUpdate {
     }
 }
 
+/// Every message of the recording with its log time, in writing order.
 fn messages(report: &Report) -> Vec<(u64, Message)> {
     let problem = report.problem;
     let chain = &problem.chain;

@@ -17,7 +17,8 @@ use std::io;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::problem::{Problem, Shape};
+use crate::geometry::{Capsule, Cuboid, HalfSpace, Shape, Sphere};
+use crate::problem::Problem;
 use crate::scp::IterationRecord;
 use crate::verify::DenseTrajectory;
 
@@ -310,17 +311,17 @@ fn convex_hull(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
 /// (unbounded: see [`boundary_in_rect`]).
 fn outline(shape: &Shape, a: usize, b: usize) -> Option<Vec<(f64, f64)>> {
     match shape {
-        Shape::Sphere { center, radius } => Some(circle(center[a], center[b], *radius)),
-        Shape::Capsule { a: p, b: q, radius } => {
+        Shape::Sphere(Sphere { center, radius }) => Some(circle(center[a], center[b], *radius)),
+        Shape::Capsule(Capsule { a: p, b: q, radius }) => {
             let mut points = circle(p[a], p[b], *radius);
             points.extend(circle(q[a], q[b], *radius));
             Some(convex_hull(points))
         }
-        Shape::Box {
+        Shape::Box(Cuboid {
             center,
             half_extents,
             rotation,
-        } => {
+        }) => {
             let corners = (0..8)
                 .map(|i| {
                     let sign = |bit: usize| if i & (1 << bit) == 0 { -1.0 } else { 1.0 };
@@ -335,7 +336,7 @@ fn outline(shape: &Shape, a: usize, b: usize) -> Option<Vec<(f64, f64)>> {
                 .collect();
             Some(convex_hull(corners))
         }
-        Shape::HalfSpace { .. } => None,
+        Shape::HalfSpace(HalfSpace { .. }) => None,
     }
 }
 
@@ -457,7 +458,7 @@ pub fn ee_path_svg(problem: &Problem, dense: &DenseTrajectory) -> io::Result<Str
             }
             // Half-spaces whose boundary is seen edge-on in this view: their boundary line.
             for o in &problem.obstacles {
-                if let Shape::HalfSpace { point, normal } = &o.shape {
+                if let Shape::HalfSpace(HalfSpace { point, normal }) = &o.shape {
                     let n = (normal[a], normal[b]);
                     if let Some(ends) =
                         boundary_in_rect((point[a], point[b]), n, normal.norm(), (x0, x1, y0, y1))
@@ -571,14 +572,14 @@ mod tests {
         assert_eq!(hull.len(), 5, "{hull:?}");
         assert!(!hull.contains(&(0.5, 0.2)));
         // A box turned 90° about z: its x–y outline swaps the extents.
-        let shape = Shape::Box {
+        let shape = Shape::Box(Cuboid {
             center: nalgebra::Vector3::new(1.0, 2.0, 3.0),
             half_extents: nalgebra::Vector3::new(0.3, 0.1, 0.2),
             rotation: nalgebra::Rotation3::from_axis_angle(
                 &nalgebra::Vector3::z_axis(),
                 std::f64::consts::FRAC_PI_2,
             ),
-        };
+        });
         let top = outline(&shape, 0, 1).unwrap();
         let (xs, ys): (Vec<f64>, Vec<f64>) = top.iter().copied().unzip();
         let span = |v: &[f64]| {
@@ -587,11 +588,11 @@ mod tests {
         };
         assert!((span(&xs) - 0.2).abs() < 1e-12 && (span(&ys) - 0.6).abs() < 1e-12);
         // A capsule along x: as long as the segment plus both radii.
-        let shape = Shape::Capsule {
+        let shape = Shape::Capsule(Capsule {
             a: nalgebra::Vector3::zeros(),
             b: nalgebra::Vector3::new(1.0, 0.0, 0.0),
             radius: 0.1,
-        };
+        });
         let side = outline(&shape, 0, 2).unwrap();
         let xs: Vec<f64> = side.iter().map(|p| p.0).collect();
         assert!((span(&xs) - 1.2).abs() < 1e-9);

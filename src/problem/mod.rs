@@ -13,8 +13,8 @@ use std::path::Path;
 
 use nalgebra::{UnitQuaternion, Vector3};
 
+pub use crate::geometry::Shape;
 use crate::kinematics::Chain;
-pub use crate::kinematics::geometry::Shape;
 use crate::scp::ScpSettings;
 
 pub use error::ProblemError;
@@ -174,7 +174,7 @@ impl Obstacle {
     pub fn sphere(name: &str, center: Vector3<f64>, radius: f64) -> Obstacle {
         Obstacle {
             name: name.into(),
-            shape: Shape::Sphere { center, radius },
+            shape: Shape::Sphere(crate::geometry::Sphere { center, radius }),
             margin: 0.0,
         }
     }

@@ -675,15 +675,15 @@ fn obstacle(
             .with_hint(SHAPE_HINT)),
     };
     let shape = match shape_name {
-        "sphere" => Shape::Sphere {
+        "sphere" => Shape::Sphere(crate::geometry::Sphere {
             center: need(o.center, "center")?,
             radius: positive(o.radius, "radius")?,
-        },
-        "capsule" => Shape::Capsule {
+        }),
+        "capsule" => Shape::Capsule(crate::geometry::Capsule {
             a: need(o.from, "from")?,
             b: need(o.to, "to")?,
             radius: positive(o.radius, "radius")?,
-        },
+        }),
         "box" => {
             let half_extents = need(o.half_extents, "half_extents")?;
             if half_extents.iter().any(|h| h.is_nan() || *h <= 0.0) {
@@ -697,21 +697,21 @@ fn obstacle(
                     unit_quaternion(parsed, &key("orientation_wxyz"), q)?.to_rotation_matrix()
                 }
             };
-            Shape::Box {
+            Shape::Box(crate::geometry::Cuboid {
                 center: need(o.center, "center")?,
                 half_extents,
                 rotation,
-            }
+            })
         }
         "half_space" => {
             let normal = need(o.normal, "normal")?;
             if normal.norm() < 1e-12 {
                 return Err(parsed.error(&key("normal"), "the normal has zero length").with_hint("the direction from the obstacle into free space, e.g. [0, 0, 1] for a table top"));
             }
-            Shape::HalfSpace {
+            Shape::HalfSpace(crate::geometry::HalfSpace {
                 point: need(o.point, "point")?,
                 normal: normal.normalize(),
-            }
+            })
         }
         other => {
             return Err(parsed
@@ -1601,10 +1601,10 @@ mod tests {
         assert_eq!(p.obstacles.len(), 1);
         assert_eq!(
             p.obstacles[0].shape,
-            Shape::Sphere {
+            Shape::Sphere(crate::geometry::Sphere {
                 center: Vector3::new(0.45, 0.0, 0.28),
                 radius: 0.055
-            }
+            })
         );
         assert_eq!(p.obstacles[0].margin, 0.0);
         let capsules: Vec<(Keypoint, Keypoint, f64)> = p

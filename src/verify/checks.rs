@@ -6,6 +6,7 @@
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::rollout::{JointFlow, Propagation};
+use crate::geometry::{Capsule, Cuboid, HalfSpace, Sphere};
 use crate::kinematics::{Chain, se3};
 use crate::problem::{Keypoint, Obstacle, Problem, Shape};
 
@@ -187,14 +188,14 @@ pub(crate) fn minima<const N: usize>(searches: &[Search; N]) -> [f64; N] {
 /// Signed distance from a point to a shape.
 fn point_shape_distance(x: &Vector3<f64>, shape: &Shape) -> f64 {
     match shape {
-        Shape::Sphere { center, radius } => (x - center).norm() - radius,
-        Shape::Capsule { a, b, radius } => point_segment_distance(x, a, b) - radius,
-        Shape::HalfSpace { point, normal } => normal.dot(&(x - point)),
-        Shape::Box {
+        Shape::Sphere(Sphere { center, radius }) => (x - center).norm() - radius,
+        Shape::Capsule(Capsule { a, b, radius }) => point_segment_distance(x, a, b) - radius,
+        Shape::HalfSpace(HalfSpace { point, normal }) => normal.dot(&(x - point)),
+        Shape::Box(Cuboid {
             center,
             half_extents,
             rotation,
-        } => {
+        }) => {
             let u = rotation.inverse() * (x - center);
             let q = u.abs() - half_extents;
             let outside = q.map(|v| v.max(0.0)).norm();
@@ -280,23 +281,23 @@ pub(crate) fn clearance_lower_bound(
         return f64::NAN;
     }
     let d = match &obstacle.shape {
-        Shape::Sphere { center, radius } => {
+        Shape::Sphere(Sphere { center, radius }) => {
             segment_distance_lower_bound(a, b, center, center) - radius
         }
-        Shape::Capsule {
+        Shape::Capsule(Capsule {
             a: c0,
             b: c1,
             radius,
-        } => segment_distance_lower_bound(a, b, c0, c1) - radius,
-        Shape::HalfSpace { point, normal } => {
+        }) => segment_distance_lower_bound(a, b, c0, c1) - radius,
+        Shape::HalfSpace(HalfSpace { point, normal }) => {
             // Linear along the segment: the smaller end.
             lesser(normal.dot(&(a - point)), normal.dot(&(b - point)))
         }
-        Shape::Box {
+        Shape::Box(Cuboid {
             center,
             half_extents,
             ..
-        } => segment_distance_lower_bound(a, b, center, center) - half_extents.norm(),
+        }) => segment_distance_lower_bound(a, b, center, center) - half_extents.norm(),
     };
     d - radius - obstacle.margin
 }
@@ -583,10 +584,10 @@ mod tests {
             assert!(segment_distance_lower_bound(&o, &x, &o, &p).is_nan());
             let half = Obstacle {
                 name: "table".into(),
-                shape: Shape::HalfSpace {
+                shape: Shape::HalfSpace(HalfSpace {
                     point: o,
                     normal: Vector3::z(),
-                },
+                }),
                 margin: 0.0,
             };
             assert!(clearance_lower_bound(&[p, x], 0.1, &half).is_nan());
@@ -597,24 +598,24 @@ mod tests {
     fn obstacles() -> Vec<Obstacle> {
         let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -0.2, 0.9);
         [
-            Shape::Sphere {
+            Shape::Sphere(Sphere {
                 center: Vector3::new(0.2, -0.1, 0.3),
                 radius: 0.2,
-            },
-            Shape::Capsule {
+            }),
+            Shape::Capsule(Capsule {
                 a: Vector3::new(-0.5, 0.2, 0.1),
                 b: Vector3::new(0.4, 0.3, -0.2),
                 radius: 0.1,
-            },
-            Shape::Box {
+            }),
+            Shape::Box(Cuboid {
                 center: Vector3::new(0.1, 0.2, -0.3),
                 half_extents: Vector3::new(0.3, 0.1, 0.2),
                 rotation,
-            },
-            Shape::HalfSpace {
+            }),
+            Shape::HalfSpace(HalfSpace {
                 point: Vector3::new(0.0, 0.0, -0.4),
                 normal: Vector3::new(0.2, 0.3, 0.9).normalize(),
-            },
+            }),
         ]
         .into_iter()
         .map(|shape| Obstacle {
@@ -634,7 +635,7 @@ mod tests {
                 let value = search - 0.05 - obstacle.margin;
                 let bound = clearance_lower_bound(&segment, 0.05, &obstacle);
                 assert!(bound <= value + 1e-12, "{obstacle:?}: {bound} > {value}");
-                if !matches!(obstacle.shape, Shape::Box { .. }) {
+                if !matches!(obstacle.shape, Shape::Box(Cuboid { .. })) {
                     assert!(value - bound < 1e-9, "{obstacle:?}: {bound} vs {value}");
                 }
             }

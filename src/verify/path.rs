@@ -21,6 +21,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::checks::{self, LANES, Poses, Search, lesser, worse};
 use super::rollout::{Propagation, TIME_EPS};
+use crate::geometry::HalfSpace;
 use crate::kinematics::so3;
 use crate::problem::{Problem, Shape};
 
@@ -262,7 +263,7 @@ impl Distance {
         let moved = |c: usize| samples.moved[s * samples.capsules + c];
         match self {
             Distance::Obstacle(o) => match &problem.obstacles[o].shape {
-                Shape::HalfSpace { normal, .. } => moved(i) * normal.norm(),
+                Shape::HalfSpace(HalfSpace { normal, .. }) => moved(i) * normal.norm(),
                 _ => moved(i),
             },
             Distance::SelfCollision => {
@@ -297,6 +298,7 @@ fn skippable(bound: f64, best: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::{Capsule, Cuboid, Sphere};
     use crate::kinematics::{Frames, geometry::Shape};
     use crate::problem::{Keypoint, LinkCapsule, Obstacle};
     use crate::verify::test_problem;
@@ -355,29 +357,29 @@ mod tests {
         problem.self_collision = vec![[0, 3], [2, 3], [1, 2]];
         problem.self_collision_margin = 0.01;
         let shapes = [
-            Shape::Sphere {
+            Shape::Sphere(Sphere {
                 center: Vector3::new(0.6, 0.4, 0.3),
                 radius: 0.1,
-            },
-            Shape::Capsule {
+            }),
+            Shape::Capsule(Capsule {
                 a: Vector3::new(0.7, -0.3, 0.0),
                 b: Vector3::new(0.7, -0.3, 0.6),
                 radius: 0.05,
-            },
-            Shape::Box {
+            }),
+            Shape::Box(Cuboid {
                 center: Vector3::new(0.3, 0.6, 0.35),
                 half_extents: Vector3::new(0.1, 0.05, 0.2),
                 rotation: nalgebra::Rotation3::from_euler_angles(0.1, 0.2, 0.7),
-            },
-            Shape::HalfSpace {
+            }),
+            Shape::HalfSpace(HalfSpace {
                 point: Vector3::new(0.0, 0.0, 0.2),
                 normal: Vector3::z(),
-            },
+            }),
             // Beside the still column: every sample at (nearly) the same clearance.
-            Shape::Sphere {
+            Shape::Sphere(Sphere {
                 center: Vector3::new(0.2, 0.0, 0.15),
                 radius: 0.05,
-            },
+            }),
         ];
         problem.obstacles = shapes
             .into_iter()
@@ -440,11 +442,11 @@ mod tests {
             ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
         };
         let mut v = |scale: f64| Vector3::new(rng(), rng(), rng()) * scale;
-        let box_shape = Shape::Box {
+        let box_shape = Shape::Box(Cuboid {
             center: Vector3::new(0.1, -0.2, 0.3),
             half_extents: Vector3::new(0.2, 0.1, 0.3),
             rotation: nalgebra::Rotation3::from_euler_angles(0.4, 0.1, -0.3),
-        };
+        });
         let moved = |a: &[Vector3<f64>; 2], b: &[Vector3<f64>; 2]| {
             (a[0] - b[0]).norm().max((a[1] - b[1]).norm())
         };

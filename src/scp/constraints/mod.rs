@@ -459,28 +459,28 @@ mod tests {
             Obstacle::sphere("o", Vector3::new(0.1, 0.2, 0.5), 0.05),
             Obstacle {
                 name: "pipe".into(),
-                shape: Shape::Capsule {
+                shape: Shape::Capsule(crate::geometry::Capsule {
                     a: Vector3::new(-0.3, 0.4, 0.6),
                     b: Vector3::new(0.4, 0.3, 0.7),
                     radius: 0.03,
-                },
+                }),
                 margin: 0.01,
             },
             Obstacle {
                 name: "crate".into(),
-                shape: Shape::Box {
+                shape: Shape::Box(crate::geometry::Cuboid {
                     center: Vector3::new(0.3, -0.3, 0.4),
                     half_extents: Vector3::new(0.1, 0.05, 0.08),
                     rotation: nalgebra::Rotation3::from_euler_angles(0.2, 0.1, -0.4),
-                },
+                }),
                 margin: 0.0,
             },
             Obstacle {
                 name: "table".into(),
-                shape: Shape::HalfSpace {
+                shape: Shape::HalfSpace(crate::geometry::HalfSpace {
                     point: Vector3::new(0.0, 0.0, 0.2),
                     normal: Vector3::z(),
-                },
+                }),
                 margin: 0.0,
             },
         ];
