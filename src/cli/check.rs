@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use trajopt::kinematics::{self, Chain, Frames, capsules};
+use trajopt::kinematics::{self, Chain, Frames};
 use trajopt::model::{JointKind, RobotModel};
 
 use super::json::{self, matrix4};
@@ -187,7 +187,7 @@ fn write_tree(out: &mut String, model: &RobotModel, chain: &Chain, body: usize, 
 /// every pair on non-adjacent links at q = 0 and at each keyframe. Geoms that give no capsule
 /// (an unreadable mesh) are listed as notes: the rest of the report still stands.
 fn write_capsules(out: &mut String, model: &RobotModel, chain: &Chain) {
-    let (caps, errors) = capsules::link_capsules_lenient(model, chain);
+    let (caps, errors) = kinematics::link_capsules_lenient(model, chain);
     let _ = writeln!(
         out,
         "\ncollision capsules (enclosing the model's collision geoms, fixed to links):"
@@ -223,7 +223,7 @@ fn write_capsules(out: &mut String, model: &RobotModel, chain: &Chain) {
         let _ = writeln!(out, "  hint: {hint}");
     }
 
-    let pairs = capsules::self_collision_pairs(chain, &caps);
+    let pairs = kinematics::non_adjacent_pairs(chain, &caps);
     let _ = writeln!(
         out,
         "\nself-collision distances (capsules on non-adjacent links; gap = segment distance − radii, mm; * = touching, gap ≤ 0):"
@@ -249,7 +249,7 @@ fn write_capsules(out: &mut String, model: &RobotModel, chain: &Chain) {
     let frames: Vec<Frames> = configs.iter().map(|(_, q)| Frames::new(chain, q)).collect();
     let labels: Vec<String> = pairs
         .iter()
-        .map(|&(i, j)| format!("{} – {}", caps[i].name, caps[j].name))
+        .map(|&[i, j]| format!("{} – {}", caps[i].name, caps[j].name))
         .collect();
     let label_width = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
     let widths: Vec<usize> = configs
@@ -261,11 +261,11 @@ fn write_capsules(out: &mut String, model: &RobotModel, chain: &Chain) {
         let _ = write!(header, "  {name:>w$} ");
     }
     let _ = writeln!(out, "{}", header.trim_end());
-    for (label, &(i, j)) in labels.iter().zip(&pairs) {
+    for (label, &[i, j]) in labels.iter().zip(&pairs) {
         let pad = label_width - label.chars().count();
         let mut row = format!("  {label}{}", " ".repeat(pad));
         for (f, w) in frames.iter().zip(&widths) {
-            let gap = capsules::capsule_gap(chain, f, &caps[i], &caps[j]);
+            let gap = kinematics::capsule_gap(chain, f, &caps[i], &caps[j]);
             let mark = if gap <= 0.0 { "*" } else { " " };
             let _ = write!(row, "  {:>w$.1}{mark}", gap * 1e3);
         }

@@ -7,11 +7,13 @@
 //! distance functions (`verify/checks.rs`) on purpose: it re-checks this code's answers.
 
 pub mod aabb;
+pub mod capsule_fit;
 mod golden;
 pub mod segment;
 pub mod shape;
 
 pub use aabb::Aabb;
+pub use capsule_fit::{fit_box, fit_cylinder, fit_ellipsoid, fit_points};
 pub(crate) use golden::{golden_minimum, golden_section};
 pub use segment::{closest_parameter, closest_segment_parameters, point_at, segment_distance};
 pub use shape::{

@@ -4,20 +4,35 @@
 //! [`Chain`] is derived once from a [`crate::model::RobotModel`] and never changes; functions take
 //! it and a configuration (`fk(&chain, q)`), in the manner of Pinocchio's Model/Data split.
 
-pub mod capsules;
+pub mod adjacency;
 mod chain;
 mod fk;
 mod jacobian;
+pub mod link_capsules;
 pub mod se3;
 pub mod so3;
 
-pub use capsules::{LinkCapsuleGeom, link_capsules};
+pub use adjacency::{
+    SelectedPairs, Skip, links_adjacent, non_adjacent_pairs, self_collision_pairs,
+};
 pub use chain::{Chain, ChainJoint, ChainLink};
 pub use fk::{Frames, fk, self_test, tree_fk, tree_fk_ee};
 pub use jacobian::{angular_jacobian, point_jacobian, point_jacobian_column, space_jacobian};
+pub use link_capsules::{
+    CAPSULE_HINT, LinkCapsuleGeom, capsule_gap, link_capsules, link_capsules_lenient,
+    primitive_capsule,
+};
 
 /// The geometry that lived here before [`crate::geometry`], kept so older paths compile.
 pub use crate::geometry;
+
+/// The collision capsules' former module, split into [`link_capsules`], [`adjacency`] and
+/// [`crate::geometry::capsule_fit`]; kept so older paths compile.
+pub mod capsules {
+    pub use super::adjacency::links_adjacent;
+    pub use super::link_capsules::*;
+    pub use crate::geometry::Capsule;
+}
 
 pub mod ik;
 #[cfg(test)]

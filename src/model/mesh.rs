@@ -1,8 +1,36 @@
-//! Vertices of a mesh file, for fitting collision capsules: STL (ASCII and binary) and Wavefront
-//! OBJ (`v` lines). Only vertex positions are read; faces, normals and materials are ignored
-//! (a capsule that encloses every vertex encloses their convex hull, hence the mesh).
+//! Mesh files: where a model's mesh file is, and the vertices in it.
+//!
+//! Paths are resolved once, by the loaders ([`resolve_path`]): MJCF files relative to the
+//! compiler's `meshdir`, URDF files relative to the URDF (`file://` stripped). A ROS
+//! `package://` path is kept as written, since only ROS can resolve it ([`is_ros_package`]).
+//!
+//! Vertices, for fitting collision capsules: STL (ASCII and binary) and Wavefront OBJ (`v`
+//! lines). Only vertex positions are read; faces, normals and materials are ignored (a capsule
+//! that encloses every vertex encloses their convex hull, hence the mesh).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// The scheme of a ROS package path, which trajopt cannot resolve.
+const ROS_PACKAGE: &str = "package://";
+
+/// A mesh file path as a URDF writes it, resolved against `base` (the URDF's folder):
+/// `file://` stripped, a relative path joined to `base`; a `package://` path as written.
+pub fn resolve_path(base: &Path, written: &str) -> PathBuf {
+    if written.starts_with(ROS_PACKAGE) {
+        return PathBuf::from(written);
+    }
+    let file = Path::new(written.strip_prefix("file://").unwrap_or(written));
+    if file.is_relative() {
+        base.join(file)
+    } else {
+        file.to_path_buf()
+    }
+}
+
+/// Whether a (resolved) mesh path is a ROS `package://` path, which no file is read from.
+pub fn is_ros_package(path: &Path) -> bool {
+    path.to_string_lossy().starts_with(ROS_PACKAGE)
+}
 
 use nalgebra::Vector3;
 
@@ -101,6 +129,27 @@ fn three_numbers<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn paths_resolve_against_the_model_folder_except_absolute_and_package_paths() {
+        let base = Path::new("robots/arm");
+        let resolved = |w: &str| resolve_path(base, w);
+        assert_eq!(
+            resolved("meshes/a.stl"),
+            Path::new("robots/arm/meshes/a.stl")
+        );
+        assert_eq!(
+            resolved("file://meshes/a.stl"),
+            Path::new("robots/arm/meshes/a.stl")
+        );
+        assert_eq!(resolved("file:///abs/a.stl"), Path::new("/abs/a.stl"));
+        assert_eq!(resolved("/abs/a.stl"), Path::new("/abs/a.stl"));
+        let package = resolved("package://arm/meshes/a.stl");
+        assert_eq!(package, Path::new("package://arm/meshes/a.stl"));
+        assert!(is_ros_package(&package));
+        assert!(!is_ros_package(&resolved("meshes/a.stl")));
+        assert_eq!(resolve_path(Path::new(""), "a.obj"), Path::new("a.obj"));
+    }
 
     fn binary_stl(triangles: &[[[f32; 3]; 3]]) -> Vec<u8> {
         let mut bytes = vec![0u8; 80];

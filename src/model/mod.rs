@@ -168,7 +168,8 @@ pub enum GeomShape {
         radii: Vector3<f64>,
     },
     Plane,
-    /// A mesh, by its file path as written (resolved relative to the model when possible).
+    /// A mesh, by its file as the loader resolved it ([`mesh::resolve_path`]: relative to the
+    /// MJCF `meshdir` or to the URDF; a ROS `package://` path as written).
     Mesh {
         file: Option<PathBuf>,
         scale: Vector3<f64>,

@@ -29,6 +29,7 @@ use super::Aabb;
 
 pub use r#box::Cuboid;
 pub use capsule::Capsule;
+pub(crate) use capsule::capsule_volume;
 pub use half_space::HalfSpace;
 pub use sphere::Sphere;
 

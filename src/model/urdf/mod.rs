@@ -10,14 +10,14 @@
 mod tree;
 mod xml;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 use urdf_rs::JointType;
 
 use self::xml::RawJoint;
 use super::{
-    Body, Geom, GeomShape, Inertial, Joint, JointKind, ModelError, ModelFormat, RobotModel,
+    Body, Geom, GeomShape, Inertial, Joint, JointKind, ModelError, ModelFormat, RobotModel, mesh,
 };
 
 /// Parses the URDF document `text`, read from `path`.
@@ -68,7 +68,7 @@ pub fn parse(path: &Path, text: &str) -> Result<RobotModel, ModelError> {
                 parent_from_body,
                 joints: joint.into_iter().collect(),
                 inertial: raw_link.has_inertial.then(|| inertial(&link.inertial)),
-                geoms: geoms(link, raw_link),
+                geoms: geoms(path, link, raw_link),
                 sites: Vec::new(),
                 line: Some(raw_link.pos.0),
             }
@@ -197,8 +197,11 @@ fn inertial(inertial: &urdf_rs::Inertial) -> Inertial {
     }
 }
 
-/// The visuals, then the collisions of `link`, each in file order.
-fn geoms(link: &urdf_rs::Link, raw: &xml::RawLink) -> Vec<Geom> {
+/// The visuals, then the collisions of `link`, each in file order; mesh files resolved against
+/// the folder of the URDF at `path`.
+fn geoms(path: &Path, link: &urdf_rs::Link, raw: &xml::RawLink) -> Vec<Geom> {
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let shape = |geometry: &urdf_rs::Geometry| shape(dir, geometry);
     let line = |positions: &[xml::Pos], i: usize| positions.get(i).map(|p| p.0);
     let visuals = link.visual.iter().enumerate().map(|(i, v)| Geom {
         name: v.name.clone(),
@@ -217,8 +220,9 @@ fn geoms(link: &urdf_rs::Link, raw: &xml::RawLink) -> Vec<Geom> {
     visuals.chain(collisions).collect()
 }
 
-/// URDF gives full sizes (box size, cylinder and capsule length); [`GeomShape`] halves.
-fn shape(geometry: &urdf_rs::Geometry) -> GeomShape {
+/// URDF gives full sizes (box size, cylinder and capsule length); [`GeomShape`] halves. Mesh
+/// files are resolved against `dir` ([`mesh::resolve_path`]).
+fn shape(dir: &Path, geometry: &urdf_rs::Geometry) -> GeomShape {
     use urdf_rs::Geometry as G;
     match geometry {
         G::Box { size } => GeomShape::Box {
@@ -234,7 +238,7 @@ fn shape(geometry: &urdf_rs::Geometry) -> GeomShape {
         },
         G::Sphere { radius } => GeomShape::Sphere { radius: *radius },
         G::Mesh { filename, scale } => GeomShape::Mesh {
-            file: Some(PathBuf::from(filename)),
+            file: Some(mesh::resolve_path(dir, filename)),
             scale: scale.map_or(Vector3::repeat(1.0), |s| Vector3::from(s.0)),
         },
     }
