@@ -198,7 +198,7 @@ pub fn solve_one(
         settings: &settings,
         problem_hash,
         overrides: set,
-        meshes: &output::mcap::link_meshes(&model, &problem.chain),
+        meshes: &trajopt::kinematics::link_meshes(&model, &problem.chain),
     };
     // Output time covers the rollout and the checks; writing the files themselves is not in it.
     report.timings.output = ms(output_clock);

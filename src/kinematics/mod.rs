@@ -9,6 +9,7 @@ mod chain;
 mod fk;
 mod jacobian;
 pub mod link_capsules;
+mod link_meshes;
 pub mod se3;
 pub mod so3;
 
@@ -22,6 +23,7 @@ pub use link_capsules::{
     CAPSULE_HINT, LinkCapsuleGeom, capsule_gap, link_capsules, link_capsules_lenient,
     primitive_capsule,
 };
+pub use link_meshes::{LinkMesh, link_meshes};
 
 /// The geometry that lived here before [`crate::geometry`], kept so older paths compile.
 pub use crate::geometry;

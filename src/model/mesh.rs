@@ -27,6 +27,13 @@ pub fn resolve_path(base: &Path, written: &str) -> PathBuf {
     }
 }
 
+/// The mesh file at `path` as an absolute path (symbolic links resolved; `path` itself if that
+/// fails), or `None` when no file is there.
+pub fn existing_file(path: &Path) -> Option<PathBuf> {
+    path.is_file()
+        .then(|| path.canonicalize().unwrap_or_else(|_| path.to_path_buf()))
+}
+
 /// Whether a (resolved) mesh path is a ROS `package://` path, which no file is read from.
 pub fn is_ros_package(path: &Path) -> bool {
     path.to_string_lossy().starts_with(ROS_PACKAGE)
@@ -149,6 +156,22 @@ mod tests {
         assert!(is_ros_package(&package));
         assert!(!is_ros_package(&resolved("meshes/a.stl")));
         assert_eq!(resolve_path(Path::new(""), "a.obj"), Path::new("a.obj"));
+    }
+
+    #[test]
+    fn existing_files_are_made_absolute_and_others_are_none() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("a.stl");
+        std::fs::write(&file, "solid a\n").unwrap();
+        let found = existing_file(&file).unwrap();
+        assert!(found.is_absolute() && found.ends_with("a.stl"), "{found:?}");
+        assert_eq!(existing_file(&dir.path().join("b.stl")), None);
+        assert_eq!(
+            existing_file(dir.path()),
+            None,
+            "a folder is not a mesh file"
+        );
+        assert_eq!(existing_file(Path::new("package://arm/a.stl")), None);
     }
 
     fn binary_stl(triangles: &[[[f32; 3]; 3]]) -> Vec<u8> {

@@ -18,6 +18,7 @@ use std::path::Path;
 pub use atomic::write_outputs;
 pub use summary::{Timings, summary_json};
 
+use crate::kinematics::LinkMesh;
 use crate::parallel;
 use crate::problem::Problem;
 use crate::scp::{ScpSettings, Solution};
@@ -53,7 +54,7 @@ pub struct Report<'a> {
     /// `--set KEY=VALUE` overrides applied on top of the file.
     pub overrides: &'a [String],
     /// Link meshes whose files exist (drawn in the MCAP's `/robot`).
-    pub meshes: &'a [mcap::LinkMesh],
+    pub meshes: &'a [LinkMesh],
 }
 
 /// Which of the optional files [`render`] makes besides the CSV and JSON files.
@@ -155,6 +156,13 @@ mod tests {
     use super::*;
     use crate::scp::{IterationRecord, ScpStatus};
     use crate::verify::{rollout, test_problem, verify};
+
+    #[test]
+    fn fnv1a64_matches_the_reference_vectors() {
+        assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
+    }
 
     #[test]
     fn write_run_writes_the_four_files_and_nothing_else_without_extras() {
