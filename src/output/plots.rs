@@ -15,6 +15,7 @@ use std::error::Error;
 use std::io;
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::geometry::{Capsule, Cuboid, HalfSpace, Shape, Sphere};
@@ -385,6 +386,10 @@ fn square_ranges(points: &[(f64, f64)]) -> ((f64, f64), (f64, f64)) {
     ((cx - half, cx + half), (cy - half, cy + half))
 }
 
+/// A chart of `plots/ee_path.svg`: metres on both axes.
+type PathChart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
 /// `plots/ee_path.svg`.
 pub fn ee_path_svg(problem: &Problem, dense: &DenseTrajectory) -> io::Result<String> {
     let path: Vec<[f64; 3]> = dense
@@ -401,126 +406,161 @@ pub fn ee_path_svg(problem: &Problem, dense: &DenseTrajectory) -> io::Result<Str
     ];
     svg((1200, 620), |root| {
         let areas = root.split_evenly((1, 2));
-        for (area, View(title, (x_desc, y_desc), (a, b))) in areas.iter().zip(&views) {
-            let (a, b) = (*a, *b);
-            // Everything drawn, so the ranges cover it.
-            let mut extent: Vec<(f64, f64)> = path.iter().map(|p| (p[a], p[b])).collect();
-            for w in &problem.waypoints {
-                let (x, y) = (w.position[a], w.position[b]);
-                extent.extend([
-                    (x - w.tolerance, y - w.tolerance),
-                    (x + w.tolerance, y + w.tolerance),
-                ]);
-            }
-            let outlines: Vec<Vec<(f64, f64)>> = problem
-                .obstacles
-                .iter()
-                .filter_map(|o| outline(&o.shape, a, b))
-                .collect();
-            extent.extend(outlines.iter().flatten().copied());
-            if let (Some(z), 2) = (problem.floor, b) {
-                extent.push((path.first().map_or(0.0, |p| p[a]), z));
-            }
-            let ((x0, x1), (y0, y1)) = square_ranges(&extent);
-            let mut chart = ChartBuilder::on(area)
-                .caption(*title, ("sans-serif", 20))
-                .margin(12)
-                .x_label_area_size(36)
-                .y_label_area_size(56)
-                .build_cartesian_2d(x0..x1, y0..y1)?;
-            chart
-                .configure_mesh()
-                .x_desc(*x_desc)
-                .y_desc(*y_desc)
-                .draw()?;
-            if let (Some(z), 2) = (problem.floor, b) {
-                chart
-                    .draw_series(DashedLineSeries::new(
-                        [(x0, z), (x1, z)],
-                        8,
-                        5,
-                        BLACK.mix(0.6).stroke_width(1),
-                    ))?
-                    .label("floor")
-                    .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.mix(0.6)));
-            }
-            let red = RGBColor(214, 39, 40);
-            for (k, points) in outlines.iter().enumerate() {
-                let s = chart.draw_series(std::iter::once(Polygon::new(
-                    points.clone(),
-                    red.mix(0.25).filled(),
-                )))?;
-                if k == 0 {
-                    s.label("obstacle")
-                        .legend(move |(x, y)| Circle::new((x + 10, y), 5, red.mix(0.5).filled()));
-                }
-                chart.draw_series(LineSeries::new(points.clone(), red.stroke_width(1)))?;
-            }
-            // Half-spaces whose boundary is seen edge-on in this view: their boundary line.
-            for o in &problem.obstacles {
-                if let Shape::HalfSpace(HalfSpace { point, normal }) = &o.shape {
-                    let n = (normal[a], normal[b]);
-                    if let Some(ends) =
-                        boundary_in_rect((point[a], point[b]), n, normal.norm(), (x0, x1, y0, y1))
-                    {
-                        chart.draw_series(LineSeries::new(ends, red.stroke_width(3)))?;
-                    }
-                }
-            }
-            let green = RGBColor(44, 160, 44);
-            for (k, w) in problem.waypoints.iter().enumerate() {
-                let s = chart.draw_series(LineSeries::new(
-                    circle(w.position[a], w.position[b], w.tolerance),
-                    green.stroke_width(1),
-                ))?;
-                if k == 0 {
-                    s.label("waypoint tolerance").legend(move |(x, y)| {
-                        PathElement::new([(x, y), (x + 20, y)], green.stroke_width(1))
-                    });
-                }
-            }
-            chart.draw_series(PointSeries::of_element(
-                problem
-                    .waypoints
-                    .iter()
-                    .map(|w| (w.position[a], w.position[b])),
-                4,
-                green.filled(),
-                &|coord, size, style| EmptyElement::at(coord) + Circle::new((0, 0), size, style),
-            ))?;
-            // Labels `k: name`, one per distinct projected position (`1,3: pre_grasp`).
-            let mut labels: Vec<((f64, f64), Vec<String>)> = Vec::new();
-            for (k, w) in problem.waypoints.iter().enumerate() {
-                let p = (w.position[a], w.position[b]);
-                let same = |q: &(f64, f64)| (q.0 - p.0).abs() < 1e-9 && (q.1 - p.1).abs() < 1e-9;
-                match labels.iter_mut().find(|(q, _)| same(q)) {
-                    Some((_, names)) => names.push(format!("{k}: {}", w.name)),
-                    None => labels.push((p, vec![format!("{k}: {}", w.name)])),
-                }
-            }
-            chart.draw_series(labels.iter().map(|(p, names)| {
-                EmptyElement::at(*p)
-                    + Text::new(names.join(", "), (8, -14), ("sans-serif", 13).into_font())
-            }))?;
-            let blue = series_color(0);
-            chart
-                .draw_series(LineSeries::new(
-                    path.iter().map(|p| (p[a], p[b])),
-                    blue.stroke_width(2),
-                ))?
-                .label("end-effector path")
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 20, y)], blue.stroke_width(2))
-                });
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()?;
+        for (area, view) in areas.iter().zip(&views) {
+            path_view(area, view, problem, &path)?;
         }
         Ok(())
     })
+}
+
+/// One view of `plots/ee_path.svg`: the floor, the obstacles, the waypoints, the path and the
+/// legend, in that order.
+fn path_view(
+    area: &DrawingArea<SVGBackend, Shift>,
+    View(title, (x_desc, y_desc), (a, b)): &View,
+    problem: &Problem,
+    path: &[[f64; 3]],
+) -> DrawResult {
+    let (a, b) = (*a, *b);
+    let outlines: Vec<Vec<(f64, f64)>> = problem
+        .obstacles
+        .iter()
+        .filter_map(|o| outline(&o.shape, a, b))
+        .collect();
+    let ((x0, x1), (y0, y1)) = path_view_ranges(problem, path, &outlines, (a, b));
+    let mut chart = ChartBuilder::on(area)
+        .caption(*title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(56)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc(*x_desc)
+        .y_desc(*y_desc)
+        .draw()?;
+    if let (Some(z), 2) = (problem.floor, b) {
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(x0, z), (x1, z)],
+                8,
+                5,
+                BLACK.mix(0.6).stroke_width(1),
+            ))?
+            .label("floor")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.mix(0.6)));
+    }
+    draw_obstacles(&mut chart, problem, &outlines, (a, b), (x0, x1, y0, y1))?;
+    draw_waypoints(&mut chart, problem, (a, b))?;
+    let blue = series_color(0);
+    chart
+        .draw_series(LineSeries::new(
+            path.iter().map(|p| (p[a], p[b])),
+            blue.stroke_width(2),
+        ))?
+        .label("end-effector path")
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], blue.stroke_width(2)));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
+/// Square ranges of a view covering everything it draws: the path, the waypoints' tolerance
+/// circles, the obstacle outlines and, seen from the side, the floor.
+fn path_view_ranges(
+    problem: &Problem,
+    path: &[[f64; 3]],
+    outlines: &[Vec<(f64, f64)>],
+    (a, b): (usize, usize),
+) -> ((f64, f64), (f64, f64)) {
+    let mut extent: Vec<(f64, f64)> = path.iter().map(|p| (p[a], p[b])).collect();
+    for w in &problem.waypoints {
+        let (x, y) = (w.position[a], w.position[b]);
+        extent.extend([
+            (x - w.tolerance, y - w.tolerance),
+            (x + w.tolerance, y + w.tolerance),
+        ]);
+    }
+    extent.extend(outlines.iter().flatten().copied());
+    if let (Some(z), 2) = (problem.floor, b) {
+        extent.push((path.first().map_or(0.0, |p| p[a]), z));
+    }
+    square_ranges(&extent)
+}
+
+/// The obstacles' outlines, filled, and the boundary lines of the half-spaces seen edge-on in
+/// the view's rectangle `rect`.
+fn draw_obstacles(
+    chart: &mut PathChart,
+    problem: &Problem,
+    outlines: &[Vec<(f64, f64)>],
+    (a, b): (usize, usize),
+    rect: (f64, f64, f64, f64),
+) -> DrawResult {
+    let red = RGBColor(214, 39, 40);
+    for (k, points) in outlines.iter().enumerate() {
+        let s = chart.draw_series(std::iter::once(Polygon::new(
+            points.clone(),
+            red.mix(0.25).filled(),
+        )))?;
+        if k == 0 {
+            s.label("obstacle")
+                .legend(move |(x, y)| Circle::new((x + 10, y), 5, red.mix(0.5).filled()));
+        }
+        chart.draw_series(LineSeries::new(points.clone(), red.stroke_width(1)))?;
+    }
+    for o in &problem.obstacles {
+        if let Shape::HalfSpace(HalfSpace { point, normal }) = &o.shape {
+            let n = (normal[a], normal[b]);
+            if let Some(ends) = boundary_in_rect((point[a], point[b]), n, normal.norm(), rect) {
+                chart.draw_series(LineSeries::new(ends, red.stroke_width(3)))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The waypoints: tolerance circles, markers, and one label `k: name` per distinct projected
+/// position (`1,3: pre_grasp`).
+fn draw_waypoints(chart: &mut PathChart, problem: &Problem, (a, b): (usize, usize)) -> DrawResult {
+    let green = RGBColor(44, 160, 44);
+    for (k, w) in problem.waypoints.iter().enumerate() {
+        let s = chart.draw_series(LineSeries::new(
+            circle(w.position[a], w.position[b], w.tolerance),
+            green.stroke_width(1),
+        ))?;
+        if k == 0 {
+            s.label("waypoint tolerance").legend(move |(x, y)| {
+                PathElement::new([(x, y), (x + 20, y)], green.stroke_width(1))
+            });
+        }
+    }
+    chart.draw_series(PointSeries::of_element(
+        problem
+            .waypoints
+            .iter()
+            .map(|w| (w.position[a], w.position[b])),
+        4,
+        green.filled(),
+        &|coord, size, style| EmptyElement::at(coord) + Circle::new((0, 0), size, style),
+    ))?;
+    let mut labels: Vec<((f64, f64), Vec<String>)> = Vec::new();
+    for (k, w) in problem.waypoints.iter().enumerate() {
+        let p = (w.position[a], w.position[b]);
+        let same = |q: &(f64, f64)| (q.0 - p.0).abs() < 1e-9 && (q.1 - p.1).abs() < 1e-9;
+        match labels.iter_mut().find(|(q, _)| same(q)) {
+            Some((_, names)) => names.push(format!("{k}: {}", w.name)),
+            None => labels.push((p, vec![format!("{k}: {}", w.name)])),
+        }
+    }
+    chart.draw_series(labels.iter().map(|(p, names)| {
+        EmptyElement::at(*p) + Text::new(names.join(", "), (8, -14), ("sans-serif", 13).into_font())
+    }))?;
+    Ok(())
 }
 
 #[cfg(test)]
