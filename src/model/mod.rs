@@ -10,6 +10,8 @@ mod error;
 pub mod mesh;
 pub mod mjcf;
 mod syntax;
+#[cfg(test)]
+pub(crate) mod testing;
 pub mod urdf;
 
 use std::path::{Path, PathBuf};

@@ -195,6 +195,7 @@ fn remove_all(temps: &[(PathBuf, PathBuf)]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::output::testing::listing;
 
     /// [`write_outputs`] on one thread, so that an injected writer sees the files in order.
     fn write_in_order(
@@ -204,15 +205,6 @@ mod tests {
     ) -> io::Result<()> {
         let names: Vec<&str> = files.iter().map(|(name, _)| *name).collect();
         write_outputs_with(dir, &names, 1, |i| Ok(files[i].1), write)
-    }
-
-    fn listing(dir: &Path) -> Vec<String> {
-        let mut names: Vec<String> = fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
-        names
     }
 
     #[test]

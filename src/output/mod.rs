@@ -11,6 +11,8 @@ pub mod csv;
 pub mod mcap;
 pub mod plots;
 pub mod summary;
+#[cfg(test)]
+pub(crate) mod testing;
 
 use std::io;
 use std::path::Path;
@@ -154,8 +156,7 @@ pub fn write_run(dir: &Path, report: &Report, extras: Extras) -> io::Result<()> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scp::{IterationRecord, ScpStatus};
-    use crate::verify::{rollout, test_problem, verify};
+    use crate::output::testing::{Run, listing};
 
     #[test]
     fn fnv1a64_matches_the_reference_vectors() {
@@ -166,28 +167,8 @@ mod tests {
 
     #[test]
     fn write_run_writes_the_four_files_and_nothing_else_without_extras() {
-        let (problem, nodes) = test_problem::passing_case();
-        let dense = rollout(&problem, &nodes);
-        let verification = verify(&problem, &nodes, &dense);
-        let solution = Solution {
-            status: ScpStatus::Converged,
-            nodes,
-            iterations: vec![IterationRecord::default(); 2],
-            ms_initial_guess: 0.0,
-        };
-        let report = Report {
-            problem: &problem,
-            problem_file: Path::new("p.toml"),
-            robot_model: Path::new("r.xml"),
-            solution: &solution,
-            dense: &dense,
-            verification: &verification,
-            timings: Timings::default(),
-            settings: &ScpSettings::default(),
-            problem_hash: 0,
-            overrides: &[],
-            meshes: &[],
-        };
+        let run = Run::passing(2);
+        let report = run.report();
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path().join("run");
         let none = Extras {
@@ -195,13 +176,8 @@ mod tests {
             plots: false,
         };
         write_run(&dir, &report, none).unwrap();
-        let mut names: Vec<String> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
         assert_eq!(
-            names,
+            listing(&dir),
             [
                 "iterations.csv",
                 "nodes.csv",
@@ -217,17 +193,12 @@ mod tests {
         let iterations = std::fs::read_to_string(dir.join(ITERATIONS_CSV)).unwrap();
         assert_eq!(iterations.lines().count(), 3);
         let trajectory = std::fs::read_to_string(dir.join(TRAJECTORY_CSV)).unwrap();
-        assert_eq!(trajectory.lines().count(), 1 + dense.time.len());
+        assert_eq!(trajectory.lines().count(), 1 + run.dense.time.len());
 
         // With the extras: the MCAP file and the plots, in the same write.
         write_run(&dir, &report, Extras::default()).unwrap();
-        let mut names: Vec<String> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
         assert_eq!(
-            names,
+            listing(&dir),
             [
                 "iterations.csv",
                 "nodes.csv",

@@ -228,35 +228,17 @@ pub fn summary_json(report: &Report) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scp::{IterationRecord, ScpStatus, Solution};
-    use crate::verify::{rollout, test_problem, verify};
+    use crate::output::testing::Run;
     use serde_json::Value;
     use std::path::Path;
 
     #[test]
     fn summary_parses_and_has_every_key() {
-        let (problem, nodes) = test_problem::passing_case();
-        let dense = rollout(&problem, &nodes);
-        let mut verification = verify(&problem, &nodes, &dense);
         // A non-finite value must come out as null.
-        verification.checks[0].value = f64::NAN;
-        verification.checks[0].passed = false;
-        verification.passed = false;
-        let solution = Solution {
-            status: ScpStatus::IterationLimit {
-                violated: "torque".into(),
-            },
-            nodes: nodes.clone(),
-            iterations: vec![IterationRecord::default(); 3],
-            ms_initial_guess: 1.0,
-        };
+        let run = Run::failed(f64::NAN);
         let report = Report {
-            problem: &problem,
             problem_file: Path::new("problems/planar.toml"),
             robot_model: Path::new("robots/planar.xml"),
-            solution: &solution,
-            dense: &dense,
-            verification: &verification,
             timings: Timings {
                 parse: 1.0,
                 ik: 2.0,
@@ -264,10 +246,7 @@ mod tests {
                 output: 0.5,
                 total: 10.0,
             },
-            settings: &crate::scp::ScpSettings::default(),
-            problem_hash: 0,
-            overrides: &[],
-            meshes: &[],
+            ..run.report()
         };
         let text = summary_json(&report);
         assert!(!text.contains("NaN") && !text.contains("inf"));
@@ -316,7 +295,7 @@ mod tests {
         assert_eq!(s["violations"]["waypoint:goal"], 0.0);
         assert_eq!(
             s["checks"].as_object().unwrap().len(),
-            verification.checks.len()
+            run.verification.checks.len()
         );
         // Top-level keys and checks appear in their documented order in the text.
         let at = |k: &str| text.find(&format!("\"{k}\"")).unwrap();

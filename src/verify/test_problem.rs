@@ -3,88 +3,53 @@
 //! prismatic j3 at the tip. EE at q = 0: (0.9, 0, 0.3), orientation = rotation about z by
 //! q1 + q2.
 
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{UnitQuaternion, Vector3};
 
 use super::rollout::Propagation;
 use crate::kinematics::Chain;
-use crate::model::{Body, Joint, JointKind, ModelFormat, RobotModel};
+use crate::model::JointKind;
+use crate::model::testing::{ModelBuilder, joint, translation};
 use crate::problem::{
     JointLimits, Keypoint, LinkCapsule, Obstacle, OrientationWindow, Problem, TimeBounds, Waypoint,
 };
 use crate::scp::NodeTrajectory;
 
-fn body(name: &str, parent: usize, offset: Vector3<f64>, joints: Vec<Joint>) -> Body {
-    Body {
-        name: name.into(),
-        parent: Some(parent),
-        parent_from_body: Isometry3::from_parts(
-            Translation3::from(offset),
-            UnitQuaternion::identity(),
-        ),
-        joints,
-        inertial: None,
-        geoms: vec![],
-        sites: vec![],
-        line: None,
-    }
-}
-
-fn joint(name: &str, kind: JointKind) -> Joint {
-    Joint {
-        name: name.into(),
-        kind,
-        axis: Unit::new_normalize(Vector3::z()),
-        anchor: Vector3::zeros(),
-        reference: 0.0,
-        limits: None,
-        effort: None,
-        velocity: None,
-        damping: 0.0,
-        armature: 0.0,
-        mimic: None,
-        line: None,
-    }
-}
-
 pub fn chain() -> Chain {
-    let world = Body {
-        name: "world".into(),
-        parent: None,
-        parent_from_body: Isometry3::identity(),
-        joints: vec![],
-        inertial: None,
-        geoms: vec![],
-        sites: vec![],
-        line: None,
+    let revolute = |name: &str| {
+        joint(
+            name,
+            JointKind::Revolute,
+            Vector3::z(),
+            Vector3::zeros(),
+            0.0,
+        )
     };
-    let bodies = vec![
-        world,
-        body(
+    let model = ModelBuilder::new("planar")
+        .body(
             "upper",
-            0,
-            Vector3::new(0.0, 0.0, 0.3),
-            vec![joint("j1", JointKind::Revolute)],
-        ),
-        body(
+            "world",
+            translation(0.0, 0.0, 0.3),
+            vec![revolute("j1")],
+        )
+        .body(
             "fore",
-            1,
-            Vector3::new(0.5, 0.0, 0.0),
-            vec![joint("j2", JointKind::Revolute)],
-        ),
-        body(
+            "upper",
+            translation(0.5, 0.0, 0.0),
+            vec![revolute("j2")],
+        )
+        .body(
             "tip",
-            2,
-            Vector3::new(0.4, 0.0, 0.0),
-            vec![joint("j3", JointKind::Prismatic)],
-        ),
-    ];
-    let model = RobotModel {
-        name: "planar".into(),
-        format: ModelFormat::Mjcf,
-        source: "planar.xml".into(),
-        bodies,
-        keyframes: vec![],
-    };
+            "fore",
+            translation(0.4, 0.0, 0.0),
+            vec![joint(
+                "j3",
+                JointKind::Prismatic,
+                Vector3::z(),
+                Vector3::zeros(),
+                0.0,
+            )],
+        )
+        .build();
     Chain::from_model(&model, None).expect("planar test chain")
 }
 

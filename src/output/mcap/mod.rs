@@ -296,11 +296,8 @@ pub fn trajectory_mcap(report: &Report) -> io::Result<Vec<u8>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::output::Timings;
-    use crate::scp::{ScpSettings, ScpStatus, Solution};
-    use crate::verify::{rollout, test_problem, verify};
+    use crate::output::testing::Run;
     use foxglove::Decode;
-    use std::path::Path;
 
     #[test]
     fn log_times_are_base_plus_trajectory_time() {
@@ -313,33 +310,10 @@ mod tests {
 
     #[test]
     fn a_failed_run_logs_its_failures_and_is_reproducible() {
-        let (problem, nodes) = test_problem::passing_case();
-        let dense = rollout(&problem, &nodes);
-        let mut verification = verify(&problem, &nodes, &dense);
-        verification.checks[0].value = 1.0;
-        verification.checks[0].passed = false;
-        verification.passed = false;
-        let solution = Solution {
-            status: ScpStatus::IterationLimit {
-                violated: "torque".into(),
-            },
-            nodes,
-            iterations: vec![IterationRecord::default(); 3],
-            ms_initial_guess: 0.0,
-        };
-        let settings = ScpSettings::default();
+        let run = Run::failed(1.0);
         let report = Report {
-            problem: &problem,
-            problem_file: Path::new("p.toml"),
-            robot_model: Path::new("r.xml"),
-            solution: &solution,
-            dense: &dense,
-            verification: &verification,
-            timings: Timings::default(),
-            settings: &settings,
             problem_hash: 42,
-            overrides: &[],
-            meshes: &[],
+            ..run.report()
         };
         let bytes = trajectory_mcap(&report).unwrap();
         assert_eq!(bytes, trajectory_mcap(&report).unwrap(), "deterministic");
@@ -369,6 +343,9 @@ mod tests {
         let stats = summary.stats.unwrap();
         assert_eq!(stats.message_start_time, BASE_TIME_NS);
         // /world + 2 logs + 3 iterations + 3 per sample.
-        assert_eq!(stats.message_count, 1 + 2 + 3 + 3 * dense.time.len() as u64);
+        assert_eq!(
+            stats.message_count,
+            1 + 2 + 3 + 3 * run.dense.time.len() as u64
+        );
     }
 }

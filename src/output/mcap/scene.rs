@@ -214,36 +214,13 @@ pub(super) fn mesh_scene(report: &Report, ns: u64) -> SceneUpdate {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::output::Timings;
-    use crate::scp::{ScpSettings, ScpStatus, Solution};
-    use crate::verify::{rollout, test_problem, verify};
-    use std::path::Path;
+    use crate::output::testing::Run;
 
     #[test]
     fn robot_capsules_are_cylinders_between_their_keypoints_with_end_spheres() {
-        let (problem, nodes) = test_problem::passing_case();
-        let dense = rollout(&problem, &nodes);
-        let verification = verify(&problem, &nodes, &dense);
-        let solution = Solution {
-            status: ScpStatus::Converged,
-            nodes,
-            iterations: vec![],
-            ms_initial_guess: 0.0,
-        };
-        let settings = ScpSettings::default();
-        let report = Report {
-            problem: &problem,
-            problem_file: Path::new("p.toml"),
-            robot_model: Path::new("r.xml"),
-            solution: &solution,
-            dense: &dense,
-            verification: &verification,
-            timings: Timings::default(),
-            settings: &settings,
-            problem_hash: 0,
-            overrides: &[],
-            meshes: &[],
-        };
+        let run = Run::passing(0);
+        let report = run.report();
+        let (problem, dense) = (&run.problem, &run.dense);
         let chain = &problem.chain;
         let i = dense.time.len() / 2;
         let frames = Frames::new(chain, &dense.q[i]);
