@@ -3,7 +3,9 @@
 //! The pipeline, one module per stage: [`model`] (MJCF/URDF ⇒ kinematic tree) →
 //! [`kinematics`] (screw axes, PoE forward kinematics, Jacobians) → [`problem`] (TOML ⇒ resolved
 //! problem) → [`scp`] (successive convexification) → [`verify`] (dense rollout and checks) →
-//! [`output`] (CSV, JSON, MCAP, SVG).
+//! [`output`] (CSV, JSON, MCAP, SVG). Beside them, [`geometry`] (closest points of segments,
+//! bounding boxes, the obstacle shapes with their signed distances, enclosing-capsule fits)
+//! imports nothing of the crate; everything from [`kinematics`] on uses it.
 //!
 //! ```
 //! use std::path::Path;

@@ -28,7 +28,7 @@ pub use link_meshes::{LinkMesh, link_meshes};
 /// The geometry that lived here before [`crate::geometry`], kept so older paths compile.
 pub use crate::geometry;
 
-/// The collision capsules' former module, split into [`link_capsules`], [`adjacency`] and
+/// The collision capsules' former module, split into [`mod@link_capsules`], [`adjacency`] and
 /// [`crate::geometry::capsule_fit`]; kept so older paths compile.
 pub mod capsules {
     pub use super::adjacency::links_adjacent;
