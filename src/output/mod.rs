@@ -13,6 +13,8 @@ pub mod html;
 pub mod mcap;
 pub mod plots;
 pub mod summary;
+#[cfg(test)]
+pub(crate) mod testing;
 
 use std::io;
 use std::path::Path;
@@ -20,6 +22,7 @@ use std::path::Path;
 pub use atomic::write_outputs;
 pub use summary::{Timings, summary_json};
 
+use crate::kinematics::LinkMesh;
 use crate::parallel;
 use crate::problem::Problem;
 use crate::scp::{ScpSettings, Solution};
@@ -56,7 +59,7 @@ pub struct Report<'a> {
     /// `--set KEY=VALUE` overrides applied on top of the file.
     pub overrides: &'a [String],
     /// Link meshes whose files exist (drawn in the MCAP's `/robot`).
-    pub meshes: &'a [mcap::LinkMesh],
+    pub meshes: &'a [LinkMesh],
 }
 
 /// Which of the optional files [`render`] makes besides the CSV and JSON files.
@@ -162,33 +165,19 @@ pub fn write_run(dir: &Path, report: &Report, extras: Extras) -> io::Result<()> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scp::{IterationRecord, ScpStatus};
-    use crate::verify::{rollout, test_problem, verify};
+    use crate::output::testing::{Run, listing};
+
+    #[test]
+    fn fnv1a64_matches_the_reference_vectors() {
+        assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
+    }
 
     #[test]
     fn write_run_writes_the_four_files_and_nothing_else_without_extras() {
-        let (problem, nodes) = test_problem::passing_case();
-        let dense = rollout(&problem, &nodes);
-        let verification = verify(&problem, &nodes, &dense);
-        let solution = Solution {
-            status: ScpStatus::Converged,
-            nodes,
-            iterations: vec![IterationRecord::default(); 2],
-            ms_initial_guess: 0.0,
-        };
-        let report = Report {
-            problem: &problem,
-            problem_file: Path::new("p.toml"),
-            robot_model: Path::new("r.xml"),
-            solution: &solution,
-            dense: &dense,
-            verification: &verification,
-            timings: Timings::default(),
-            settings: &ScpSettings::default(),
-            problem_hash: 0,
-            overrides: &[],
-            meshes: &[],
-        };
+        let run = Run::passing(2);
+        let report = run.report();
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path().join("run");
         let none = Extras {
@@ -197,13 +186,8 @@ mod tests {
             html: false,
         };
         write_run(&dir, &report, none).unwrap();
-        let mut names: Vec<String> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
         assert_eq!(
-            names,
+            listing(&dir),
             [
                 "iterations.csv",
                 "nodes.csv",
@@ -219,17 +203,12 @@ mod tests {
         let iterations = std::fs::read_to_string(dir.join(ITERATIONS_CSV)).unwrap();
         assert_eq!(iterations.lines().count(), 3);
         let trajectory = std::fs::read_to_string(dir.join(TRAJECTORY_CSV)).unwrap();
-        assert_eq!(trajectory.lines().count(), 1 + dense.time.len());
+        assert_eq!(trajectory.lines().count(), 1 + run.dense.time.len());
 
         // With the extras: the MCAP file and the plots, in the same write.
         write_run(&dir, &report, Extras::default()).unwrap();
-        let mut names: Vec<String> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
         assert_eq!(
-            names,
+            listing(&dir),
             [
                 "iterations.csv",
                 "nodes.csv",

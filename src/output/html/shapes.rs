@@ -62,16 +62,10 @@ const SLAB: f64 = 0.01;
 /// The shape's kind (its `shape` key in the problem file) and the solids that draw it.
 pub fn draw(shape: &Shape, extent: &Extent) -> (&'static str, Vec<Primitive>) {
     match shape {
-        Shape::Sphere { center, radius } => ("sphere", vec![ball(center, *radius)]),
-        Shape::Capsule { a, b, radius } => ("capsule", capsule(a, b, *radius)),
-        Shape::Box {
-            center,
-            half_extents,
-            rotation,
-        } => ("box", vec![cuboid(center, half_extents, rotation)]),
-        Shape::HalfSpace { point, normal } => {
-            ("half_space", vec![half_space(point, normal, extent)])
-        }
+        Shape::Sphere(s) => ("sphere", vec![ball(&s.center, s.radius)]),
+        Shape::Capsule(c) => ("capsule", capsule(&c.a, &c.b, c.radius)),
+        Shape::Box(b) => ("box", vec![cuboid(&b.center, &b.half_extents, &b.rotation)]),
+        Shape::HalfSpace(h) => ("half_space", vec![half_space(&h.point, &h.normal, extent)]),
     }
 }
 
@@ -154,7 +148,7 @@ mod tests {
     #[test]
     fn a_capsule_is_a_cylinder_between_its_ends_and_two_end_spheres() {
         let (a, b) = (Vector3::new(0.1, 0.2, 0.3), Vector3::new(-0.4, 0.5, 0.9));
-        let shape = Shape::Capsule { a, b, radius: 0.05 };
+        let shape = Shape::Capsule(crate::geometry::Capsule { a, b, radius: 0.05 });
         let (kind, parts) = draw(&shape, &EXTENT);
         assert_eq!(kind, "capsule");
         let cylinder = &parts[0];
@@ -175,11 +169,11 @@ mod tests {
         let rotation = Rotation3::from_euler_angles(0.3, -0.2, 1.1);
         let (center, half) = (Vector3::new(0.5, 0.0, 0.2), Vector3::new(0.1, 0.2, 0.05));
         let (kind, parts) = draw(
-            &Shape::Box {
+            &Shape::Box(crate::geometry::Cuboid {
                 center,
                 half_extents: half,
                 rotation,
-            },
+            }),
             &EXTENT,
         );
         assert_eq!((kind, parts.len(), parts[0].solid), ("box", 1, Solid::Cube));
@@ -192,10 +186,10 @@ mod tests {
     fn a_sphere_is_one_scaled_unit_sphere() {
         let c = Vector3::new(0.45, 0.0, 0.28);
         let (kind, parts) = draw(
-            &Shape::Sphere {
+            &Shape::Sphere(crate::geometry::Sphere {
                 center: c,
                 radius: 0.055,
-            },
+            }),
             &EXTENT,
         );
         assert_eq!(kind, "sphere");
@@ -209,7 +203,10 @@ mod tests {
     fn a_half_space_is_a_slab_below_its_plane_under_the_scene() {
         let normal = Vector3::new(0.0, 0.6, 0.8);
         let point = Vector3::new(0.0, 0.0, -0.1);
-        let (kind, parts) = draw(&Shape::HalfSpace { point, normal }, &EXTENT);
+        let (kind, parts) = draw(
+            &Shape::HalfSpace(crate::geometry::HalfSpace { point, normal }),
+            &EXTENT,
+        );
         assert_eq!(kind, "half_space");
         let slab = &parts[0];
         // The top face's centre is on the plane, below the scene centre along the normal.

@@ -67,28 +67,28 @@ fn every_shape(problem: &mut crate::problem::Problem) {
         Obstacle::sphere("ball", Vector3::new(-1.0, -1.0, 0.3), 0.1),
         Obstacle {
             name: "rod".into(),
-            shape: Shape::Capsule {
+            shape: Shape::Capsule(crate::geometry::Capsule {
                 a: Vector3::new(-1.0, 1.0, 0.0),
                 b: Vector3::new(-1.0, 1.0, 0.5),
                 radius: 0.05,
-            },
+            }),
             margin: 0.01,
         },
         Obstacle {
             name: "crate".into(),
-            shape: Shape::Box {
+            shape: Shape::Box(crate::geometry::Cuboid {
                 center: Vector3::new(1.5, 1.5, 0.2),
                 half_extents: Vector3::new(0.1, 0.2, 0.2),
                 rotation: nalgebra::Rotation3::from_euler_angles(0.0, 0.0, 0.4),
-            },
+            }),
             margin: 0.0,
         },
         Obstacle {
             name: "wall".into(),
-            shape: Shape::HalfSpace {
+            shape: Shape::HalfSpace(crate::geometry::HalfSpace {
                 point: Vector3::new(-2.0, 0.0, 0.0),
                 normal: Vector3::new(1.0, 0.0, 0.0),
-            },
+            }),
             margin: 0.0,
         },
     ];
