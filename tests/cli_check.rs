@@ -1,12 +1,10 @@
 //! `trajopt check ROBOT [--ee NAME] [--json]`, run as a process.
 //!
 //! The JSON report is checked against the FR3 v2 reference (Franka's modified DH table, written out
-//! below) and the model file; the human report for its self-test line. Bad input must exit with
-//! code 2 and a message on stderr naming the file (and the line where the fault has one) with a
-//! hint, never a panic. Models read in place from `../shared/robots/menagerie` are skipped, with a
+//! below) and the model file; the human report for its self-test line. Bad models are in
+//! `tests/bad_inputs.rs`. Models read in place from `../shared/robots/menagerie` are skipped, with a
 //! message, when that folder is absent.
 
-use std::path::Path;
 use std::process::Output;
 
 mod common;
@@ -42,29 +40,6 @@ fn check_json_text(robot: &str, extra: &[&str]) -> String {
         stderr(&out)
     );
     stdout(&out)
-}
-
-/// Runs `check` on a file that must be refused: exit code 2, no panic, stderr naming `file`
-/// and giving a hint. Returns stderr for further checks.
-fn check_fails(args: &[&str], file: &str) -> String {
-    let out = run_check(args);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "check {args:?}\nstderr:\n{err}");
-    assert!(!err.contains("panicked"), "check {args:?} panicked:\n{err}");
-    assert!(
-        err.contains(file),
-        "check {args:?}: stderr does not name {file}:\n{err}"
-    );
-    assert!(err.contains("hint:"), "check {args:?}: no hint:\n{err}");
-    err
-}
-
-/// `check_fails` on one file, also asserting the `FILE:LINE:` position of the fault.
-fn check_fails_at_line(file: &str, line: u32) -> String {
-    let err = check_fails(&[file], file);
-    let at = format!("{file}:{line}:");
-    assert!(err.contains(&at), "expected the position {at} in:\n{err}");
-    err
 }
 
 /// A Menagerie model's path relative to the repo root, or `None` (with a message) when absent.
@@ -252,18 +227,6 @@ fn menagerie_models_with_one_leaf_check_ok() {
 }
 
 #[test]
-fn menagerie_panda_without_ee_lists_its_leaves() {
-    let Some(path) = menagerie("panda.xml") else {
-        return;
-    };
-    let err = check_fails(&[&path], &path);
-    assert!(err.contains("--ee"), "{err}");
-    for leaf in ["left_finger", "right_finger"] {
-        assert!(err.contains(leaf), "leaf '{leaf}' not listed:\n{err}");
-    }
-}
-
-#[test]
 fn menagerie_panda_with_ee_hand_checks_ok() {
     let Some(path) = menagerie("panda.xml") else {
         return;
@@ -354,132 +317,4 @@ fn mjcf_unlimited_joint_has_null_limits() {
         joints.iter().any(|j| j["limits"].is_null()),
         "no unlimited joint in {json}"
     );
-}
-
-// ---- bad input ----
-
-#[test]
-fn missing_file_is_named() {
-    let err = check_fails(&["tests/models/no_such_robot.xml"], "no_such_robot.xml");
-    assert!(err.contains("cannot read"), "{err}");
-}
-
-#[test]
-fn empty_file_is_named() {
-    check_fails_at_line("tests/models/mjcf/bad/empty.xml", 1);
-}
-
-#[test]
-fn truncated_xml_is_named() {
-    let file = "tests/models/mjcf/bad/truncated.xml";
-    let err = check_fails(&[file], file);
-    assert!(err.contains("XML"), "{err}");
-}
-
-#[test]
-fn truncated_xml_points_at_the_end_of_the_file() {
-    check_fails_at_line("tests/models/mjcf/bad/truncated.xml", 6);
-}
-
-#[test]
-fn truncated_urdf_points_at_the_end_of_the_file() {
-    let err = check_fails_at_line("tests/models/urdf/truncated.urdf", 8);
-    assert!(err.contains("truncated"), "{err}");
-}
-
-#[test]
-fn unknown_class_is_named_with_its_line_and_the_known_classes() {
-    let err = check_fails_at_line("tests/models/mjcf/bad/unknown_class.xml", 13);
-    assert!(err.contains("elbow"), "{err}");
-    assert!(err.contains("shoulder"), "known classes not listed:\n{err}");
-}
-
-#[test]
-fn unknown_ee_lists_the_leaves() {
-    let err = check_fails(&[FR3, "--ee", "gripper"], FR3);
-    assert!(err.contains("'gripper'"), "{err}");
-    assert!(err.contains("fr3v2_link8"), "leaf not listed:\n{err}");
-}
-
-#[test]
-fn unknown_ee_in_a_branching_model_lists_every_leaf() {
-    let file = "tests/models/mjcf/branching.xml";
-    let err = check_fails(&[file, "--ee", "nowhere"], file);
-    assert!(err.contains("right_tip"), "{err}");
-}
-
-#[test]
-fn nan_attribute_is_rejected_at_its_line_and_column() {
-    let err = check_fails_at_line("tests/models/mjcf/bad/nan_attribute.xml", 7);
-    assert!(err.contains(":7:23:"), "{err}");
-    assert!(err.contains("NaN") && err.contains("pos"), "{err}");
-}
-
-#[test]
-fn non_numeric_attribute_is_rejected_at_its_line() {
-    let err = check_fails_at_line("tests/models/mjcf/bad/non_numeric.xml", 8);
-    assert!(err.contains("'one'") && err.contains("axis"), "{err}");
-}
-
-#[test]
-fn zero_length_axis_is_rejected_at_its_line() {
-    let err = check_fails_at_line("tests/models/mjcf/bad/zero_axis.xml", 8);
-    assert!(err.contains("j2") && err.contains("zero"), "{err}");
-}
-
-#[test]
-fn ball_joint_on_the_chain_is_rejected_at_its_line() {
-    let file = "tests/models/mjcf/bad/ball_joint.xml";
-    let err = check_fails(&[file, "--ee", "ee"], file);
-    assert!(err.contains(&format!("{file}:11:")), "{err}");
-    assert!(err.contains("wrist") && err.contains("ball"), "{err}");
-}
-
-#[test]
-fn duplicate_body_names_are_rejected_at_the_second_one() {
-    let err = check_fails_at_line("tests/models/mjcf/bad/duplicate_names.xml", 7);
-    assert!(err.contains("'link'"), "{err}");
-}
-
-#[test]
-fn urdf_cycle_is_rejected() {
-    let err = check_fails_at_line("tests/models/urdf/bad/cycle.urdf", 13);
-    assert!(err.contains("cycle"), "{err}");
-}
-
-#[test]
-fn urdf_joint_with_a_missing_link_is_rejected() {
-    let err = check_fails_at_line("tests/models/urdf/bad/missing_link.urdf", 15);
-    assert!(err.contains("j2") && err.contains("'l2'"), "{err}");
-}
-
-#[test]
-fn urdf_revolute_joint_without_limit_is_rejected() {
-    let err = check_fails_at_line("tests/models/urdf/bad/revolute_no_limit.urdf", 13);
-    assert!(err.contains("j2") && err.contains("<limit>"), "{err}");
-    assert!(
-        err.contains("continuous"),
-        "the hint offers continuous:\n{err}"
-    );
-}
-
-#[test]
-fn bad_model_files_exist_where_the_tests_expect_them() {
-    // A renamed fixture would otherwise show up as "cannot read the file", passing check_fails.
-    for file in [
-        "tests/models/mjcf/bad/empty.xml",
-        "tests/models/mjcf/bad/truncated.xml",
-        "tests/models/mjcf/bad/unknown_class.xml",
-        "tests/models/mjcf/bad/nan_attribute.xml",
-        "tests/models/mjcf/bad/non_numeric.xml",
-        "tests/models/mjcf/bad/zero_axis.xml",
-        "tests/models/mjcf/bad/ball_joint.xml",
-        "tests/models/mjcf/bad/duplicate_names.xml",
-        "tests/models/urdf/truncated.urdf",
-        "tests/models/urdf/bad/cycle.urdf",
-        "tests/models/urdf/bad/missing_link.urdf",
-        "tests/models/urdf/bad/revolute_no_limit.urdf",
-    ] {
-        assert!(Path::new(&repo("").join(file)).is_file(), "{file}");
-    }
 }

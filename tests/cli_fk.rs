@@ -1,8 +1,8 @@
 //! `trajopt fk ROBOT [--ee NAME] (--q a,b,… | --q-file FILE) [--json]`, run as a process.
 //!
 //! Poses are compared with the MuJoCo-computed reference `tests/fixtures/fk/robots_fr3v2.json`
-//! (samples and the `home` keyframe) to 1e-9, and with the FR3 T_home at q = 0. Bad input must exit
-//! with code 2 and a message on stderr, never a panic.
+//! (samples and the `home` keyframe) to 1e-9, and with the FR3 T_home at q = 0. Bad input is in
+//! `tests/bad_inputs.rs`.
 
 use std::io::Write as _;
 use std::process::Output;
@@ -36,20 +36,6 @@ fn fk_json(args: &[&str]) -> Value {
     );
     let text = stdout(&out);
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("fk {args:?}: {e}\n{text}"))
-}
-
-/// Runs `fk` with input that must be refused: exit code 2, no panic. Returns stderr.
-fn fk_fails(args: &[&str]) -> String {
-    let out = run_fk(args);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "fk {args:?}\nstderr:\n{err}");
-    assert!(!err.contains("panicked"), "fk {args:?} panicked:\n{err}");
-    assert!(
-        out.stdout.is_empty(),
-        "fk {args:?} printed:\n{}",
-        stdout(&out)
-    );
-    err
 }
 
 /// `a,b,c` of a configuration, written with full (round-trip) precision.
@@ -309,122 +295,4 @@ fn ee_selects_a_shorter_chain() {
         &[0.0825, 0.0, 0.649],
         TOL,
     );
-}
-
-// ---- bad input ----
-
-#[test]
-fn wrong_number_of_joint_values_is_refused() {
-    let err = fk_fails(&[FR3, "--q", "0,0,0"]);
-    assert!(err.contains("--q"), "{err}");
-    assert!(
-        err.contains("3 values") && err.contains("7 joints"),
-        "{err}"
-    );
-    assert!(err.contains("fr3v2_joint7"), "joints not listed:\n{err}");
-}
-
-#[test]
-fn too_many_joint_values_are_refused() {
-    let err = fk_fails(&[FR3, "--q", "0,0,0,0,0,0,0,0"]);
-    assert!(err.contains("8 values"), "{err}");
-}
-
-#[test]
-fn nan_in_q_is_refused() {
-    let err = fk_fails(&[FR3, "--q", "0,NaN,0,0,0,0,0"]);
-    assert!(err.contains("value 2") && err.contains("finite"), "{err}");
-}
-
-#[test]
-fn infinity_in_q_is_refused() {
-    let err = fk_fails(&[FR3, "--q", "0,0,0,0,0,0,inf"]);
-    assert!(err.contains("value 7") && err.contains("finite"), "{err}");
-}
-
-#[test]
-fn a_word_in_q_is_refused() {
-    let err = fk_fails(&[FR3, "--q", "0,0,zero,0,0,0,0"]);
-    assert!(
-        err.contains("'zero'") && err.contains("not a number"),
-        "{err}"
-    );
-}
-
-#[test]
-fn q_file_with_a_bad_line_names_the_file_and_line() {
-    let file = q_file("0,0,0,0,0,0,0\n\n0,0,0,0,0,0,0\n0,0,x,0,0,0,0\n0,0,0,0,0,0,0\n");
-    let path = file.path().to_str().expect("utf-8");
-    let err = fk_fails(&[FR3, "--q-file", path]);
-    assert!(err.contains(&format!("{path}:4:")), "{err}");
-    assert!(err.contains("'x'"), "{err}");
-}
-
-#[test]
-fn q_file_with_a_short_line_names_the_file_and_line() {
-    let file = q_file("0,0,0,0,0,0,0\n0,0,0\n");
-    let path = file.path().to_str().expect("utf-8");
-    let err = fk_fails(&[FR3, "--q-file", path]);
-    assert!(err.contains(&format!("{path}:2:")), "{err}");
-    assert!(err.contains("3 values"), "{err}");
-}
-
-#[test]
-fn empty_q_file_is_refused() {
-    let file = q_file("\n\n");
-    let path = file.path().to_str().expect("utf-8");
-    let err = fk_fails(&[FR3, "--q-file", path]);
-    assert!(
-        err.contains(path) && err.contains("no configurations"),
-        "{err}"
-    );
-}
-
-#[test]
-fn missing_q_file_is_named() {
-    let err = fk_fails(&[FR3, "--q-file", "no_such_q_file.txt"]);
-    assert!(err.contains("no_such_q_file.txt"), "{err}");
-}
-
-#[test]
-fn fk_without_q_is_a_usage_error() {
-    let err = fk_fails(&[FR3]);
-    assert!(err.contains("--q"), "{err}");
-    assert!(err.contains("Usage"), "{err}");
-}
-
-#[test]
-fn fk_with_both_q_and_q_file_is_a_usage_error() {
-    let file = q_file("0,0,0,0,0,0,0\n");
-    let path = file.path().to_str().expect("utf-8");
-    let err = fk_fails(&[FR3, "--q", "0,0,0,0,0,0,0", "--q-file", path]);
-    assert!(err.contains("Usage"), "{err}");
-}
-
-#[test]
-fn fk_on_a_bad_model_names_the_file() {
-    let file = "tests/models/mjcf/bad/zero_axis.xml";
-    let err = fk_fails(&[file, "--q", "0,0"]);
-    assert!(err.contains(&format!("{file}:8:")), "{err}");
-    assert!(err.contains("hint:"), "{err}");
-}
-
-#[test]
-fn fk_with_an_unknown_ee_lists_the_leaves() {
-    let err = fk_fails(&[FR3, "--ee", "tcp", "--q", "0,0,0,0,0,0,0"]);
-    assert!(
-        err.contains("'tcp'") && err.contains("fr3v2_link8"),
-        "{err}"
-    );
-}
-
-#[test]
-fn joint_value_errors_carry_a_hint() {
-    for args in [
-        vec![FR3, "--q", "0,0,0"],
-        vec![FR3, "--q", "0,NaN,0,0,0,0,0"],
-    ] {
-        let err = fk_fails(&args);
-        assert!(err.contains("hint:"), "fk {args:?}:\n{err}");
-    }
 }

@@ -1,77 +1,47 @@
-//! Problem files end to end: `trajopt::problem::load` on the reference problem and on bad files,
-//! with the real robot model robots/fr3v2.xml.
+//! Problem files that resolve: `trajopt::problem` on the reference problem and on variants of it
+//! (defaults, names, other ways of writing the same), with the real robot model
+//! robots/fr3v2.xml. Files that must be refused are in `tests/bad_inputs.rs`.
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
-use std::path::{Path, PathBuf};
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
-use trajopt::problem::{Keypoint, ProblemError, load};
+use trajopt::problem::{self, Keypoint, Problem, load};
 use trajopt::scp::ScpSettings;
 
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
+mod common;
 
-fn reference_text() -> String {
-    std::fs::read_to_string(repo("problems/fr3v2_pick_place.toml")).unwrap()
-}
+use common::{REFERENCE, edited_reference, reference_text, repo};
 
-/// The reference file with the `nth` (0-based) occurrence of `from` replaced by `to`, and its
-/// robot model given by absolute path, written to a temporary directory as `name`.
-fn write_edited(
-    dir: &tempfile::TempDir,
-    name: &str,
-    nth: usize,
-    from: &str,
-    to: &str,
-) -> (PathBuf, String) {
-    let text = reference_text().replace(
-        "\"../robots/fr3v2.xml\"",
-        &format!("{:?}", repo("robots/fr3v2.xml").display().to_string()),
-    );
-    let (i, _) = text.match_indices(from).nth(nth).expect("text to edit");
-    let text = format!("{}{}{}", &text[..i], to, &text[i + from.len()..]);
-    let path = dir.path().join(name);
-    std::fs::write(&path, &text).unwrap();
-    (path, text)
-}
-
-fn line_of(text: &str, needle: &str) -> u32 {
-    let i = text.find(needle).expect("needle");
-    text[..i].matches('\n').count() as u32 + 1
-}
-
-/// Loads `path`, expects an error naming the file, `key` and `line`, containing `message`.
-fn rejects(path: &Path, key: &str, message: &str, line: u32) -> ProblemError {
-    let e = load(path).expect_err("the file should be rejected");
-    let shown = e.to_string();
-    let file = path.file_name().unwrap().to_str().unwrap();
-    assert!(
-        shown.contains(file),
-        "{shown}\n  lacks the file name {file}"
-    );
-    assert!(
-        shown.contains(&format!(":{line}:")),
-        "{shown}\n  lacks line {line}"
-    );
-    assert!(
-        shown.contains(&format!("{key}: ")),
-        "{shown}\n  lacks the key {key}"
-    );
-    assert!(shown.contains(message), "{shown}\n  lacks: {message}");
-    assert_eq!(e.key.as_deref(), Some(key));
-    e
+/// Resolves problem text as if it were a file in `problems/` (so `../robots/fr3v2.xml` is the
+/// repository's model).
+fn resolve(text: &str) -> (Problem, ScpSettings) {
+    let path = repo("problems/edited.toml");
+    let parsed = problem::parse(&path, text).unwrap_or_else(|e| panic!("{e}"));
+    let model = problem::resolve::load_model(&parsed).unwrap_or_else(|e| panic!("{e}"));
+    problem::resolve(&parsed, &model).unwrap_or_else(|e| panic!("{e}"))
 }
 
 #[test]
 fn reference_problem_resolves_to_the_example() {
-    let (p, scp) = load(&repo("problems/fr3v2_pick_place.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let (p, scp) = load(&repo(REFERENCE)).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(p.name, "fr3v2_pick_place");
     assert_eq!(p.nq(), 7);
     assert_eq!(p.chain.ee_name(), "fr3v2_link8");
     assert_eq!(p.n_nodes, 11);
     let nodes: Vec<usize> = p.waypoints.iter().map(|w| w.node).collect();
     assert_eq!(nodes, [0, 2, 4, 6, 8, 10]);
+    let names: Vec<&str> = p.waypoints.iter().map(|w| w.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "home",
+            "pre_grasp",
+            "grasp",
+            "pre_grasp",
+            "pre_place",
+            "place"
+        ]
+    );
     let positions = [
         [0.45, 0.0, 0.55],
         [0.45, -0.25, 0.21],
@@ -99,6 +69,7 @@ fn reference_problem_resolves_to_the_example() {
             (8, 10, 5f64.to_radians())
         ]
     );
+    assert!((p.orientation_windows[0].max_angle - std::f64::consts::FRAC_PI_3).abs() < 1e-15);
     for w in &p.orientation_windows {
         assert!(w.target.angle_to(&down) < 1e-12);
     }
@@ -128,6 +99,7 @@ fn reference_problem_resolves_to_the_example() {
             radius: 0.055
         }
     );
+    assert_eq!(p.obstacles[0].margin, 0.0);
     use Keypoint::{Base, Ee, Joint as J};
     let capsules: Vec<(Keypoint, Keypoint, f64)> = p
         .capsules
@@ -175,108 +147,87 @@ fn reference_problem_resolves_to_the_example() {
 }
 
 #[test]
-fn unknown_key() {
-    let dir = tempfile::tempdir().unwrap();
-    let (path, text) = write_edited(&dir, "typo.toml", 2, "tolerance = 0.01", "toleranse = 0.01");
-    let e = rejects(
-        &path,
-        "waypoints[2].toleranse",
-        "unknown key",
-        line_of(&text, "toleranse"),
-    );
-    assert!(e.hint.unwrap().contains("did you mean `tolerance`?"));
-}
-
-#[test]
-fn wrong_type() {
-    let dir = tempfile::tempdir().unwrap();
-    let (path, text) = write_edited(&dir, "type.toml", 0, "radius = 0.055", "radius = \"big\"");
-    rejects(
-        &path,
-        "obstacles[0].radius",
-        "invalid type",
-        line_of(&text, "\"big\""),
-    );
-}
-
-#[test]
-fn missing_robot_file() {
-    let dir = tempfile::tempdir().unwrap();
-    let text = reference_text();
-    let path = dir.path().join("no_robot.toml");
-    std::fs::write(&path, &text).unwrap();
-    let e = rejects(
-        &path,
-        "robot.model",
-        "cannot use the robot model",
-        line_of(&text, "model ="),
-    );
-    assert!(e.message.contains("fr3v2.xml"), "{e}");
-}
-
-#[test]
-fn negative_tolerance() {
-    let dir = tempfile::tempdir().unwrap();
-    let (path, text) = write_edited(&dir, "tol.toml", 2, "tolerance = 0.01", "tolerance = -0.01");
-    rejects(
-        &path,
-        "waypoints[2].tolerance",
-        "must be > 0 (got -0.01)",
-        line_of(&text, "-0.01"),
-    );
-}
-
-#[test]
-fn waypoint_count_vs_nodes_mismatch() {
-    let dir = tempfile::tempdir().unwrap();
-    let (path, text) = write_edited(&dir, "grid.toml", 0, "nodes_per_segment = 2", "nodes = 12");
-    let e = rejects(
-        &path,
-        "grid.nodes",
-        "waypoint count vs nodes mismatch",
-        line_of(&text, "nodes = 12"),
-    );
-    assert!(e.hint.unwrap().contains("nodes = 11 or 16"));
-}
-
-#[test]
-fn nan_value() {
-    let dir = tempfile::tempdir().unwrap();
-    let (path, text) = write_edited(&dir, "nan.toml", 0, "radius = 0.055", "radius = nan");
-    rejects(
-        &path,
-        "obstacles[0].radius",
-        "`nan` is not allowed",
-        line_of(&text, "= nan"),
-    );
-}
-
-#[test]
-fn window_out_of_range() {
-    let dir = tempfile::tempdir().unwrap();
-    let (path, text) = write_edited(&dir, "window.toml", 0, "to = 5 ", "to = 6 ");
-    rejects(
-        &path,
-        "orientation_windows[0].to",
-        "out of range",
-        line_of(&text, "to = 6"),
-    );
-}
-
-#[test]
-fn impossible_time_limits() {
-    let dir = tempfile::tempdir().unwrap();
-    let (path, text) = write_edited(
-        &dir,
-        "time.toml",
+fn self_collision_skips_adjacent_excluded_and_touching_pairs() {
+    let (p, _) = resolve(&reference_text());
+    // 8 capsules: 28 pairs, 7 adjacent, 3 touching in the home pose (link0–link2,
+    // link2–link4, link4–link6 around coincident anchors).
+    assert_eq!(p.self_collision.len(), 18);
+    assert_eq!(p.self_collision_skipped.len(), 10);
+    assert!(p.self_collision.contains(&[0, 7]) && !p.self_collision.contains(&[0, 2]));
+    let (p, _) = resolve(&edited_reference(
         0,
-        "dilation = [1.5, 15.0]",
-        "dilation = [6.0, 15.0]",
+        "enabled = true",
+        "exclude = [[\"link7\", \"link0\"]]",
+    ));
+    assert_eq!(p.self_collision.len(), 17);
+    assert!(
+        p.self_collision_skipped
+            .iter()
+            .any(|(pair, why)| *pair == [0, 7] && why.contains("excluded"))
     );
-    rejects(
-        &path,
-        "time.dilation",
-        "impossible limits",
-        line_of(&text, "dilation = [6.0"),
+    let (p, _) = resolve(&edited_reference(0, "enabled = true", "enabled = false"));
+    assert!(p.self_collision.is_empty());
+}
+
+#[test]
+fn defaults_apply() {
+    let text = reference_text()
+        .replace("name = \"fr3v2_pick_place\"\n", "")
+        .replace("ik_seed = \"home\"", "")
+        .replace("tau_max = \"model\"", "")
+        .replace("dilation = [1.5, 15.0]", "")
+        .replace("guess = 5.0", "");
+    let text = &text[..text.find("[output]").expect("an [output] table")];
+    let (p, scp) = resolve(text);
+    assert_eq!(p.name, "edited");
+    assert_eq!(p.time.horizon_guess, 5.0);
+    assert_eq!(p.time.dilation, [1.5, 15.0]);
+    assert_eq!(p.limits.tau_max, [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0]);
+    assert_eq!(p.output_period, 0.01);
+    assert_eq!(scp, ScpSettings::default());
+    // Zeros clipped into the limits: joints 4 and 6 exclude 0.
+    assert_eq!(p.ik_seed, [0.0, 0.0, 0.0, -0.1518, 0.0, 0.5445, 0.0]);
+}
+
+#[test]
+fn model_ranges_are_the_default_limits_and_windows_take_names() {
+    let text = reference_text()
+        .replace("q_min = [", "# q_min = [")
+        .replace("q_max = [", "# q_max = [")
+        .replace("from = 4 ", "from = \"pre_place\" ")
+        .replace("to = 5 ", "to = \"place\" ");
+    let (p, _) = resolve(&text);
+    assert_eq!(p.limits.q_min[1], -1.8361);
+    assert_eq!(p.limits.q_max[5], 4.6216);
+    assert_eq!(p.orientation_windows[2].start, 8);
+    assert_eq!(p.orientation_windows[0].end, 10);
+}
+
+#[test]
+fn nodes_may_be_given_as_a_total() {
+    let (p, _) = resolve(&edited_reference(0, "nodes_per_segment = 2", "nodes = 16"));
+    assert_eq!(p.n_nodes, 16);
+    assert_eq!(p.waypoints[5].node, 15);
+    let both = edited_reference(
+        0,
+        "nodes_per_segment = 2",
+        "nodes_per_segment = 2\nnodes = 11",
     );
+    assert_eq!(resolve(&both).0.n_nodes, 11);
+}
+
+#[test]
+fn keypoints_may_name_chain_joints_and_quaternions_are_normalised() {
+    let (p, _) = resolve(&edited_reference(
+        0,
+        "to = \"joint1\"",
+        "to = \"fr3v2_joint1\"",
+    ));
+    assert_eq!(p.capsules[0].to, Keypoint::Joint(0));
+    let (p, _) = resolve(&edited_reference(
+        0,
+        "[0.0, 1.0, 0.0, 0.0]",
+        "[0.0, 2.0, 0.0, 0.0]",
+    ));
+    assert!((p.waypoints[0].orientation.quaternion().norm() - 1.0).abs() < 1e-15);
 }

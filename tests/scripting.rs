@@ -1,14 +1,13 @@
 //! Scripting: `--set` overrides, several problems in one `solve` (in parallel with `-j`), JSON
-//! Lines, and `trajopt sweep`.
+//! Lines, and `trajopt sweep` (bad overrides: `tests/bad_inputs.rs`).
 
 use std::path::Path;
 
 mod common;
 
-use common::run;
+use common::{REFERENCE, run};
 use serde_json::Value;
 
-const REFERENCE: &str = "problems/fr3v2_pick_place.toml";
 const ON_PATH: &str = "tests/problems/fr3v2_obstacle_on_path.toml";
 
 fn text(bytes: &[u8]) -> String {
@@ -61,40 +60,6 @@ fn set_overrides_a_nested_value_and_is_type_checked() {
     );
     // The obstacle grew: clearance is measured against the new radius and still holds.
     assert_eq!(s["checks"]["obstacle:ball"]["passed"], true);
-}
-
-#[test]
-fn bad_overrides_exit_2_naming_the_key_and_write_nothing() {
-    let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().join("run");
-    for (set, expect) in [
-        ("scp.lam_vcc=3", "did you mean `lam_vc`"),
-        (
-            "waypoints[2].tolerance=-1",
-            "value from --set waypoints[2].tolerance=-1",
-        ),
-        ("waypoints[9].tolerance=0.1", "has 6 entries"),
-        ("obstacles.0.radius=big", "obstacles[0].radius"),
-        ("scp.lam_vc", "KEY=VALUE"),
-    ] {
-        let o = run(&[
-            "solve",
-            REFERENCE,
-            "-q",
-            "-o",
-            out.to_str().unwrap(),
-            "--set",
-            set,
-        ]);
-        let err = text(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "--set {set}: {err}");
-        assert!(
-            err.contains(expect),
-            "--set {set}: expected `{expect}` in\n{err}"
-        );
-        assert!(!err.contains("panicked"));
-        assert!(!out.exists(), "--set {set} wrote {}", out.display());
-    }
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! `trajopt solve` end to end: the reference problem, determinism, a perturbed and an infeasible
-//! variant, bad problem files, and the `--json` / `--quiet` flags.
+//! variant, and the `--json` / `--quiet` flags (bad problem files: `tests/bad_inputs.rs`).
 //!
 //! The reference problem is solved twice (once plainly, once with `--json --quiet`), shared by
 //! the tests that need it; each solve takes a second or two.
@@ -11,10 +11,8 @@ use std::sync::OnceLock;
 
 mod common;
 
-use common::{repo, run, stderr, stdout};
+use common::{REFERENCE, repo, run, stderr, stdout};
 use serde_json::Value;
-
-const REFERENCE: &str = "problems/fr3v2_pick_place.toml";
 
 /// Exit code, with both streams in the message if it is not `expected`.
 fn assert_exit(o: &Output, expected: i32) {
@@ -451,133 +449,6 @@ fn unreachable_waypoint_exits_1_with_outputs() {
         .find(|w| w["name"] == "pre_place")
         .unwrap();
     assert_eq!(pre_place["passed"], false);
-}
-
-/// The reference text with the `nth` (0-based) occurrence of `from` replaced by `to`, its robot
-/// model given by absolute path, written to a temp dir as `name`. Returns (dir, path, text).
-fn edited(name: &str, nth: usize, from: &str, to: &str) -> (tempfile::TempDir, PathBuf, String) {
-    let text = std::fs::read_to_string(repo(REFERENCE)).unwrap().replace(
-        "\"../robots/fr3v2.xml\"",
-        &format!("{:?}", repo("robots/fr3v2.xml").display().to_string()),
-    );
-    let (i, _) = text.match_indices(from).nth(nth).expect("text to edit");
-    let text = format!("{}{}{}", &text[..i], to, &text[i + from.len()..]);
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join(name);
-    std::fs::write(&path, &text).unwrap();
-    (dir, path, text)
-}
-
-fn line_of(text: &str, needle: &str) -> usize {
-    let i = text.find(needle).expect("needle");
-    text[..i].matches('\n').count() + 1
-}
-
-/// `solve` on a bad file exits 2, writes nothing (the `-o` dir is not even created), and its
-/// stderr names the file, the key and, if given, the line, and contains `message`.
-fn rejected(path: &Path, key: &str, line: Option<usize>, message: &str) -> String {
-    let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().join("out");
-    let o = run(&["solve", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
-    assert_exit(&o, 2);
-    assert!(!out.exists(), "{} was created", out.display());
-    let err = stderr(&o);
-    assert!(stdout(&o).is_empty(), "stdout: {}", stdout(&o));
-    let file = path.to_str().unwrap();
-    assert!(err.contains(file), "stderr lacks the file {file}:\n{err}");
-    assert!(err.contains(key), "stderr lacks the key {key}:\n{err}");
-    if let Some(line) = line {
-        assert!(
-            err.contains(&format!("{file}:{line}:")),
-            "stderr lacks {file}:{line}:\n{err}"
-        );
-    }
-    assert!(err.contains(message), "stderr lacks {message:?}:\n{err}");
-    err
-}
-
-#[test]
-fn bad_file_unknown_key() {
-    let (_d, path, text) = edited("typo.toml", 2, "tolerance = 0.01", "toleranse = 0.01");
-    let err = rejected(
-        &path,
-        "waypoints[2].toleranse",
-        Some(line_of(&text, "toleranse")),
-        "unknown key",
-    );
-    assert!(err.contains("tolerance"), "no hint:\n{err}");
-}
-
-#[test]
-fn bad_file_wrong_type() {
-    let (_d, path, text) = edited("type.toml", 0, "radius = 0.055", "radius = \"big\"");
-    rejected(
-        &path,
-        "obstacles[0].radius",
-        Some(line_of(&text, "\"big\"")),
-        "invalid type",
-    );
-}
-
-#[test]
-fn bad_file_missing_robot_file() {
-    // The reference text as is, in a directory without ../robots/fr3v2.xml.
-    let text = std::fs::read_to_string(repo(REFERENCE)).unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("no_robot.toml");
-    std::fs::write(&path, &text).unwrap();
-    let err = rejected(
-        &path,
-        "robot.model",
-        Some(line_of(&text, "model =")),
-        "fr3v2.xml",
-    );
-    assert!(err.starts_with("error: "), "{err}");
-}
-
-#[test]
-fn bad_file_negative_tolerance() {
-    let (_d, path, text) = edited("tol.toml", 2, "tolerance = 0.01", "tolerance = -0.01");
-    rejected(
-        &path,
-        "waypoints[2].tolerance",
-        Some(line_of(&text, "-0.01")),
-        "-0.01",
-    );
-}
-
-#[test]
-fn bad_file_waypoint_count_vs_nodes_mismatch() {
-    let (_d, path, text) = edited("grid.toml", 0, "nodes_per_segment = 2", "nodes = 12");
-    let err = rejected(
-        &path,
-        "grid.nodes",
-        Some(line_of(&text, "nodes = 12")),
-        "waypoint count vs nodes mismatch",
-    );
-    assert!(err.contains("nodes = 11 or 16"), "{err}");
-}
-
-#[test]
-fn bad_file_nan_value() {
-    let (_d, path, text) = edited("nan.toml", 0, "radius = 0.055", "radius = nan");
-    rejected(
-        &path,
-        "obstacles[0].radius",
-        Some(line_of(&text, "= nan")),
-        "nan",
-    );
-}
-
-#[test]
-fn missing_problem_file_exits_2() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("absent.toml");
-    let out = dir.path().join("out");
-    let o = run(&["solve", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
-    assert_exit(&o, 2);
-    assert!(!out.exists());
-    assert!(stderr(&o).contains("absent.toml"), "{}", stderr(&o));
 }
 
 /// Every row of `summary.json`'s `checks` has a value, a limit and a pass flag consistent with
