@@ -9,6 +9,8 @@ use std::fmt;
 use serde::Deserialize;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 
+use super::ScpSettings;
+
 /// The whole problem file.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -32,7 +34,9 @@ pub struct ProblemFile {
     pub collision_margin: Option<f64>,
     pub time: TimeSection,
     pub output: Option<OutputSection>,
-    pub scp: Option<ScpSection>,
+    /// Solver settings; every key has a default.
+    #[serde(default)]
+    pub scp: ScpSettings,
 }
 
 /// `[robot]`
@@ -161,33 +165,6 @@ pub struct TimeSection {
 #[serde(deny_unknown_fields)]
 pub struct OutputSection {
     pub sample_period: Option<f64>,
-}
-
-/// `[scp]`: every field of [`crate::scp::ScpSettings`], same names, all optional.
-#[derive(Clone, Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ScpSection {
-    pub max_iterations: Option<usize>,
-    pub lam_cost: Option<f64>,
-    pub lam_vc: Option<f64>,
-    pub lam_vb: Option<f64>,
-    pub trust_weight: Option<f64>,
-    pub trust_weight_bounds: Option<[f64; 2]>,
-    pub rho: Option<[f64; 3]>,
-    pub tol_reduction: Option<f64>,
-    pub tol_defect: Option<f64>,
-    pub tol_constraint: Option<f64>,
-    pub ctcs_epsilon: Option<f64>,
-    pub margin_distance: Option<f64>,
-    pub margin_angle: Option<f64>,
-    pub scan_points: Option<usize>,
-    pub interior_samples: Option<usize>,
-    pub quadrature_points: Option<usize>,
-    pub second_order_correction: Option<bool>,
-    pub step_doublings: Option<usize>,
-    pub screen_threshold: Option<f64>,
-    pub clarabel_max_iterations: Option<u32>,
-    pub clarabel_tolerance: Option<f64>,
 }
 
 /// A configuration: a keyframe of the model by name, or one value per joint.

@@ -8,6 +8,7 @@ mod error;
 pub mod file;
 pub mod overrides;
 pub mod resolve;
+mod settings;
 
 use std::path::Path;
 
@@ -15,10 +16,10 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 use crate::kinematics::Chain;
 pub use crate::kinematics::geometry::Shape;
-use crate::scp::ScpSettings;
 
 pub use error::ProblemError;
 pub use resolve::{ParsedProblem, parse, resolve};
+pub use settings::{ScpSettings, SettingsError};
 
 /// Reads the problem file at `path`, loads its robot model (relative to the file) and resolves
 /// both into a [`Problem`] and its solver settings.

@@ -16,12 +16,11 @@ use super::error::ProblemError;
 use super::file::{FromModel, JointValues, ObstacleEntry, PerJoint, ProblemFile, WaypointRef};
 use super::overrides::Override;
 use super::{
-    JointLimits, Keypoint, LinkCapsule, Obstacle, OrientationWindow, Problem, Shape, TimeBounds,
-    Waypoint,
+    JointLimits, Keypoint, LinkCapsule, Obstacle, OrientationWindow, Problem, ScpSettings, Shape,
+    TimeBounds, Waypoint,
 };
 use crate::kinematics::{Chain, fk};
 use crate::model::{ModelError, RobotModel};
-use crate::scp::ScpSettings;
 
 /// Default output sample period (s).
 pub const DEFAULT_SAMPLE_PERIOD: f64 = 0.01;
@@ -1109,51 +1108,15 @@ fn keyframe(
         .collect()
 }
 
+/// The `[scp]` table, checked.
 fn scp_settings(parsed: &ParsedProblem) -> Result<ScpSettings, ProblemError> {
-    let mut s = ScpSettings::default();
-    if let Some(c) = &parsed.file.scp {
-        macro_rules! take {
-            ($($field:ident),*) => { $( if let Some(v) = c.$field { s.$field = v; } )* };
-        }
-        take!(
-            max_iterations,
-            lam_cost,
-            lam_vc,
-            lam_vb,
-            trust_weight,
-            trust_weight_bounds,
-            rho,
-            tol_reduction,
-            tol_defect,
-            tol_constraint,
-            ctcs_epsilon,
-            margin_distance,
-            margin_angle,
-            scan_points,
-            interior_samples,
-            quadrature_points,
-            second_order_correction,
-            step_doublings,
-            screen_threshold,
-            clarabel_max_iterations,
-            clarabel_tolerance
-        );
-    }
-    s.validate().map_err(|message| {
-        // The message starts with `scp.<field>`; make that the key.
-        let key: String = message
-            .split(|c: char| c.is_whitespace())
-            .next()
-            .filter(|k| k.starts_with("scp."))
-            .unwrap_or("scp")
-            .to_string();
-        let text = match message.split_once(": ") {
-            Some((head, tail)) => format!("{tail} ({head})"),
-            None => message.clone(),
-        };
-        parsed.error(&key, text)
+    let settings = parsed.file.scp.clone();
+    settings.validate().map_err(|e| {
+        parsed
+            .error(&format!("scp.{}", e.key), e.message)
+            .with_hint(e.hint)
     })?;
-    Ok(s)
+    Ok(settings)
 }
 
 /// A [`ModelError`]'s text without its hint.

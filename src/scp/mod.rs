@@ -8,7 +8,6 @@ mod init;
 mod interval;
 mod layout;
 mod quadrature;
-mod settings;
 mod sparse;
 mod status;
 mod subproblem;
@@ -16,7 +15,7 @@ mod trust_region;
 
 use std::time::Instant;
 
-pub use settings::ScpSettings;
+pub use crate::problem::ScpSettings;
 pub use status::{IterationRecord, NodeTrajectory, ScpStatus, Solution};
 
 use discretize::{Discretizer, Linearization};
