@@ -9,6 +9,7 @@ pub mod file;
 pub mod overrides;
 pub mod resolve;
 mod settings;
+mod trajectory;
 
 use std::path::Path;
 
@@ -20,6 +21,7 @@ pub use crate::kinematics::geometry::Shape;
 pub use error::ProblemError;
 pub use resolve::{ParsedProblem, parse, resolve};
 pub use settings::{ScpSettings, SettingsError};
+pub use trajectory::NodeTrajectory;
 
 /// Reads the problem file at `path`, loads its robot model (relative to the file) and resolves
 /// both into a [`Problem`] and its solver settings.

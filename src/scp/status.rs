@@ -1,6 +1,8 @@
 //! What the solver returns: a [`Solution`] with its [`ScpStatus`] and one [`IterationRecord`] per
 //! iteration. Non-convergence is a status, not an error.
 
+pub use crate::problem::NodeTrajectory;
+
 /// How the SCP loop ended.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ScpStatus {
@@ -80,21 +82,6 @@ pub struct IterationRecord {
     pub ms_discretize: f64,
     pub ms_assemble: f64,
     pub ms_clarabel: f64,
-}
-
-/// The trajectory at the nodes: the solver's answer.
-#[derive(Clone, Debug)]
-pub struct NodeTrajectory {
-    /// Node times (s), `time[0] = 0`.
-    pub time: Vec<f64>,
-    /// Interval durations (s), N − 1 of them.
-    pub durations: Vec<f64>,
-    /// Joint values per node.
-    pub q: Vec<Vec<f64>>,
-    /// Joint velocities per node.
-    pub qd: Vec<Vec<f64>>,
-    /// Joint torques per node; torque is linear in time between nodes (first-order hold).
-    pub tau: Vec<Vec<f64>>,
 }
 
 /// The result of a solve.

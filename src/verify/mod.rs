@@ -41,8 +41,7 @@ pub use checks::point_segment_distance;
 pub use rollout::{DenseTrajectory, TIME_EPS, rollout, sample_times};
 
 use crate::kinematics::{Frames, so3};
-use crate::problem::Problem;
-use crate::scp::NodeTrajectory;
+use crate::problem::{NodeTrajectory, Problem};
 use checks::worse;
 use path::rotation_matrix;
 use rollout::Propagation;

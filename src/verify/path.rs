@@ -336,7 +336,7 @@ mod tests {
 
     /// The planar arm swinging back and forth past obstacles of every shape, with a hand
     /// capsule checked against the upper arm and against the still column on the base.
-    fn crowded_case() -> (Problem, crate::scp::NodeTrajectory) {
+    fn crowded_case() -> (Problem, crate::problem::NodeTrajectory) {
         let (mut problem, _) = test_problem::passing_case();
         let tau = vec![
             vec![8.0, 30.0, 1.0],
@@ -391,7 +391,7 @@ mod tests {
         (problem, nodes)
     }
 
-    fn assert_same(problem: &Problem, nodes: &crate::scp::NodeTrajectory) {
+    fn assert_same(problem: &Problem, nodes: &crate::problem::NodeTrajectory) {
         let prop = Propagation::new(problem, nodes);
         let times: Vec<f64> = (0..=1200).map(|i| i as f64 * 1e-3).collect();
         let worst = path_worst(problem, &prop, &times);

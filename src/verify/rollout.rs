@@ -9,8 +9,7 @@
 use nalgebra::Isometry3;
 
 use crate::kinematics::Frames;
-use crate::problem::Problem;
-use crate::scp::NodeTrajectory;
+use crate::problem::{NodeTrajectory, Problem};
 
 /// Two sample times closer than this (s) are the same instant (no duplicate final sample).
 pub const TIME_EPS: f64 = 1e-9;

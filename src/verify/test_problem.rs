@@ -9,9 +9,9 @@ use super::rollout::Propagation;
 use crate::kinematics::Chain;
 use crate::model::{Body, Joint, JointKind, ModelFormat, RobotModel};
 use crate::problem::{
-    JointLimits, Keypoint, LinkCapsule, Obstacle, OrientationWindow, Problem, TimeBounds, Waypoint,
+    JointLimits, Keypoint, LinkCapsule, NodeTrajectory, Obstacle, OrientationWindow, Problem,
+    TimeBounds, Waypoint,
 };
-use crate::scp::NodeTrajectory;
 
 fn body(name: &str, parent: usize, offset: Vector3<f64>, joints: Vec<Joint>) -> Body {
     Body {

@@ -12,8 +12,8 @@ use crate::model::{
 };
 
 use super::defaults::{ACTUATORS, Defaults, Kind};
-use super::orient::{self, Angles, FORMS};
-use super::props::Props;
+use super::orient::{self, Angles};
+use super::props::{ORIENTATION_ATTRS, Props};
 use super::reader::Element;
 
 /// Elements that generate bodies in ways this loader does not expand.
@@ -378,7 +378,7 @@ impl Builder {
         ) {
             (Some(d), None) => Matrix3::from_diagonal(&Vector3::from(d)),
             (None, Some([a, b, c, ab, ac, bc])) => {
-                if let Some(form) = FORMS.iter().find(|f| props.has(f)) {
+                if let Some(form) = ORIENTATION_ATTRS.iter().find(|f| props.has(f)) {
                     return Err(props
                         .error(form, "fullinertia cannot be combined with an inertial orientation")
                         .with_hint("drop the orientation (fullinertia is written in the body frame) or use diaginertia"));

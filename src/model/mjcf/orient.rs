@@ -4,11 +4,8 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Unit, UnitQuaternion
 
 use crate::model::ModelError;
 
-use super::props::Props;
+use super::props::{ORIENTATION_ATTRS, Props};
 use super::reader::Attr;
-
-/// The attributes that each give an element's orientation; at most one may be used.
-pub(super) const FORMS: [&str; 5] = ["quat", "axisangle", "euler", "xyaxes", "zaxis"];
 
 /// `<compiler angle eulerseq>`: how angles are written.
 #[derive(Clone, Copy, Debug)]
@@ -94,7 +91,11 @@ pub(super) fn orientation(
     props: &Props,
     angles: &Angles,
 ) -> Result<UnitQuaternion<f64>, ModelError> {
-    let given: Vec<&str> = FORMS.iter().copied().filter(|f| props.has(f)).collect();
+    let given: Vec<&str> = ORIENTATION_ATTRS
+        .iter()
+        .copied()
+        .filter(|f| props.has(f))
+        .collect();
     match given.as_slice() {
         [] => Ok(UnitQuaternion::identity()),
         [form] => form_rotation(props, form, angles),
@@ -142,7 +143,7 @@ fn form_rotation(
             let y = Vector3::new(v[3], v[4], v[5]);
             xy_rotation(x, y).ok_or_else(|| degenerate("or parallel axis"))
         }
-        // "zaxis", the last of FORMS.
+        // "zaxis", the last of ORIENTATION_ATTRS.
         _ => {
             let z = Vector3::from(props.array::<3>(form)?.unwrap_or_default());
             z_rotation(z).ok_or_else(|| degenerate("axis"))

@@ -5,8 +5,11 @@ use std::collections::HashMap;
 
 use crate::model::ModelError;
 
-use super::orient::FORMS;
 use super::reader::{Attr, Element};
+
+/// The attributes that each give an element's orientation (MuJoCo's orientation forms); at most
+/// one may be used, and one written on an element replaces its class's as a whole.
+pub(super) const ORIENTATION_ATTRS: [&str; 5] = ["quat", "axisangle", "euler", "xyaxes", "zaxis"];
 
 /// Attributes of `element` as MuJoCo sees them: written ones over those of its default class.
 pub(super) struct Props<'a> {
@@ -29,9 +32,9 @@ impl<'a> Props<'a> {
     ) -> Self {
         let mut map: HashMap<&str, &Attr> = HashMap::new();
         if let Some(defaults) = defaults {
-            let own_orientation = FORMS.iter().any(|f| element.attr(f).is_some());
+            let own_orientation = ORIENTATION_ATTRS.iter().any(|f| element.attr(f).is_some());
             for (name, attr) in defaults {
-                if !(own_orientation && FORMS.contains(&name.as_str())) {
+                if !(own_orientation && ORIENTATION_ATTRS.contains(&name.as_str())) {
                     map.insert(name, attr);
                 }
             }
