@@ -17,7 +17,7 @@ use common::{REFERENCE, edited_reference, reference_text, repo};
 fn resolve(text: &str) -> (Problem, ScpSettings) {
     let path = repo("problems/edited.toml");
     let parsed = problem::parse(&path, text).unwrap_or_else(|e| panic!("{e}"));
-    let model = problem::resolve::load_model(&parsed).unwrap_or_else(|e| panic!("{e}"));
+    let model = problem::load_model(&parsed).unwrap_or_else(|e| panic!("{e}"));
     problem::resolve(&parsed, &model).unwrap_or_else(|e| panic!("{e}"))
 }
 

@@ -12,7 +12,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use trajopt::output::{self, Report, Timings};
 use trajopt::parallel;
-use trajopt::problem::resolve;
+use trajopt::problem;
 use trajopt::scp::{self, IterationRecord};
 use trajopt::verify;
 
@@ -160,14 +160,14 @@ pub fn solve_one(
     extras: output::Extras,
 ) -> Result<Run, String> {
     let clock = Instant::now();
-    let parsed = resolve::read_with_overrides(problem_file, set).map_err(|e| e.to_string())?;
+    let parsed = problem::read_with_overrides(problem_file, set).map_err(|e| e.to_string())?;
     // The file was just read whole; its fingerprint (before any --set) goes into the MCAP
     // metadata, the settings after the overrides.
     let problem_hash = std::fs::read(problem_file)
         .map(|bytes| output::fnv1a64(&bytes))
         .map_err(|e| format!("cannot read {}: {e}", problem_file.display()))?;
-    let model = resolve::load_model(&parsed).map_err(|e| e.to_string())?;
-    let (problem, settings) = resolve::resolve(&parsed, &model).map_err(|e| e.to_string())?;
+    let model = problem::load_model(&parsed).map_err(|e| e.to_string())?;
+    let (problem, settings) = problem::resolve(&parsed, &model).map_err(|e| e.to_string())?;
     let ms_parse = ms(clock);
 
     progress.start(settings.max_iterations);

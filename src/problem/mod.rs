@@ -1,13 +1,19 @@
-//! Problems: a TOML problem file ⇒ a resolved [`Problem`] the solver can run.
+//! Problems: a TOML problem file ⇒ a resolved [`Problem`] the solver can run, and the types that
+//! pass between the stages above it (the solver settings, the node trajectory).
 //!
 //! [`Problem`] is what the solver sees: names resolved to indices, units converted (radians,
-//! metres, seconds), defaults applied, everything validated. The file format lives in `file.rs`
-//! and only `resolve.rs` turns one into the other.
+//! metres, seconds), defaults applied, everything validated. The file format as written lives in
+//! `file.rs` (and `settings.rs` for `[scp]`); `read.rs` reads it, with `--set` overrides
+//! (`overrides.rs`), and `resolve/` turns it into a [`Problem`], one section per file. Every error
+//! names the file, the key path (`key_path.rs`) and its line and column (`diagnostics.rs`).
 
+mod diagnostics;
 mod error;
 pub mod file;
+mod key_path;
 pub mod overrides;
-pub mod resolve;
+mod read;
+mod resolve;
 mod settings;
 mod trajectory;
 
@@ -19,16 +25,18 @@ use crate::kinematics::Chain;
 pub use crate::kinematics::geometry::Shape;
 
 pub use error::ProblemError;
-pub use resolve::{ParsedProblem, parse, resolve};
+pub use key_path::KeyPath;
+pub use read::{ParsedProblem, load_model, parse, read, read_with_overrides};
+pub use resolve::resolve;
 pub use settings::{ScpSettings, SettingsError};
 pub use trajectory::NodeTrajectory;
 
 /// Reads the problem file at `path`, loads its robot model (relative to the file) and resolves
 /// both into a [`Problem`] and its solver settings.
 pub fn load(path: &Path) -> Result<(Problem, ScpSettings), ProblemError> {
-    let parsed = resolve::read(path)?;
-    let model = resolve::load_model(&parsed)?;
-    resolve::resolve(&parsed, &model)
+    let parsed = read(path)?;
+    let model = load_model(&parsed)?;
+    resolve(&parsed, &model)
 }
 
 /// A resolved trajectory-optimisation problem: reach the waypoints in order, in minimum time,

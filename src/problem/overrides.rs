@@ -7,6 +7,8 @@
 
 use toml::{Table, Value};
 
+use super::key_path::{KeyPath, Segment};
+
 /// One parsed `KEY=VALUE`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Override {
@@ -14,14 +16,8 @@ pub struct Override {
     pub key: String,
     /// `KEY=VALUE` as given.
     pub text: String,
-    segments: Vec<Segment>,
+    path: KeyPath,
     value: Value,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-enum Segment {
-    Key(String),
-    Index(usize),
 }
 
 impl Override {
@@ -30,14 +26,14 @@ impl Override {
         let (key, value) = text.split_once('=').ok_or_else(|| {
             format!("--set {text}: expected KEY=VALUE, e.g. --set scp.lam_vc=200")
         })?;
-        let segments = segments(key.trim()).ok_or_else(|| {
+        let path = KeyPath::parse(key.trim()).ok_or_else(|| {
             format!("--set {text}: `{key}` is not a key path (write e.g. obstacles.0.radius)")
         })?;
         let value = parse_value(value.trim());
         Ok(Override {
-            key: key_text(&segments),
+            key: path.to_string(),
             text: text.to_string(),
-            segments,
+            path,
             value,
         })
     }
@@ -45,9 +41,10 @@ impl Override {
     /// Sets the value in `table`, creating missing tables (not array entries) on the way.
     pub fn apply(&self, table: &mut Table) -> Result<(), String> {
         let mut here = Place::Table(table);
-        let (last, path) = self.segments.split_last().ok_or("empty key")?;
+        let segments = self.path.segments();
+        let (last, path) = segments.split_last().ok_or("empty key")?;
         for (depth, segment) in path.iter().enumerate() {
-            let next_is_index = matches!(self.segments[depth + 1], Segment::Index(_));
+            let next_is_index = matches!(segments[depth + 1], Segment::Index(_));
             here = match (here, segment) {
                 (Place::Table(t), Segment::Key(k)) => {
                     let entry = t
@@ -77,8 +74,13 @@ impl Override {
         Ok(())
     }
 
+    /// The key path it sets.
+    pub fn path(&self) -> &KeyPath {
+        &self.path
+    }
+
     fn prefix(&self, depth: usize) -> String {
-        key_text(&self.segments[..=depth])
+        self.path.prefix(depth).to_string()
     }
 
     fn not_a_container(&self, depth: usize) -> String {
@@ -109,50 +111,6 @@ fn place(value: &mut Value, want_array: bool) -> Option<Place<'_>> {
         Value::Array(a) if want_array => Some(Place::Array(a)),
         _ => None,
     }
-}
-
-/// The key path as error messages write it: `obstacles[0].radius`.
-fn key_text(segments: &[Segment]) -> String {
-    let mut text = String::new();
-    for s in segments {
-        match s {
-            Segment::Key(k) if text.is_empty() => text.push_str(k),
-            Segment::Key(k) => {
-                text.push('.');
-                text.push_str(k);
-            }
-            Segment::Index(i) => text.push_str(&format!("[{i}]")),
-        }
-    }
-    text
-}
-
-/// `a.b[2].c` or `a.b.2.c` ⇒ [a, b, 2, c]; `None` if malformed.
-fn segments(key: &str) -> Option<Vec<Segment>> {
-    let mut out = Vec::new();
-    for part in key.split('.') {
-        let (name, rest) = part.split_once('[').map_or((part, ""), |(n, r)| (n, r));
-        if !name.is_empty() {
-            out.push(match name.parse::<usize>() {
-                Ok(i) => Segment::Index(i),
-                Err(_)
-                    if name
-                        .chars()
-                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') =>
-                {
-                    Segment::Key(name.to_string())
-                }
-                Err(_) => return None,
-            });
-        } else if rest.is_empty() {
-            return None;
-        }
-        for index in rest.split('[').filter(|_| !rest.is_empty()) {
-            let index = index.strip_suffix(']')?;
-            out.push(Segment::Index(index.parse().ok()?));
-        }
-    }
-    (!out.is_empty() && matches!(out[0], Segment::Key(_))).then_some(out)
 }
 
 /// A TOML value, or the text as a string when it is not one.

@@ -1,0 +1,170 @@
+//! Reading a problem file: its text, `--set` overrides on top, TOML syntax and the format's keys
+//! and types ([`ParsedProblem`]), and the robot model it names.
+
+use std::path::{Path, PathBuf};
+
+use super::diagnostics::{error_at, first_non_finite, key_of, toml_error};
+use super::error::ProblemError;
+use super::file::ProblemFile;
+use super::key_path::KeyPath;
+use super::overrides::Override;
+use crate::model::{ModelError, RobotModel};
+
+/// A problem file that has been read and deserialised, with the text kept for error positions.
+#[derive(Clone, Debug)]
+pub struct ParsedProblem {
+    pub file: ProblemFile,
+    /// The problem file's path, as given.
+    pub path: PathBuf,
+    /// The file's text, for positions in messages.
+    text: String,
+    /// `--set` overrides applied on top of the file.
+    pub overrides: Vec<Override>,
+}
+
+impl ParsedProblem {
+    /// The robot model file: `robot.model`, relative to the problem file's directory.
+    pub fn model_path(&self) -> PathBuf {
+        let model = Path::new(&self.file.robot.model);
+        if model.is_absolute() {
+            return model.to_path_buf();
+        }
+        match self.path.parent() {
+            Some(dir) => dir.join(model),
+            None => model.to_path_buf(),
+        }
+    }
+
+    /// An error at `key` (dotted/indexed path), positioned at its value in the file or, when the
+    /// key is absent, at the closest enclosing table that is present.
+    pub fn error(&self, key: &str, message: impl Into<String>) -> ProblemError {
+        match self.override_of(key) {
+            // The value at fault came from the command line, not from the file.
+            Some(o) => ProblemError::new(
+                &self.path,
+                format!("{} (value from --set {})", message.into(), o.text),
+            )
+            .with_key(key),
+            None => error_at(&self.path, &self.text, key, message),
+        }
+    }
+
+    /// The last `--set` that wrote `key` or a table or array holding it.
+    fn override_of(&self, key: &str) -> Option<&Override> {
+        let key = KeyPath::parse(key)?;
+        self.overrides
+            .iter()
+            .rev()
+            .find(|o| key.starts_with(o.path()))
+    }
+}
+
+/// Reads and parses the problem file at `path`.
+pub fn read(path: &Path) -> Result<ParsedProblem, ProblemError> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        let hint = match e.kind() {
+            std::io::ErrorKind::NotFound => "check the path of the problem file",
+            _ => "check that the path names a readable TOML file",
+        };
+        ProblemError::new(path, format!("cannot read the problem file: {e}")).with_hint(hint)
+    })?;
+    parse(path, &text)
+}
+
+/// Reads the problem file at `path` with `--set KEY=VALUE` overrides applied to its values.
+pub fn read_with_overrides(
+    path: &Path,
+    overrides: &[String],
+) -> Result<ParsedProblem, ProblemError> {
+    if overrides.is_empty() {
+        return read(path);
+    }
+    let original = read(path)?;
+    let mut table: toml::Table = original
+        .text
+        .parse()
+        .map_err(|e: toml::de::Error| toml_error(path, &original.text, &e, None))?;
+    let mut parsed_overrides = Vec::with_capacity(overrides.len());
+    for text in overrides {
+        let o = Override::parse(text).map_err(|m| ProblemError::new(path, m))?;
+        o.apply(&mut table).map_err(|m| {
+            ProblemError::new(path, m)
+                .with_key(&o.key)
+                .with_hint("--set takes a key path of the problem file; see docs/problem-format.md")
+        })?;
+        parsed_overrides.push(o);
+    }
+    let text = toml::to_string(&table)
+        .map_err(|e| ProblemError::new(path, format!("cannot apply --set: {e}")))?;
+    let mut parsed = parse(path, &text).map_err(|mut e| {
+        // Positions in the rewritten text mean nothing to the user: name the key and the override.
+        e.position = None;
+        let key = e.key.as_deref().and_then(KeyPath::parse);
+        if let Some(o) = key.and_then(|k| {
+            parsed_overrides
+                .iter()
+                .rev()
+                .find(|o| k.starts_with(o.path()))
+        }) {
+            e.message = format!("{} (value from --set {})", e.message, o.text);
+        }
+        e
+    })?;
+    parsed.text = original.text;
+    parsed.overrides = parsed_overrides;
+    Ok(parsed)
+}
+
+/// Parses problem-file text read from `path`: TOML syntax, then the format's keys and types,
+/// then no NaN or infinity anywhere.
+pub fn parse(path: &Path, text: &str) -> Result<ParsedProblem, ProblemError> {
+    let de = toml::Deserializer::parse(text).map_err(|e| toml_error(path, text, &e, None))?;
+    let file: ProblemFile = serde_path_to_error::deserialize(de)
+        .map_err(|e| toml_error(path, text, e.inner(), Some(key_of(e.path()))))?;
+    let parsed = ParsedProblem {
+        file,
+        path: path.to_path_buf(),
+        text: text.to_string(),
+        overrides: Vec::new(),
+    };
+    if let Some((key, literal)) = first_non_finite(text) {
+        return Err(parsed
+            .error(&key, format!("`{literal}` is not allowed: every number must be finite"))
+            .with_hint("TOML accepts nan and inf, but no limit, position or setting may be one; write a finite number"));
+    }
+    Ok(parsed)
+}
+
+/// Loads the robot model named by `robot.model`; its errors become errors at that key.
+pub fn load_model(parsed: &ParsedProblem) -> Result<RobotModel, ProblemError> {
+    let model_path = parsed.model_path();
+    crate::model::load(&model_path).map_err(|e| {
+        let mut err = parsed.error(
+            "robot.model",
+            format!("cannot use the robot model: {}", model_error_text(&e)),
+        );
+        let dir = parsed.path.parent().unwrap_or(Path::new(""));
+        let relative = format!(
+            "robot.model is relative to the problem file's directory ({})",
+            if dir.as_os_str().is_empty() {
+                ".".into()
+            } else {
+                dir.display().to_string()
+            }
+        );
+        err.hint = Some(match &e.hint {
+            // The model file itself cannot be read: the loader's hint is about include paths.
+            _ if e.file == model_path && e.message.starts_with("cannot read") => relative,
+            Some(h) => h.clone(),
+            None => relative,
+        });
+        err
+    })
+}
+
+/// A [`ModelError`]'s text without its hint.
+pub(super) fn model_error_text(e: &ModelError) -> String {
+    let mut e = e.clone();
+    e.hint = None;
+    e.to_string()
+}

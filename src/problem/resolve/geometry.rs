@@ -1,0 +1,363 @@
+//! `collision_margin`, `[[obstacles]]`, `[[capsules]]` (or the model's collision geoms) and
+//! `[self_collision]`: what must stay apart, and by how much.
+
+use nalgebra::Vector3;
+
+use super::super::error::ProblemError;
+use super::super::file::ObstacleEntry;
+use super::super::read::model_error_text;
+use super::super::{Keypoint, LinkCapsule, Obstacle, Shape};
+use super::Resolver;
+use crate::kinematics::{Frames, capsules::links_adjacent, geometry::segment_distance};
+
+/// Checked capsule pairs, and skipped ones with the reason.
+type SelfCollisionPairs = (Vec<[usize; 2]>, Vec<([usize; 2], String)>);
+
+const SHAPE_HINT: &str = "shapes and their keys: sphere (center, radius), capsule (from, to, radius), box (center, half_extents, orientation_wxyz), half_space (point, normal)";
+
+impl Resolver<'_> {
+    /// `collision_margin` (default 0): kept from obstacles and between self-collision pairs.
+    pub(super) fn collision_margin(&self) -> Result<f64, ProblemError> {
+        let margin = self.file.collision_margin.unwrap_or(0.0);
+        if margin.is_nan() || margin < 0.0 {
+            return Err(self
+                .error("collision_margin", format!("must be ≥ 0 (got {margin})"))
+                .with_hint(
+                    "the safety distance kept from obstacles and between links, in metres",
+                ));
+        }
+        Ok(margin)
+    }
+
+    /// The obstacles, each with its margin (default `default_margin`).
+    pub(super) fn obstacles(&self, default_margin: f64) -> Result<Vec<Obstacle>, ProblemError> {
+        let entries = self.file.obstacles.iter().enumerate();
+        entries
+            .map(|(i, o)| self.obstacle(i, o, default_margin))
+            .collect()
+    }
+
+    /// One `[[obstacles]]` entry: its shape from the keys that shape takes.
+    fn obstacle(
+        &self,
+        i: usize,
+        o: &ObstacleEntry,
+        default_margin: f64,
+    ) -> Result<Obstacle, ProblemError> {
+        let key = |k: &str| format!("obstacles[{i}].{k}");
+        let shape_name = o.shape.as_deref().unwrap_or("sphere");
+        let missing = |k: &str| {
+            self.error(
+                &format!("obstacles[{i}]"),
+                format!("a {shape_name} needs `{k}`"),
+            )
+            .with_hint(SHAPE_HINT)
+        };
+        let need =
+            |value: Option<[f64; 3]>, k: &str| value.map(Vector3::from).ok_or_else(|| missing(k));
+        let positive = |value: Option<f64>, k: &str| match value {
+            Some(v) if v > 0.0 => Ok(v),
+            Some(v) => Err(self
+                .error(&key(k), format!("must be > 0 (got {v})"))
+                .with_hint("a length in metres")),
+            None => Err(missing(k)),
+        };
+        let shape = match shape_name {
+            "sphere" => Shape::Sphere {
+                center: need(o.center, "center")?,
+                radius: positive(o.radius, "radius")?,
+            },
+            "capsule" => Shape::Capsule {
+                a: need(o.from, "from")?,
+                b: need(o.to, "to")?,
+                radius: positive(o.radius, "radius")?,
+            },
+            "box" => {
+                let half_extents = need(o.half_extents, "half_extents")?;
+                if half_extents.iter().any(|h| h.is_nan() || *h <= 0.0) {
+                    return Err(self
+                        .error(&key("half_extents"), "every half-extent must be > 0")
+                        .with_hint("half the box's size along each of its axes, in metres"));
+                }
+                let rotation = match o.orientation_wxyz {
+                    None => nalgebra::Rotation3::identity(),
+                    Some(q) => self
+                        .unit_quaternion(&key("orientation_wxyz"), q)?
+                        .to_rotation_matrix(),
+                };
+                Shape::Box {
+                    center: need(o.center, "center")?,
+                    half_extents,
+                    rotation,
+                }
+            }
+            "half_space" => {
+                let normal = need(o.normal, "normal")?;
+                if normal.norm() < 1e-12 {
+                    return Err(self.error(&key("normal"), "the normal has zero length").with_hint("the direction from the obstacle into free space, e.g. [0, 0, 1] for a table top"));
+                }
+                Shape::HalfSpace {
+                    point: need(o.point, "point")?,
+                    normal: normal.normalize(),
+                }
+            }
+            other => {
+                return Err(self
+                    .error(&key("shape"), format!("unknown shape `{other}`"))
+                    .with_hint(SHAPE_HINT));
+            }
+        };
+        let margin = o.margin.unwrap_or(default_margin);
+        if margin.is_nan() || margin < 0.0 {
+            return Err(self
+                .error(&key("margin"), format!("must be ≥ 0 (got {margin})"))
+                .with_hint("the safety distance in metres"));
+        }
+        Ok(Obstacle {
+            name: o.name.clone().unwrap_or_else(|| format!("obstacle{i}")),
+            shape,
+            margin,
+        })
+    }
+
+    /// The link capsules: `[[capsules]]` between keypoints, or the model's collision geoms
+    /// (`robot.capsules = "model"`).
+    pub(super) fn capsules(&self) -> Result<Vec<LinkCapsule>, ProblemError> {
+        let mut capsules = Vec::with_capacity(self.file.capsules.len());
+        for (i, c) in self.file.capsules.iter().enumerate() {
+            let key = format!("capsules[{i}]");
+            let from = self.keypoint(&format!("{key}.from"), &c.from)?;
+            let to = self.keypoint(&format!("{key}.to"), &c.to)?;
+            if c.radius.is_nan() || c.radius < 0.0 {
+                return Err(self
+                    .error(
+                        &format!("{key}.radius"),
+                        format!("must be ≥ 0 (got {})", c.radius),
+                    )
+                    .with_hint("the capsule's radius in metres (0 for a bare segment)"));
+            }
+            capsules.push(LinkCapsule {
+                name: c
+                    .name
+                    .clone()
+                    .unwrap_or_else(|| format!("{}-{}", c.from, c.to)),
+                from,
+                to,
+                radius: c.radius,
+            });
+        }
+        match self.file.robot.capsules.as_deref() {
+            None | Some("file") => Ok(capsules),
+            Some("model") if !capsules.is_empty() => Err(self
+                .error("robot.capsules", "\"model\" takes the capsules from the robot model, but the file also lists [[capsules]]")
+                .with_hint("keep one source: drop the [[capsules]] entries or robot.capsules")),
+            Some("model") => self.model_capsules(),
+            Some(other) => Err(self
+                .error("robot.capsules", format!("unknown source `{other}`"))
+                .with_hint("\"file\" (the [[capsules]] entries, the default) or \"model\" (one capsule per collision geom of the robot model)")),
+        }
+    }
+
+    /// A keypoint by name: `base`, `ee`, `joint<i>` (1-based) or a chain joint's name.
+    fn keypoint(&self, key: &str, s: &str) -> Result<Keypoint, ProblemError> {
+        match s {
+            "base" => return Ok(Keypoint::Base),
+            "ee" => return Ok(Keypoint::Ee),
+            _ => {}
+        }
+        let names = self.joint_names();
+        let by_name = names.iter().position(|n| *n == s);
+        let by_number = s
+            .strip_prefix("joint")
+            .and_then(|d| d.parse::<usize>().ok())
+            .filter(|&i| i >= 1 && i <= names.len())
+            .map(|i| i - 1);
+        match (by_name, by_number) {
+            (Some(a), Some(b)) if a != b => Err(self
+                .error(
+                    key,
+                    format!(
+                        "'{s}' is ambiguous: chain joint {} is named '{s}', but '{s}' also means chain joint {}",
+                        a + 1,
+                        b + 1
+                    ),
+                )
+                .with_hint(format!("write 'joint{}' for the joint named '{s}'", a + 1))),
+            (Some(j), _) | (None, Some(j)) => Ok(Keypoint::Joint(j)),
+            (None, None) => Err(self
+                .error(key, format!("unknown keypoint '{s}'"))
+                .with_hint(format!(
+                    "use \"base\", \"joint1\" … \"joint{}\" (1-based, root to tip), \"ee\", or a chain joint name: {}",
+                    names.len(),
+                    names.join(", ")
+                ))),
+        }
+    }
+
+    /// The model's collision geoms as capsules between points fixed to their links.
+    fn model_capsules(&self) -> Result<Vec<LinkCapsule>, ProblemError> {
+        let chain = &self.chain;
+        let geoms = crate::kinematics::link_capsules(self.model, chain).map_err(|e| {
+            self.error(
+                "robot.capsules",
+                format!(
+                    "cannot derive capsules from the model: {}",
+                    model_error_text(&e)
+                ),
+            )
+            .with_hint(e.hint.clone().unwrap_or_else(|| {
+                "give the capsules in the problem file ([[capsules]]) instead".into()
+            }))
+        })?;
+        if geoms.is_empty() {
+            return Err(self
+                .error(
+                    "robot.capsules",
+                    "the model has no collision geoms on the chain",
+                )
+                .with_hint("give the capsules in the problem file ([[capsules]]) instead"));
+        }
+        Ok(geoms
+            .iter()
+            .map(|g| {
+                let link = &chain.links()[g.link];
+                let point = |p: &Vector3<f64>| Keypoint::Link {
+                    link: g.link,
+                    n_joints: link.n_joints,
+                    home: (link.home * nalgebra::Point3::from(*p)).coords,
+                };
+                LinkCapsule {
+                    name: g.name.clone(),
+                    from: point(&g.a),
+                    to: point(&g.b),
+                    radius: g.radius,
+                }
+            })
+            .collect())
+    }
+
+    /// The capsule pairs `[self_collision]` keeps apart: every pair except those sharing a
+    /// keypoint (adjacent links), those the file excludes by name, and those already touching at
+    /// the IK seed (the home pose), which are reported instead of enforced.
+    pub(super) fn self_collision(
+        &self,
+        capsules: &[LinkCapsule],
+        seed: &[f64],
+    ) -> Result<SelfCollisionPairs, ProblemError> {
+        let Some(section) = &self.file.self_collision else {
+            return Ok((Vec::new(), Vec::new()));
+        };
+        if !section.enabled.unwrap_or(true) {
+            return Ok((Vec::new(), Vec::new()));
+        }
+        let index = |name: &str, key: String| {
+            capsules.iter().position(|c| c.name == name).ok_or_else(|| {
+                let names: Vec<&str> = capsules.iter().map(|c| c.name.as_str()).collect();
+                self.error(&key, format!("no capsule named '{name}'"))
+                    .with_hint(format!(
+                        "name capsules of [[capsules]]: {}",
+                        names.join(", ")
+                    ))
+            })
+        };
+        let mut excluded = Vec::new();
+        for (i, [a, b]) in section.exclude.iter().enumerate() {
+            let a = index(a, format!("self_collision.exclude[{i}][0]"))?;
+            let b = index(b, format!("self_collision.exclude[{i}][1]"))?;
+            excluded.push([a.min(b), a.max(b)]);
+        }
+        let (mut pairs, mut skipped) = (Vec::new(), Vec::new());
+        let frames = Frames::new(&self.chain, seed);
+        for a in 0..capsules.len() {
+            for b in a + 1..capsules.len() {
+                match self.skip_reason(capsules, [a, b], &excluded, &frames) {
+                    Some(reason) => skipped.push(([a, b], reason)),
+                    None => pairs.push([a, b]),
+                }
+            }
+        }
+        Ok((pairs, skipped))
+    }
+
+    /// Why the capsule pair `[a, b]` is not checked, if it is not.
+    fn skip_reason(
+        &self,
+        capsules: &[LinkCapsule],
+        [a, b]: [usize; 2],
+        excluded: &[[usize; 2]],
+        frames: &Frames,
+    ) -> Option<String> {
+        let chain = &self.chain;
+        let (ca, cb) = (&capsules[a], &capsules[b]);
+        // Capsules fixed to links are adjacent when their links are (joined by one joint, or
+        // welded); keypoint capsules when they share a keypoint.
+        let shared = match (ca.from.link(), cb.from.link()) {
+            (Some(la), Some(lb)) => links_adjacent(chain, la, lb),
+            _ => [ca.from, ca.to]
+                .iter()
+                .any(|k| *k == cb.from || *k == cb.to),
+        };
+        let segment =
+            |c: &LinkCapsule| (c.from.position(chain, frames), c.to.position(chain, frames));
+        let ((p0, p1), (q0, q1)) = (segment(ca), segment(cb));
+        let gap = segment_distance(&p0, &p1, &q0, &q1) - ca.radius - cb.radius;
+        if shared {
+            Some("adjacent (a shared keypoint)".to_string())
+        } else if excluded.contains(&[a, b]) {
+            Some("excluded by self_collision.exclude".to_string())
+        } else if gap <= 0.0 {
+            Some(format!("touching at the IK seed (gap {gap:.4} m)"))
+        } else {
+            None
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Resolver, fixture};
+    use super::*;
+
+    #[test]
+    fn keypoints_are_base_ee_numbered_or_named_joints() {
+        let (parsed, model) = fixture(include_str!("../../../problems/fr3v2_pick_place.toml"));
+        let r = Resolver::new(&parsed, &model).expect("a chain");
+        let at = |s: &str| r.keypoint("capsules[0].to", s).map_err(|e| e.to_string());
+        assert_eq!(at("base"), Ok(Keypoint::Base));
+        assert_eq!(at("ee"), Ok(Keypoint::Ee));
+        assert_eq!(at("joint1"), Ok(Keypoint::Joint(0)));
+        assert_eq!(at("fr3v2_joint7"), Ok(Keypoint::Joint(6)));
+        for bad in ["joint0", "joint8", "elbow"] {
+            assert!(
+                at(bad).is_err_and(|e| e.contains("unknown keypoint")),
+                "{bad}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_joint_named_like_another_joints_number_is_ambiguous() {
+        // Chain joint 1 is called `joint2`: "joint2" could mean either.
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let model = crate::model::mjcf::parse(
+            &dir.join("swapped.xml"),
+            r#"<mujoco><worldbody><body name="a"><joint name="joint2" axis="0 0 1"/>
+               <body name="b" pos="0 0 1"><joint name="elbow" axis="0 1 0"/></body>
+               </body></worldbody></mujoco>"#,
+        )
+        .expect("a model");
+        let text = include_str!("../../../problems/fr3v2_pick_place.toml");
+        let (parsed, _) = fixture(&text.replace("ee = \"fr3v2_link8\"", "ee = \"b\""));
+        let r = Resolver::new(&parsed, &model).expect("a chain");
+        let e = r
+            .keypoint("capsules[0].to", "joint2")
+            .expect_err("ambiguous");
+        assert!(e.message.contains("is ambiguous"), "{e}");
+        assert_eq!(
+            e.hint.as_deref(),
+            Some("write 'joint1' for the joint named 'joint2'")
+        );
+        assert_eq!(r.keypoint("k", "joint1").ok(), Some(Keypoint::Joint(0)));
+        assert_eq!(r.keypoint("k", "elbow").ok(), Some(Keypoint::Joint(1)));
+    }
+}
