@@ -143,6 +143,11 @@ cases! {
 cases! {
     zero_obstacle_radius: problem(0, "radius = 0.055", "radius = 0.0");
     obstacle_of_an_unknown_shape: obstacle("shape = \"cylinder\"\ncenter = [0.45, 0.0, 0.28]");
+    obstacle_key_of_another_shape: problem(0, "radius = 0.055", "radius = 0.055\nhalf_extents = [5, 5, 5]");
+    obstacle_key_with_a_near_miss: problem(0, "radius = 0.055", "raduis = 0.055");
+    capsule_obstacle_without_radius: obstacle(
+        "shape = \"capsule\"\nfrom = [0.45, 0.0, 0.2]\nto = [0.45, 0.0, 0.3]",
+    );
     box_without_half_extents: obstacle("shape = \"box\"\ncenter = [0.45, 0.0, 0.28]");
     box_with_a_zero_half_extent: obstacle(
         "shape = \"box\"\ncenter = [0.45, 0.0, 0.28]\nhalf_extents = [0.1, 0.0, 0.1]",
@@ -186,6 +191,7 @@ cases! {
     set_value_out_of_range: set("waypoints[2].tolerance=-1");
     set_index_past_the_end: set("waypoints[9].tolerance=0.1");
     set_word_for_a_number: set("obstacles.0.radius=big");
+    set_key_of_another_shape: set("obstacles.0.half_extents=[5,5,5]");
     set_without_a_value: set("scp.lam_vc");
     set_malformed_key: set("0.x=1");
     set_below_a_number: set("obstacles.0.radius.x=1");

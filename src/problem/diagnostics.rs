@@ -26,6 +26,11 @@ pub fn locate(text: &str, key: &str) -> Option<Range<usize>> {
     walk(text, key).map(|(_, value)| value)
 }
 
+/// Byte span of the key `key` itself (its last segment as written), when the file holds it.
+pub fn locate_key(text: &str, key: &str) -> Option<Range<usize>> {
+    walk(text, key).and_then(|(key_span, _)| key_span)
+}
+
 /// The spans of a key as written (when it is) and of its value.
 type Spans = (Option<Range<usize>>, Range<usize>);
 
@@ -141,11 +146,14 @@ pub fn toml_error(
     let raw = e.message().trim().to_string();
     let mut key = key.map(|k| k.to_string()).filter(|k| !k.is_empty());
     let mut hint = None;
+    let mut unknown_key = false;
     let message = if let Some(rest) = raw.strip_prefix("unknown field `") {
         // serde: "unknown field `x`, expected one of `a`, `b`" / "expected `a`" / "there are no fields"
         let (field, tail) = rest.split_once('`').unwrap_or((rest, ""));
         let valid: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
-        if key.as_deref().is_none_or(|k| !k.ends_with(field)) {
+        unknown_key = true;
+        let named = |k: &str| k == field || k.ends_with(&format!(".{field}"));
+        if key.as_deref().is_none_or(|k| !named(k)) {
             key = Some(match key {
                 Some(k) => format!("{k}.{field}"),
                 None => field.to_string(),
@@ -161,6 +169,12 @@ pub fn toml_error(
             None => format!("valid keys here: {}", valid.join(", ")),
         });
         format!("unknown key `{field}`")
+    } else if let Some(rest) = raw.strip_prefix("unknown variant `") {
+        // serde: "unknown variant `x`, expected one of `a`, `b`" / "expected `a` or `b`"
+        let (value, tail) = rest.split_once('`').unwrap_or((rest, ""));
+        let valid: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
+        hint = Some(format!("one of: {}", valid.join(", ")));
+        format!("unknown value `{value}`")
     } else if let Some(rest) = raw.strip_prefix("missing field `") {
         let field = rest.split('`').next().unwrap_or(rest);
         key = Some(match key {
@@ -188,8 +202,13 @@ pub fn toml_error(
     if let Some(h) = hint {
         err = err.with_hint(h);
     }
-    let span = e
-        .span()
+    // An unknown key is shown where it is written (serde may report it at the end of its table).
+    let at_key = key
+        .as_deref()
+        .filter(|_| unknown_key)
+        .and_then(|k| locate_key(text, k));
+    let span = at_key
+        .or_else(|| e.span())
         .or_else(|| key.as_deref().and_then(|k| locate(text, k)));
     if let Some(span) = span {
         let (line, col) = line_col(text, span.start);
@@ -253,6 +272,9 @@ mod tests {
         // An absent key: the closest enclosing table that is present.
         assert_eq!(at("waypoints[0].position"), Some((4, 1)));
         assert_eq!(at("time.max"), None);
+        let key = locate_key(TEXT, "waypoints[0].tolerance").map(|s| line_col(TEXT, s.start));
+        assert_eq!(key, Some((6, 1)));
+        assert_eq!(locate_key(TEXT, "waypoints[0].position"), None);
         assert_eq!(line_col("a = 1\nbé = 2\n", 10), (2, 4));
     }
 

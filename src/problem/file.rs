@@ -7,7 +7,7 @@
 use std::fmt;
 
 use serde::Deserialize;
-use serde::de::{self, Deserializer, SeqAccess, Visitor};
+use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 
 use super::ScpSettings;
 
@@ -104,29 +104,168 @@ pub struct FloorSection {
     pub z: f64,
 }
 
-/// `[[obstacles]]`
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// `[[obstacles]]`: one solid, `shape = "…"` (default `"sphere"`) with exactly the keys of that
+/// shape, besides `name`, `shape` and `margin`.
+#[derive(Clone, Debug, PartialEq)]
 pub struct ObstacleEntry {
     pub name: Option<String>,
-    /// `"sphere"` (default), `"capsule"`, `"box"` or `"half_space"`.
-    pub shape: Option<String>,
-    /// Sphere and box centre.
-    pub center: Option<[f64; 3]>,
-    /// Sphere and capsule radius.
-    pub radius: Option<f64>,
-    /// Capsule segment ends.
-    pub from: Option<[f64; 3]>,
-    pub to: Option<[f64; 3]>,
-    /// Box half-extents along its own axes.
-    pub half_extents: Option<[f64; 3]>,
-    /// Box orientation; default identity.
-    pub orientation_wxyz: Option<[f64; 4]>,
-    /// Half-space: a point on its plane and the normal pointing to the free side.
-    pub point: Option<[f64; 3]>,
-    pub normal: Option<[f64; 3]>,
     /// Safety distance to keep; default `collision_margin`.
     pub margin: Option<f64>,
+    pub shape: ShapeEntry,
+}
+
+/// An obstacle's shape, with its keys.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ShapeEntry {
+    Sphere {
+        center: [f64; 3],
+        radius: f64,
+    },
+    /// The segment `from`–`to`, swept by a sphere of `radius`.
+    Capsule {
+        from: [f64; 3],
+        to: [f64; 3],
+        radius: f64,
+    },
+    /// `half_extents` along the box's own axes; `orientation_wxyz` default identity.
+    Box {
+        center: [f64; 3],
+        half_extents: [f64; 3],
+        orientation_wxyz: Option<[f64; 4]>,
+    },
+    /// A `point` on the plane and the `normal` pointing to the free side.
+    HalfSpace {
+        point: [f64; 3],
+        normal: [f64; 3],
+    },
+}
+
+/// The `shape` key of an obstacle.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShapeKind {
+    Sphere,
+    Capsule,
+    Box,
+    HalfSpace,
+}
+
+impl ShapeKind {
+    /// The keys an obstacle table of this shape takes.
+    pub fn keys(self) -> &'static [&'static str] {
+        match self {
+            ShapeKind::Sphere => &["name", "shape", "center", "radius", "margin"],
+            ShapeKind::Capsule => &["name", "shape", "from", "to", "radius", "margin"],
+            ShapeKind::Box => &[
+                "name",
+                "shape",
+                "center",
+                "half_extents",
+                "orientation_wxyz",
+                "margin",
+            ],
+            ShapeKind::HalfSpace => &["name", "shape", "point", "normal", "margin"],
+        }
+    }
+}
+
+/// Every key an obstacle table may hold, read (and type-checked) before its shape is known.
+#[derive(Default)]
+struct ObstacleKeys {
+    name: Option<String>,
+    shape: Option<ShapeKind>,
+    margin: Option<f64>,
+    center: Option<[f64; 3]>,
+    radius: Option<f64>,
+    from: Option<[f64; 3]>,
+    to: Option<[f64; 3]>,
+    half_extents: Option<[f64; 3]>,
+    orientation_wxyz: Option<[f64; 4]>,
+    point: Option<[f64; 3]>,
+    normal: Option<[f64; 3]>,
+    /// The keys as written, in order.
+    written: Vec<String>,
+}
+
+impl ObstacleKeys {
+    /// The entry of the table's shape: a key of another shape (or of none) is an unknown key,
+    /// listing the keys this shape takes; a key it needs and lacks is a missing one.
+    fn into_entry<E: de::Error>(self) -> Result<ObstacleEntry, E> {
+        let kind = self.shape.unwrap_or(ShapeKind::Sphere);
+        if let Some(key) = self
+            .written
+            .iter()
+            .find(|k| !kind.keys().contains(&k.as_str()))
+        {
+            return Err(E::unknown_field(key, kind.keys()));
+        }
+        let shape = match kind {
+            ShapeKind::Sphere => ShapeEntry::Sphere {
+                center: need(self.center, "center")?,
+                radius: need(self.radius, "radius")?,
+            },
+            ShapeKind::Capsule => ShapeEntry::Capsule {
+                from: need(self.from, "from")?,
+                to: need(self.to, "to")?,
+                radius: need(self.radius, "radius")?,
+            },
+            ShapeKind::Box => ShapeEntry::Box {
+                center: need(self.center, "center")?,
+                half_extents: need(self.half_extents, "half_extents")?,
+                orientation_wxyz: self.orientation_wxyz,
+            },
+            ShapeKind::HalfSpace => ShapeEntry::HalfSpace {
+                point: need(self.point, "point")?,
+                normal: need(self.normal, "normal")?,
+            },
+        };
+        Ok(ObstacleEntry {
+            name: self.name,
+            margin: self.margin,
+            shape,
+        })
+    }
+}
+
+/// A required key's value, or serde's "missing field".
+fn need<T, E: de::Error>(value: Option<T>, key: &'static str) -> Result<T, E> {
+    value.ok_or_else(|| E::missing_field(key))
+}
+
+impl<'de> Deserialize<'de> for ObstacleEntry {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = ObstacleEntry;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("an obstacle table")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<ObstacleEntry, A::Error> {
+                let mut k = ObstacleKeys::default();
+                while let Some(key) = map.next_key::<String>()? {
+                    match key.as_str() {
+                        "name" => k.name = Some(map.next_value()?),
+                        "shape" => k.shape = Some(map.next_value()?),
+                        "margin" => k.margin = Some(map.next_value()?),
+                        "center" => k.center = Some(map.next_value()?),
+                        "radius" => k.radius = Some(map.next_value()?),
+                        "from" => k.from = Some(map.next_value()?),
+                        "to" => k.to = Some(map.next_value()?),
+                        "half_extents" => k.half_extents = Some(map.next_value()?),
+                        "orientation_wxyz" => k.orientation_wxyz = Some(map.next_value()?),
+                        "point" => k.point = Some(map.next_value()?),
+                        "normal" => k.normal = Some(map.next_value()?),
+                        _ => {
+                            map.next_value::<de::IgnoredAny>()?;
+                        }
+                    }
+                    k.written.push(key);
+                }
+                k.into_entry()
+            }
+        }
+        d.deserialize_map(V)
+    }
 }
 
 /// `[[capsules]]`
@@ -303,5 +442,75 @@ impl<'de> Deserialize<'de> for WaypointRef {
             }
         }
         d.deserialize_any(V)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn obstacle(table: &str) -> Result<ObstacleEntry, String> {
+        #[derive(Debug, Deserialize)]
+        struct One {
+            obstacles: Vec<ObstacleEntry>,
+        }
+        let one: One =
+            toml::from_str(&format!("[[obstacles]]\n{table}")).map_err(|e| e.to_string())?;
+        Ok(one.obstacles[0].clone())
+    }
+
+    #[test]
+    fn each_shape_takes_its_keys_and_a_table_without_shape_is_a_sphere() {
+        let sphere = obstacle("name = \"ball\"\ncenter = [1, 2, 3]\nradius = 0.5\nmargin = 0.01");
+        assert_eq!(
+            sphere,
+            Ok(ObstacleEntry {
+                name: Some("ball".into()),
+                margin: Some(0.01),
+                shape: ShapeEntry::Sphere {
+                    center: [1.0, 2.0, 3.0],
+                    radius: 0.5
+                },
+            })
+        );
+        let capsule =
+            obstacle("shape = \"capsule\"\nfrom = [0, 0, 0]\nto = [0, 0, 1]\nradius = 0.1");
+        assert!(matches!(
+            capsule.map(|o| o.shape),
+            Ok(ShapeEntry::Capsule { .. })
+        ));
+        let cube = "shape = \"box\"\ncenter = [0, 0, 0]\nhalf_extents = [1, 1, 1]";
+        let rotated = format!("{cube}\norientation_wxyz = [1, 0, 0, 0]");
+        for (table, orientation) in [
+            (cube.to_string(), None),
+            (rotated, Some([1.0, 0.0, 0.0, 0.0])),
+        ] {
+            let shape = obstacle(&table).map(|o| o.shape);
+            assert!(
+                matches!(shape, Ok(ShapeEntry::Box { orientation_wxyz, .. }) if orientation_wxyz == orientation),
+                "{table}"
+            );
+        }
+        let plane = obstacle("shape = \"half_space\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]");
+        assert!(matches!(
+            plane.map(|o| o.shape),
+            Ok(ShapeEntry::HalfSpace { .. })
+        ));
+    }
+
+    #[test]
+    fn another_shapes_key_is_unknown_and_a_missing_one_is_named() {
+        let e =
+            obstacle("center = [0, 0, 0]\nradius = 1\nnormal = [0, 0, 1]").expect_err("refused");
+        assert!(
+            e.contains("unknown field `normal`, expected one of `name`, `shape`, `center`, `radius`, `margin`"),
+            "{e}"
+        );
+        let e = obstacle("shape = \"box\"\ncenter = [0, 0, 0]").expect_err("refused");
+        assert!(e.contains("missing field `half_extents`"), "{e}");
+        let e = obstacle("shape = \"cylinder\"").expect_err("refused");
+        assert!(e.contains("unknown variant `cylinder`"), "{e}");
+        let e = obstacle("center = [0, 0, 0]\nradius = \"big\"").expect_err("refused");
+        assert!(e.contains("invalid type: string \"big\""), "{e}");
     }
 }

@@ -1,10 +1,10 @@
 //! `collision_margin`, `[[obstacles]]`, `[[capsules]]` (or the model's collision geoms) and
 //! `[self_collision]`: what must stay apart, and by how much.
 
-use nalgebra::Vector3;
+use nalgebra::{Rotation3, Vector3};
 
 use super::super::error::ProblemError;
-use super::super::file::ObstacleEntry;
+use super::super::file::{ObstacleEntry, ShapeEntry};
 use super::super::read::model_error_text;
 use super::super::{Keypoint, LinkCapsule, Obstacle, Shape};
 use super::Resolver;
@@ -12,8 +12,6 @@ use crate::kinematics::{Frames, capsules::links_adjacent, geometry::segment_dist
 
 /// Checked capsule pairs, and skipped ones with the reason.
 type SelfCollisionPairs = (Vec<[usize; 2]>, Vec<([usize; 2], String)>);
-
-const SHAPE_HINT: &str = "shapes and their keys: sphere (center, radius), capsule (from, to, radius), box (center, half_extents, orientation_wxyz), half_space (point, normal)";
 
 impl Resolver<'_> {
     /// `collision_margin` (default 0): kept from obstacles and between self-collision pairs.
@@ -37,7 +35,7 @@ impl Resolver<'_> {
             .collect()
     }
 
-    /// One `[[obstacles]]` entry: its shape from the keys that shape takes.
+    /// One `[[obstacles]]` entry: its shape, checked, and its margin.
     fn obstacle(
         &self,
         i: usize,
@@ -45,66 +43,60 @@ impl Resolver<'_> {
         default_margin: f64,
     ) -> Result<Obstacle, ProblemError> {
         let key = |k: &str| format!("obstacles[{i}].{k}");
-        let shape_name = o.shape.as_deref().unwrap_or("sphere");
-        let missing = |k: &str| {
-            self.error(
-                &format!("obstacles[{i}]"),
-                format!("a {shape_name} needs `{k}`"),
-            )
-            .with_hint(SHAPE_HINT)
+        let radius = |r: f64| {
+            if r > 0.0 {
+                Ok(r)
+            } else {
+                Err(self
+                    .error(&key("radius"), format!("must be > 0 (got {r})"))
+                    .with_hint("a length in metres"))
+            }
         };
-        let need =
-            |value: Option<[f64; 3]>, k: &str| value.map(Vector3::from).ok_or_else(|| missing(k));
-        let positive = |value: Option<f64>, k: &str| match value {
-            Some(v) if v > 0.0 => Ok(v),
-            Some(v) => Err(self
-                .error(&key(k), format!("must be > 0 (got {v})"))
-                .with_hint("a length in metres")),
-            None => Err(missing(k)),
-        };
-        let shape = match shape_name {
-            "sphere" => Shape::Sphere {
-                center: need(o.center, "center")?,
-                radius: positive(o.radius, "radius")?,
+        let shape = match &o.shape {
+            ShapeEntry::Sphere { center, radius: r } => Shape::Sphere {
+                center: Vector3::from(*center),
+                radius: radius(*r)?,
             },
-            "capsule" => Shape::Capsule {
-                a: need(o.from, "from")?,
-                b: need(o.to, "to")?,
-                radius: positive(o.radius, "radius")?,
+            ShapeEntry::Capsule {
+                from,
+                to,
+                radius: r,
+            } => Shape::Capsule {
+                a: Vector3::from(*from),
+                b: Vector3::from(*to),
+                radius: radius(*r)?,
             },
-            "box" => {
-                let half_extents = need(o.half_extents, "half_extents")?;
+            ShapeEntry::Box {
+                center,
+                half_extents,
+                orientation_wxyz,
+            } => {
                 if half_extents.iter().any(|h| h.is_nan() || *h <= 0.0) {
                     return Err(self
                         .error(&key("half_extents"), "every half-extent must be > 0")
                         .with_hint("half the box's size along each of its axes, in metres"));
                 }
-                let rotation = match o.orientation_wxyz {
-                    None => nalgebra::Rotation3::identity(),
+                let rotation = match orientation_wxyz {
+                    None => Rotation3::identity(),
                     Some(q) => self
-                        .unit_quaternion(&key("orientation_wxyz"), q)?
+                        .unit_quaternion(&key("orientation_wxyz"), *q)?
                         .to_rotation_matrix(),
                 };
                 Shape::Box {
-                    center: need(o.center, "center")?,
-                    half_extents,
+                    center: Vector3::from(*center),
+                    half_extents: Vector3::from(*half_extents),
                     rotation,
                 }
             }
-            "half_space" => {
-                let normal = need(o.normal, "normal")?;
+            ShapeEntry::HalfSpace { point, normal } => {
+                let normal = Vector3::from(*normal);
                 if normal.norm() < 1e-12 {
                     return Err(self.error(&key("normal"), "the normal has zero length").with_hint("the direction from the obstacle into free space, e.g. [0, 0, 1] for a table top"));
                 }
                 Shape::HalfSpace {
-                    point: need(o.point, "point")?,
+                    point: Vector3::from(*point),
                     normal: normal.normalize(),
                 }
-            }
-            other => {
-                return Err(self
-                    .error(&key("shape"), format!("unknown shape `{other}`"))
-                    .with_hint(SHAPE_HINT));
             }
         };
         let margin = o.margin.unwrap_or(default_margin);
