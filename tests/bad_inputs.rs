@@ -83,6 +83,11 @@ cases! {
 // ---- the robot ----
 cases! {
     missing_robot_model: BadInput::problem(&reference_text()).without_robots();
+    robot_model_with_a_bad_joint: problem(
+        0,
+        "model = \"../robots/fr3v2.xml\"",
+        "model = \"../tests/models/mjcf/bad/zero_axis.xml\"",
+    );
     unknown_end_effector: problem(0, "ee = \"fr3v2_link8\"", "ee = \"flange\"");
     unknown_keyframe: problem(0, "ik_seed = \"home\"", "ik_seed = \"ready\"");
     ik_seed_with_too_few_values: problem(0, "ik_seed = \"home\"", "ik_seed = [0.0, 0.0, 0.0]");
@@ -192,6 +197,7 @@ cases! {
     set_index_past_the_end: set("waypoints[9].tolerance=0.1");
     set_word_for_a_number: set("obstacles.0.radius=big");
     set_key_of_another_shape: set("obstacles.0.half_extents=[5,5,5]");
+    set_unknown_end_effector: set("robot.ee=flange");
     set_without_a_value: set("scp.lam_vc");
     set_malformed_key: set("0.x=1");
     set_below_a_number: set("obstacles.0.radius.x=1");

@@ -11,7 +11,7 @@ use std::time::Instant;
 use trajopt::problem::{self, Problem};
 use trajopt::scp::{self, IterationRecord};
 
-use super::Outcome;
+use super::{CliError, Outcome};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -25,10 +25,10 @@ pub struct Args {
     nodes_per_segment: Vec<usize>,
 }
 
-pub fn run(args: &Args) -> Result<Outcome, String> {
-    let (problem, settings) = problem::load(&args.problem).map_err(|e| e.to_string())?;
-    let exe =
-        std::env::current_exe().map_err(|e| format!("cannot find the trajopt executable: {e}"))?;
+pub fn run(args: &Args) -> Result<Outcome, CliError> {
+    let (problem, settings) = problem::load(&args.problem)?;
+    let exe = std::env::current_exe()
+        .map_err(|e| CliError::io("cannot find the trajopt executable", e))?;
     let out = std::env::temp_dir().join(format!("trajopt-bench-{}", std::process::id()));
     let mut wall = Vec::with_capacity(args.runs);
     for _ in 0..args.runs {
@@ -40,10 +40,11 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
             .arg("-o")
             .arg(&out)
             .status()
-            .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
+            .map_err(|e| CliError::io(format!("cannot run {}", exe.display()), e))?;
         wall.push(clock.elapsed().as_secs_f64() * 1e3);
-        if status.code() == Some(2) {
-            return Err("trajopt solve rejected the problem".into());
+        if let Some(code @ 2) = status.code() {
+            let command = format!("trajopt solve {}", args.problem.display());
+            return Err(CliError::Child { command, code });
         }
     }
     let _ = std::fs::remove_dir_all(&out);

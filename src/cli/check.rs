@@ -9,7 +9,7 @@ use trajopt::kinematics::{self, Chain, Frames, capsules};
 use trajopt::model::{JointKind, RobotModel};
 
 use super::json::{self, matrix4};
-use super::{Outcome, load_chain};
+use super::{CliError, Outcome, load_chain};
 
 /// Configurations the PoE-vs-tree self-test samples.
 const SELF_TEST_SAMPLES: usize = 100;
@@ -47,7 +47,7 @@ struct JointJson<'a> {
     effort: Option<f64>,
 }
 
-pub fn run(args: &Args) -> Result<Outcome, String> {
+pub fn run(args: &Args) -> Result<Outcome, CliError> {
     let (model, chain) = load_chain(&args.robot, args.ee.as_deref())?;
     let worst = kinematics::self_test(&model, &chain, SELF_TEST_SAMPLES);
     if args.json {
@@ -212,14 +212,14 @@ fn write_capsules(out: &mut String, model: &RobotModel, chain: &Chain) {
             );
         }
     }
-    for e in &errors {
+    for e in errors.iter().map(|e| e.diagnostic()) {
         let element = e
-            .element
+            .context
             .as_deref()
             .map_or(String::new(), |el| format!("{el}: "));
         let _ = writeln!(out, "  note: {element}{}", e.message);
     }
-    if let Some(hint) = errors.first().and_then(|e| e.hint.as_deref()) {
+    if let Some(hint) = errors.first().and_then(|e| e.diagnostic().hint.as_deref()) {
         let _ = writeln!(out, "  hint: {hint}");
     }
 

@@ -2,12 +2,15 @@
 
 mod bench;
 mod check;
+mod error;
 mod fk;
 mod json;
 mod solve;
 mod sweep;
 
 use clap::{Parser, Subcommand};
+
+pub use error::CliError;
 
 /// Time-optimal, constraint-satisfying trajectories for robot arms.
 #[derive(Parser, Debug)]
@@ -55,7 +58,7 @@ impl Outcome {
 }
 
 /// Runs the parsed command. `Err` means bad input (exit code 2); the message says what to fix.
-pub fn run(cli: Cli) -> Result<Outcome, String> {
+pub fn run(cli: Cli) -> Result<Outcome, CliError> {
     match cli.command {
         Command::Check(args) => check::run(&args),
         Command::Fk(args) => fk::run(&args),
@@ -69,9 +72,9 @@ pub fn run(cli: Cli) -> Result<Outcome, String> {
 fn load_chain(
     robot: &std::path::Path,
     ee: Option<&str>,
-) -> Result<(trajopt::model::RobotModel, trajopt::kinematics::Chain), String> {
-    let model = trajopt::model::load(robot).map_err(|e| e.to_string())?;
-    let chain = trajopt::kinematics::Chain::from_model(&model, ee).map_err(|e| e.to_string())?;
+) -> Result<(trajopt::model::RobotModel, trajopt::kinematics::Chain), CliError> {
+    let model = trajopt::model::load(robot)?;
+    let chain = trajopt::kinematics::Chain::from_model(&model, ee)?;
     Ok((model, chain))
 }
 

@@ -16,7 +16,7 @@ use trajopt::problem;
 use trajopt::scp::{self, IterationRecord};
 use trajopt::verify;
 
-use super::Outcome;
+use super::{CliError, Outcome};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -66,7 +66,7 @@ pub struct Run {
     pub message: String,
 }
 
-pub fn run(args: &Args) -> Result<Outcome, String> {
+pub fn run(args: &Args) -> Result<Outcome, CliError> {
     if let [problem] = args.problems.as_slice() {
         let out = args
             .out
@@ -90,7 +90,13 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
         .map(|p| {
             let name = stem(p);
             if !seen.insert(name.clone()) {
-                return Err(format!("two problems are called '{name}' and would write to the same folder {}\n  hint: give the problem files distinct names", base.join(&name).display()));
+                return Err(CliError::argument(
+                    format!(
+                        "two problems are called '{name}' and would write to the same folder {}",
+                        base.join(&name).display()
+                    ),
+                    "give the problem files distinct names",
+                ));
             }
             Ok((p.clone(), base.join(name), args.set.clone()))
         })
@@ -138,12 +144,12 @@ pub fn run_batch_with(
                 }
                 worst = worst.max(run.outcome);
             }
-            Err(message) => {
+            Err(error) => {
                 if json {
-                    let line = serde_json::json!({ "problem_file": problem.display().to_string(), "status": "bad_input", "error": message });
+                    let line = serde_json::json!({ "problem_file": problem.display().to_string(), "status": "bad_input", "error": error.to_string() });
                     println!("{line}");
                 }
-                eprintln!("error: {message}");
+                eprintln!("error: {error}");
                 worst = Outcome::BadInput;
             }
         }
@@ -158,16 +164,16 @@ pub fn solve_one(
     set: &[String],
     progress: &Progress,
     extras: output::Extras,
-) -> Result<Run, String> {
+) -> Result<Run, CliError> {
     let clock = Instant::now();
-    let parsed = problem::read_with_overrides(problem_file, set).map_err(|e| e.to_string())?;
+    let parsed = problem::read_with_overrides(problem_file, set)?;
     // The file was just read whole; its fingerprint (before any --set) goes into the MCAP
     // metadata, the settings after the overrides.
     let problem_hash = std::fs::read(problem_file)
         .map(|bytes| output::fnv1a64(&bytes))
-        .map_err(|e| format!("cannot read {}: {e}", problem_file.display()))?;
-    let model = problem::load_model(&parsed).map_err(|e| e.to_string())?;
-    let (problem, settings) = problem::resolve(&parsed, &model).map_err(|e| e.to_string())?;
+        .map_err(|e| CliError::io(format!("cannot read {}", problem_file.display()), e))?;
+    let model = problem::load_model(&parsed)?;
+    let (problem, settings) = problem::resolve(&parsed, &model)?;
     let ms_parse = ms(clock);
 
     progress.start(settings.max_iterations);
@@ -204,7 +210,7 @@ pub fn solve_one(
     report.timings.output = ms(output_clock);
     report.timings.total = ms(clock);
     output::write_run(out, &report, extras)
-        .map_err(|e| format!("cannot write the results to {}: {e}", out.display()))?;
+        .map_err(|e| CliError::io(format!("cannot write the results to {}", out.display()), e))?;
 
     let verified = solution.converged() && verification.passed;
     let checks = if verification.passed {

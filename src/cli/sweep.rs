@@ -4,8 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::Outcome;
 use super::solve::{run_batch, stem};
+use super::{CliError, Outcome};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -32,7 +32,7 @@ pub struct Args {
     quiet: bool,
 }
 
-pub fn run(args: &Args) -> Result<Outcome, String> {
+pub fn run(args: &Args) -> Result<Outcome, CliError> {
     let axes = args
         .grid
         .iter()
@@ -55,9 +55,12 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
 }
 
 /// `KEY=V1,V2` ⇒ ["KEY=V1", "KEY=V2"].
-fn axis(grid: &str) -> Result<Vec<String>, String> {
+fn axis(grid: &str) -> Result<Vec<String>, CliError> {
     let (key, values) = grid.split_once('=').ok_or_else(|| {
-        format!("--grid {grid}: expected KEY=V1,V2,… e.g. --grid obstacles.0.radius=0.04,0.06")
+        CliError::argument(
+            format!("--grid {grid}: expected KEY=V1,V2,…"),
+            "e.g. --grid obstacles.0.radius=0.04,0.06",
+        )
     })?;
     let separator = if values.contains(';') || values.contains('[') {
         ';'
@@ -71,7 +74,10 @@ fn axis(grid: &str) -> Result<Vec<String>, String> {
         .map(|v| format!("{key}={v}"))
         .collect();
     if values.is_empty() {
-        return Err(format!("--grid {grid}: no values given"));
+        return Err(CliError::argument(
+            format!("--grid {grid}: no values given"),
+            "e.g. --grid obstacles.0.radius=0.04,0.06",
+        ));
     }
     Ok(values)
 }

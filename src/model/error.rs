@@ -1,34 +1,33 @@
 //! The one error type of model loading: which file, where in it, what is wrong, how to fix it.
 
-use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::Path;
+
+use crate::diagnostic::Diagnostic;
 
 /// A robot file that cannot be used. Its message names the file, the element and line/column
 /// where there is one, says what is wrong, and how to fix it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ModelError {
-    /// The file at fault (an included file when the fault is there).
-    pub file: PathBuf,
-    /// 1-based line and column of the offending element or attribute, when known.
-    pub position: Option<(u32, u32)>,
-    /// The element, e.g. `joint 'fr3v2_joint4'` or `<body name="link2">`.
-    pub element: Option<String>,
-    /// What is wrong.
-    pub message: String,
-    /// What would fix it.
-    pub hint: Option<String>,
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    /// The file (or an included one) cannot be read.
+    #[error("{0}")]
+    Read(Diagnostic),
+    /// The file is not well-formed: empty, truncated, or not XML.
+    #[error("{0}")]
+    Syntax(Diagnostic),
+    /// The file is well-formed but describes something trajopt cannot use.
+    #[error("{0}")]
+    Invalid(Diagnostic),
 }
 
 impl ModelError {
-    /// An error about `file` as a whole.
+    /// A model `file` that trajopt cannot use.
     pub fn new(file: &Path, message: impl Into<String>) -> Self {
-        ModelError {
-            file: file.to_path_buf(),
-            position: None,
-            element: None,
-            message: message.into(),
-            hint: None,
-        }
+        ModelError::Invalid(Diagnostic::new(file, message))
+    }
+
+    /// A `file` that is not well-formed.
+    pub fn syntax(file: &Path, message: impl Into<String>) -> Self {
+        ModelError::Syntax(Diagnostic::new(file, message))
     }
 
     /// The file could not be read.
@@ -40,44 +39,38 @@ impl ModelError {
             std::io::ErrorKind::PermissionDenied => "make the file readable",
             _ => "check that the path names a readable text file",
         };
-        ModelError::new(file, format!("cannot read the file: {err}")).with_hint(hint)
+        let message = format!("cannot read the file: {err}");
+        ModelError::Read(Diagnostic::new(file, message).with_hint(hint))
+    }
+
+    /// What is wrong where.
+    pub fn diagnostic(&self) -> &Diagnostic {
+        match self {
+            ModelError::Read(d) | ModelError::Syntax(d) | ModelError::Invalid(d) => d,
+        }
+    }
+
+    fn diagnostic_mut(&mut self) -> &mut Diagnostic {
+        match self {
+            ModelError::Read(d) | ModelError::Syntax(d) | ModelError::Invalid(d) => d,
+        }
     }
 
     /// Sets the 1-based line and column.
     pub fn at(mut self, line: u32, column: u32) -> Self {
-        self.position = Some((line, column));
+        self.diagnostic_mut().position = Some((line, column));
         self
     }
 
     /// Names the element at fault.
     pub fn in_element(mut self, element: impl Into<String>) -> Self {
-        self.element = Some(element.into());
+        self.diagnostic_mut().context = Some(element.into());
         self
     }
 
     /// Says what would fix it.
     pub fn with_hint(mut self, hint: impl Into<String>) -> Self {
-        self.hint = Some(hint.into());
+        self.diagnostic_mut().hint = Some(hint.into());
         self
     }
 }
-
-impl fmt::Display for ModelError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file.display())?;
-        if let Some((line, column)) = self.position {
-            write!(f, ":{line}:{column}")?;
-        }
-        write!(f, ": ")?;
-        if let Some(element) = &self.element {
-            write!(f, "{element}: ")?;
-        }
-        write!(f, "{}", self.message)?;
-        if let Some(hint) = &self.hint {
-            write!(f, "\n  hint: {hint}")?;
-        }
-        Ok(())
-    }
-}
-
-impl std::error::Error for ModelError {}

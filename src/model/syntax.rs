@@ -12,7 +12,7 @@ pub(crate) fn xml_error(path: &Path, text: &str, err: &roxmltree::Error, root: &
     match err {
         E::UnexpectedEndOfStream | E::UnclosedRootNode => {
             let (line, column) = end_position(text);
-            ModelError::new(path, "the file ends inside an XML element")
+            ModelError::syntax(path, "the file ends inside an XML element")
                 .at(line, column)
                 .with_hint(format!(
                     "the file looks truncated: close every element, ending with </{root}>"
@@ -24,13 +24,13 @@ pub(crate) fn xml_error(path: &Path, text: &str, err: &roxmltree::Error, root: &
             } else {
                 "the file holds no XML element"
             };
-            ModelError::new(path, what)
+            ModelError::syntax(path, what)
                 .at(1, 1)
                 .with_hint(format!("the file must hold one <{root}> element"))
         }
         _ => {
             let pos = err.pos();
-            ModelError::new(path, format!("not well-formed XML: {err}"))
+            ModelError::syntax(path, format!("not well-formed XML: {err}"))
                 .at(pos.row, pos.col)
                 .with_hint("fix the XML syntax at this position (unclosed or mismatched tags, unquoted attributes)")
         }
@@ -55,6 +55,7 @@ mod tests {
         let text = "<robot name=\"r\">\n  <link name=\"a\">\n";
         let err = roxmltree::Document::parse(text).expect_err("truncated");
         let e = xml_error(Path::new("t.urdf"), text, &err, "robot");
-        assert_eq!(e.position, Some((3, 1)));
+        assert!(matches!(e, ModelError::Syntax(_)), "{e}");
+        assert_eq!(e.diagnostic().position, Some((3, 1)));
     }
 }

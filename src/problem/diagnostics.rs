@@ -9,16 +9,17 @@ use toml::de::{DeTable, DeValue};
 
 use super::error::ProblemError;
 use super::key_path::{KeyPath, Segment};
+use crate::diagnostic::Diagnostic;
 
-/// An error at `key` of the file at `path` whose text is `text`, positioned at the key's value
-/// or, when the key is absent, at the closest enclosing table that is present.
-pub fn error_at(path: &Path, text: &str, key: &str, message: impl Into<String>) -> ProblemError {
-    let mut err = ProblemError::new(path, message).with_key(key);
+/// What is wrong at `key` of the file at `path` whose text is `text`, positioned at the key's
+/// value or, when the key is absent, at the closest enclosing table that is present.
+pub fn diagnostic_at(path: &Path, text: &str, key: &str, message: impl Into<String>) -> Diagnostic {
+    let mut d = Diagnostic::new(path, message).in_context(key);
     if let Some(span) = locate(text, key) {
         let (line, col) = line_col(text, span.start);
-        err = err.at(line, col);
+        d = d.at(line, col);
     }
-    err
+    d
 }
 
 /// Byte span of the value at `key`, or of the deepest enclosing value present.
@@ -195,13 +196,9 @@ pub fn toml_error(
             .replace("expected usize", "expected a whole number ≥ 0")
             .replace("expected u32", "expected a whole number ≥ 0")
     };
-    let mut err = ProblemError::new(path, message);
-    if let Some(k) = &key {
-        err = err.with_key(k.clone());
-    }
-    if let Some(h) = hint {
-        err = err.with_hint(h);
-    }
+    let mut d = Diagnostic::new(path, message);
+    d.context = key.clone();
+    d.hint = hint;
     // An unknown key is shown where it is written (serde may report it at the end of its table).
     let at_key = key
         .as_deref()
@@ -212,9 +209,9 @@ pub fn toml_error(
         .or_else(|| key.as_deref().and_then(|k| locate(text, k)));
     if let Some(span) = span {
         let (line, col) = line_col(text, span.start);
-        err = err.at(line, col);
+        d = d.at(line, col);
     }
-    err
+    ProblemError::Format(d)
 }
 
 /// Levenshtein distance, for "did you mean" hints.
@@ -240,13 +237,18 @@ mod tests {
     const TEXT: &str = "[grid]\nnodes = 3\n\n[[waypoints]]\nname = \"a\"\ntolerance = 0.01\n";
 
     /// The error toml and serde give for `text` read as `T`, through [`toml_error`].
-    fn error_of<T: serde::de::DeserializeOwned + std::fmt::Debug>(text: &str) -> ProblemError {
+    fn error_of<T: serde::de::DeserializeOwned + std::fmt::Debug>(text: &str) -> Diagnostic {
         let de = toml::Deserializer::parse(text);
         let e = match de {
-            Err(e) => return toml_error(Path::new("x.toml"), text, &e, None),
+            Err(e) => {
+                return toml_error(Path::new("x.toml"), text, &e, None)
+                    .diagnostic()
+                    .clone();
+            }
             Ok(de) => serde_path_to_error::deserialize::<_, T>(de).expect_err("a bad file"),
         };
-        toml_error(Path::new("x.toml"), text, e.inner(), Some(key_of(e.path())))
+        let e = toml_error(Path::new("x.toml"), text, e.inner(), Some(key_of(e.path())));
+        e.diagnostic().clone()
     }
 
     #[derive(Debug, serde::Deserialize)]
@@ -281,7 +283,7 @@ mod tests {
     #[test]
     fn serde_errors_become_messages_with_keys_and_hints() {
         let e = error_of::<File>("[grid]\nnodse = 3\n");
-        assert_eq!(e.key.as_deref(), Some("grid.nodse"));
+        assert_eq!(e.context.as_deref(), Some("grid.nodse"));
         assert_eq!(e.message, "unknown key `nodse`");
         assert_eq!(
             e.hint.as_deref(),
@@ -290,15 +292,15 @@ mod tests {
         assert_eq!(e.position, Some((2, 1)));
         let e = error_of::<File>("[grid]\nnodes_per_segment = 2\n");
         assert_eq!(
-            (e.key.as_deref(), e.message.as_str()),
+            (e.context.as_deref(), e.message.as_str()),
             (Some("grid.nodes"), "missing required key")
         );
         let e = error_of::<File>("[grid]\nnodes = 1.5\n");
-        assert_eq!(e.key.as_deref(), Some("grid.nodes"));
+        assert_eq!(e.context.as_deref(), Some("grid.nodes"));
         assert!(e.message.ends_with("expected a whole number ≥ 0"), "{e}");
         let e = error_of::<File>("[grid\n");
         assert!(
-            e.key.is_none() && e.message.starts_with("invalid TOML"),
+            e.context.is_none() && e.message.starts_with("invalid TOML"),
             "{e}"
         );
         assert_eq!(e.position.map(|p| p.0), Some(1));

@@ -3,11 +3,12 @@
 
 use std::path::{Path, PathBuf};
 
-use super::diagnostics::{error_at, first_non_finite, key_of, toml_error};
+use super::diagnostics::{diagnostic_at, first_non_finite, key_of, toml_error};
 use super::error::ProblemError;
 use super::file::ProblemFile;
 use super::key_path::KeyPath;
 use super::overrides::Override;
+use crate::diagnostic::Diagnostic;
 use crate::model::{ModelError, RobotModel};
 
 /// A problem file that has been read and deserialised, with the text kept for error positions.
@@ -35,17 +36,30 @@ impl ParsedProblem {
         }
     }
 
-    /// An error at `key` (dotted/indexed path), positioned at its value in the file or, when the
-    /// key is absent, at the closest enclosing table that is present.
+    /// An invalid value at `key` (a key path), positioned at its value in the file or, when
+    /// the key is absent, at the closest enclosing table that is present.
     pub fn error(&self, key: &str, message: impl Into<String>) -> ProblemError {
+        ProblemError::Invalid(self.diagnostic(key, message))
+    }
+
+    /// The robot model (or what is taken from it) named at `key` cannot be used.
+    pub(super) fn model_error(&self, key: &str, message: &str, source: ModelError) -> ProblemError {
+        ProblemError::Model {
+            at: self.diagnostic(key, message),
+            source: Box::new(source),
+        }
+    }
+
+    /// What is wrong at `key`: where the file writes it, or which `--set` gave it.
+    fn diagnostic(&self, key: &str, message: impl Into<String>) -> Diagnostic {
         match self.override_of(key) {
             // The value at fault came from the command line, not from the file.
-            Some(o) => ProblemError::new(
+            Some(o) => Diagnostic::new(
                 &self.path,
                 format!("{} (value from --set {})", message.into(), o.text),
             )
-            .with_key(key),
-            None => error_at(&self.path, &self.text, key, message),
+            .in_context(key),
+            None => diagnostic_at(&self.path, &self.text, key, message),
         }
     }
 
@@ -66,7 +80,8 @@ pub fn read(path: &Path) -> Result<ParsedProblem, ProblemError> {
             std::io::ErrorKind::NotFound => "check the path of the problem file",
             _ => "check that the path names a readable TOML file",
         };
-        ProblemError::new(path, format!("cannot read the problem file: {e}")).with_hint(hint)
+        let message = format!("cannot read the problem file: {e}");
+        ProblemError::Read(Diagnostic::new(path, message).with_hint(hint))
     })?;
     parse(path, &text)
 }
@@ -86,27 +101,30 @@ pub fn read_with_overrides(
         .map_err(|e: toml::de::Error| toml_error(path, &original.text, &e, None))?;
     let mut parsed_overrides = Vec::with_capacity(overrides.len());
     for text in overrides {
-        let o = Override::parse(text).map_err(|m| ProblemError::new(path, m))?;
+        let o =
+            Override::parse(text).map_err(|m| ProblemError::Override(Diagnostic::new(path, m)))?;
         o.apply(&mut table).map_err(|m| {
-            ProblemError::new(path, m)
-                .with_key(&o.key)
-                .with_hint("--set takes a key path of the problem file; see docs/problem-format.md")
+            ProblemError::Override(Diagnostic::new(path, m).in_context(&o.key).with_hint(
+                "--set takes a key path of the problem file; see docs/problem-format.md",
+            ))
         })?;
         parsed_overrides.push(o);
     }
-    let text = toml::to_string(&table)
-        .map_err(|e| ProblemError::new(path, format!("cannot apply --set: {e}")))?;
+    let text = toml::to_string(&table).map_err(|e| {
+        ProblemError::Override(Diagnostic::new(path, format!("cannot apply --set: {e}")))
+    })?;
     let mut parsed = parse(path, &text).map_err(|mut e| {
         // Positions in the rewritten text mean nothing to the user: name the key and the override.
-        e.position = None;
-        let key = e.key.as_deref().and_then(KeyPath::parse);
+        let d = e.diagnostic_mut();
+        d.position = None;
+        let key = d.context.as_deref().and_then(KeyPath::parse);
         if let Some(o) = key.and_then(|k| {
             parsed_overrides
                 .iter()
                 .rev()
                 .find(|o| k.starts_with(o.path()))
         }) {
-            e.message = format!("{} (value from --set {})", e.message, o.text);
+            d.message = format!("{} (value from --set {})", d.message, o.text);
         }
         e
     })?;
@@ -128,9 +146,10 @@ pub fn parse(path: &Path, text: &str) -> Result<ParsedProblem, ProblemError> {
         overrides: Vec::new(),
     };
     if let Some((key, literal)) = first_non_finite(text) {
-        return Err(parsed
-            .error(&key, format!("`{literal}` is not allowed: every number must be finite"))
-            .with_hint("TOML accepts nan and inf, but no limit, position or setting may be one; write a finite number"));
+        let message = format!("`{literal}` is not allowed: every number must be finite");
+        return Err(ProblemError::Format(parsed.diagnostic(&key, message).with_hint(
+            "TOML accepts nan and inf, but no limit, position or setting may be one; write a finite number",
+        )));
     }
     Ok(parsed)
 }
@@ -138,11 +157,7 @@ pub fn parse(path: &Path, text: &str) -> Result<ParsedProblem, ProblemError> {
 /// Loads the robot model named by `robot.model`; its errors become errors at that key.
 pub fn load_model(parsed: &ParsedProblem) -> Result<RobotModel, ProblemError> {
     let model_path = parsed.model_path();
-    crate::model::load(&model_path).map_err(|e| {
-        let mut err = parsed.error(
-            "robot.model",
-            format!("cannot use the robot model: {}", model_error_text(&e)),
-        );
+    crate::model::load(&model_path).map_err(|source| {
         let dir = parsed.path.parent().unwrap_or(Path::new(""));
         let relative = format!(
             "robot.model is relative to the problem file's directory ({})",
@@ -152,19 +167,13 @@ pub fn load_model(parsed: &ParsedProblem) -> Result<RobotModel, ProblemError> {
                 dir.display().to_string()
             }
         );
-        err.hint = Some(match &e.hint {
-            // The model file itself cannot be read: the loader's hint is about include paths.
-            _ if e.file == model_path && e.message.starts_with("cannot read") => relative,
-            Some(h) => h.clone(),
-            None => relative,
-        });
-        err
+        // The model file itself cannot be read: the loader's hint is about include paths.
+        let unreadable = matches!(&source, ModelError::Read(d) if d.file == model_path);
+        let hint = source.diagnostic().hint.clone().filter(|_| !unreadable);
+        let e = parsed.model_error("robot.model", "cannot use the robot model", source);
+        match hint {
+            Some(_) => e,
+            None => e.with_hint(relative),
+        }
     })
-}
-
-/// A [`ModelError`]'s text without its hint.
-pub(super) fn model_error_text(e: &ModelError) -> String {
-    let mut e = e.clone();
-    e.hint = None;
-    e.to_string()
 }

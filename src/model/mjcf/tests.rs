@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Matrix3, UnitQuaternion, Vector3};
 
 use super::parse;
+use crate::diagnostic::Diagnostic;
 use crate::model::{GeomShape, Joint, JointKind, ModelError, RobotModel};
 
 const TOL: f64 = 1e-9;
@@ -17,10 +18,10 @@ fn model(xml: &str) -> RobotModel {
     parse(Path::new("/robots/test.xml"), xml).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn error(xml: &str) -> ModelError {
+fn error(xml: &str) -> Diagnostic {
     match parse(Path::new("/robots/test.xml"), xml) {
         Ok(_) => panic!("expected an error"),
-        Err(e) => e,
+        Err(e) => e.diagnostic().clone(),
     }
 }
 
@@ -298,7 +299,7 @@ fn zero_joint_axis_is_an_error_with_line_and_hint() {
         r#"<mujoco><worldbody><body name="b">
              <joint name="j4" axis="0 0 0"/></body></worldbody></mujoco>"#,
     );
-    assert_eq!(e.element.as_deref(), Some("joint 'j4'"));
+    assert_eq!(e.context.as_deref(), Some("joint 'j4'"));
     assert_eq!(e.position.map(|p| p.0), Some(2));
     assert!(e.message.contains("zero length"), "{e}");
     assert!(e.hint.is_some());
@@ -733,7 +734,7 @@ fn bad_numbers_name_attribute_element_file_and_place() {
             e.message.contains("'axis'") && e.message.contains(what),
             "{e}"
         );
-        assert_eq!(e.element.as_deref(), Some("joint 'j4'"));
+        assert_eq!(e.context.as_deref(), Some("joint 'j4'"));
         assert_eq!(e.file, PathBuf::from("/robots/test.xml"));
         assert_eq!(e.position, Some((2, 20)));
         assert!(e.hint.is_some());
@@ -827,7 +828,7 @@ fn include_cycles_and_errors_in_included_files() {
         "a.xml",
         r#"<mujoco><include file="main.xml"/></mujoco>"#,
     );
-    let e = load(&main).err().unwrap();
+    let e = load(&main).err().unwrap().diagnostic().clone();
     assert!(e.message.contains("cycle"), "{e}");
 
     let main = write(
@@ -840,7 +841,7 @@ fn include_cycles_and_errors_in_included_files() {
         "body.xml",
         "<mujoco>\n<body pos=\"1 2\"/></mujoco>",
     );
-    let e = load(&main).err().unwrap();
+    let e = load(&main).err().unwrap().diagnostic().clone();
     assert_eq!(e.file, included);
     assert_eq!(e.position, Some((2, 7)));
 
@@ -849,7 +850,7 @@ fn include_cycles_and_errors_in_included_files() {
         "missing.xml",
         r#"<mujoco><include file="nope.xml"/></mujoco>"#,
     );
-    let e = load(&main).err().unwrap();
+    let e = load(&main).err().unwrap().diagnostic().clone();
     assert_eq!(e.file, main);
     assert!(e.message.contains("nope.xml"), "{e}");
 }

@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use super::parse;
+use crate::diagnostic::Diagnostic;
 use crate::model::{GeomShape, Joint, JointKind, ModelError, ModelFormat, RobotModel};
 
 const FILE: &str = "robot.urdf";
@@ -22,10 +23,10 @@ fn ok(inner: &str) -> RobotModel {
     parse_str(&text).unwrap_or_else(|e| panic!("{e}\n--- in:\n{text}"))
 }
 
-fn err(inner: &str) -> ModelError {
+fn err(inner: &str) -> Diagnostic {
     match parse_str(&robot(inner)) {
         Ok(_) => panic!("accepted:\n{inner}"),
-        Err(e) => e,
+        Err(e) => e.diagnostic().clone(),
     }
 }
 
@@ -94,9 +95,12 @@ fn duplicate_link_names_are_an_error() {
         r#"<link name="a"/>
 <link name="a"/>"#,
     );
-    let e = parse_str(&text).expect_err("duplicate");
+    let e = parse_str(&text)
+        .expect_err("duplicate")
+        .diagnostic()
+        .clone();
     assert_eq!(e.file, PathBuf::from(FILE));
-    assert_eq!(e.element.as_deref(), Some("link 'a'"));
+    assert_eq!(e.context.as_deref(), Some("link 'a'"));
     assert_eq!(e.position, Some((3, 1)));
     assert!(e.message.contains("second link named 'a'"), "{e}");
     assert!(e.hint.is_some());
@@ -107,7 +111,7 @@ fn duplicate_joint_names_are_an_error() {
     let e = err(r#"<link name="a"/><link name="b"/><link name="c"/>
         <joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint>
         <joint name="j" type="fixed"><parent link="b"/><child link="c"/></joint>"#);
-    assert_eq!(e.element.as_deref(), Some("joint 'j'"));
+    assert_eq!(e.context.as_deref(), Some("joint 'j'"));
     assert!(e.message.contains("second joint named 'j'"), "{e}");
     assert_eq!(e.position.map(|p| p.0), Some(4));
 }
@@ -121,7 +125,7 @@ fn a_missing_parent_or_child_link_is_an_error() {
         e.message.contains("parent link 'nope' does not exist"),
         "{e}"
     );
-    assert_eq!(e.element.as_deref(), Some("joint 'j'"));
+    assert_eq!(e.context.as_deref(), Some("joint 'j'"));
     assert!(e.position.is_some());
     let e = err(&one_joint(
         r#"<joint name="j" type="fixed"><parent link="base"/><child link="gone"/></joint>"#,
@@ -143,7 +147,7 @@ fn several_roots_are_an_error_listing_them() {
         e.message.contains("'a' (line 2)") && e.message.contains("'c' (line 4)"),
         "{e}"
     );
-    assert_eq!(e.element.as_deref(), Some("link 'c'"));
+    assert_eq!(e.context.as_deref(), Some("link 'c'"));
     assert!(e.hint.is_some());
 }
 
@@ -157,7 +161,7 @@ fn no_root_is_a_cycle_error() {
         e.message.contains("'ab'") && e.message.contains("'ba'"),
         "{e}"
     );
-    assert!(e.position.is_some() && e.element.is_some() && e.hint.is_some());
+    assert!(e.position.is_some() && e.context.is_some() && e.hint.is_some());
 }
 
 #[test]
@@ -181,7 +185,7 @@ fn a_link_with_two_parent_joints_is_an_error() {
         <joint name="cb" type="fixed"><parent link="c"/><child link="b"/></joint>"#);
     assert!(e.message.contains("two parent joints"), "{e}");
     assert!(e.message.contains("'ab'"), "{e}");
-    assert_eq!(e.element.as_deref(), Some("joint 'cb'"));
+    assert_eq!(e.context.as_deref(), Some("joint 'cb'"));
     assert_eq!(e.position.map(|p| p.0), Some(5));
 }
 
@@ -194,7 +198,10 @@ fn a_joint_from_a_link_to_itself_is_an_error() {
 
 #[test]
 fn a_robot_without_links_is_an_error() {
-    let e = parse_str("<robot name=\"empty\"/>").expect_err("no links");
+    let e = parse_str("<robot name=\"empty\"/>")
+        .expect_err("no links")
+        .diagnostic()
+        .clone();
     assert!(e.message.contains("no links"), "{e}");
 }
 
@@ -262,7 +269,7 @@ fn axis_defaults_to_x_and_is_normalised() {
 fn a_zero_axis_is_an_error() {
     let e = err(&revolute(&format!(r#"<axis xyz="0 0 0"/>{LIMIT}"#)));
     assert!(e.message.contains("zero length"), "{e}");
-    assert_eq!(e.element.as_deref(), Some("joint 'j'"));
+    assert_eq!(e.context.as_deref(), Some("joint 'j'"));
     assert_eq!(e.position.map(|p| p.0), Some(4));
 }
 
@@ -270,7 +277,7 @@ fn a_zero_axis_is_an_error() {
 fn revolute_and_prismatic_joints_need_a_limit_element() {
     let e = err(&revolute(r#"<axis xyz="0 0 1"/>"#));
     assert!(e.message.contains("revolute joint without <limit>"), "{e}");
-    assert_eq!(e.element.as_deref(), Some("joint 'j'"));
+    assert_eq!(e.context.as_deref(), Some("joint 'j'"));
     assert_eq!(e.position, Some((4, 1)));
     assert!(e.hint.as_deref().is_some_and(|h| h.contains("continuous")));
     let e = err(&one_joint(
@@ -503,7 +510,7 @@ fn materials_and_unknown_link_children_do_not_matter() {
 #[test]
 fn an_empty_file_is_an_error() {
     for text in ["", "  \n"] {
-        let e = parse_str(text).expect_err("empty");
+        let e = parse_str(text).expect_err("empty").diagnostic().clone();
         assert!(e.message.contains("empty"), "{e}");
         assert_eq!(e.file, PathBuf::from(FILE));
     }
@@ -511,7 +518,10 @@ fn an_empty_file_is_an_error() {
 
 #[test]
 fn truncated_xml_is_an_error() {
-    let e = parse_str("<robot name=\"r\">\n  <link name=\"a\">\n").expect_err("truncated");
+    let e = parse_str("<robot name=\"r\">\n  <link name=\"a\">\n")
+        .expect_err("truncated")
+        .diagnostic()
+        .clone();
     assert!(e.message.contains("ends inside an XML element"), "{e}");
     assert_eq!(e.position, Some((3, 1)));
     assert!(e.hint.as_deref().is_some_and(|h| h.contains("truncated")));
@@ -519,15 +529,20 @@ fn truncated_xml_is_an_error() {
 
 #[test]
 fn malformed_xml_is_an_error_at_its_position() {
-    let e =
-        parse_str("<robot name=\"r\">\n  <link name=\"a\"></joint>\n</robot>").expect_err("bad");
+    let e = parse_str("<robot name=\"r\">\n  <link name=\"a\"></joint>\n</robot>")
+        .expect_err("bad")
+        .diagnostic()
+        .clone();
     assert!(e.message.contains("not well-formed XML"), "{e}");
     assert_eq!(e.position.map(|p| p.0), Some(2));
 }
 
 #[test]
 fn a_non_robot_root_is_an_error() {
-    let e = parse_str("<mujoco model=\"m\"/>").expect_err("mjcf");
+    let e = parse_str("<mujoco model=\"m\"/>")
+        .expect_err("mjcf")
+        .diagnostic()
+        .clone();
     assert!(e.message.contains("not <robot>"), "{e}");
 }
 
@@ -536,12 +551,15 @@ fn a_non_numeric_attribute_is_an_error_at_the_attribute() {
     let text = robot(&revolute(
         r#"<limit lower="-1" upper="one" effort="1" velocity="1"/>"#,
     ));
-    let e = parse_str(&text).expect_err("non-numeric");
+    let e = parse_str(&text)
+        .expect_err("non-numeric")
+        .diagnostic()
+        .clone();
     assert!(
         e.message.contains("`upper`") && e.message.contains("\"one\""),
         "{e}"
     );
-    assert_eq!(e.element.as_deref(), Some("joint 'j'"));
+    assert_eq!(e.context.as_deref(), Some("joint 'j'"));
     let line = line_of(&text, "upper=");
     let column = text
         .lines()
@@ -570,7 +588,7 @@ fn nan_and_infinity_are_errors_except_in_limits() {
         e.message.contains("`value`") && e.message.contains("NaN"),
         "{e}"
     );
-    assert_eq!(e.element.as_deref(), Some("link 'a'"));
+    assert_eq!(e.context.as_deref(), Some("link 'a'"));
     let e = err(&revolute(
         r#"<limit lower="nan" upper="1" effort="1" velocity="1"/>"#,
     ));
@@ -595,7 +613,7 @@ fn missing_required_attributes_and_elements_are_errors() {
         r#"<joint name="j" type="fixed"><parent link="base"/></joint>"#,
     ));
     assert!(e.message.contains("<joint> has no <child>"), "{e}");
-    assert_eq!(e.element.as_deref(), Some("joint 'j'"));
+    assert_eq!(e.context.as_deref(), Some("joint 'j'"));
     let e = err(r#"<link name="a"><visual><geometry/></visual></link>"#);
     assert!(e.message.contains("no shape"), "{e}");
     let e = err(r#"<link/>"#);
@@ -641,7 +659,10 @@ fn two_link_arm_file_loads() {
 #[test]
 fn truncated_file_is_an_error_naming_it() {
     let path = model_file("truncated.urdf");
-    let e = crate::model::load(&path).expect_err("truncated");
+    let e = crate::model::load(&path)
+        .expect_err("truncated")
+        .diagnostic()
+        .clone();
     assert_eq!(e.file, path);
     assert!(e.to_string().starts_with(&path.display().to_string()));
 }

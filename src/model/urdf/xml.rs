@@ -143,7 +143,7 @@ const LINK_PARTS: [&str; 3] = ["inertial", "visual", "collision"];
 /// Parses `text` with roxmltree and checks it as described in the module doc.
 pub(super) fn scan(path: &Path, text: &str) -> Result<RawRobot, ModelError> {
     if text.trim().is_empty() {
-        return Err(ModelError::new(path, "the file is empty").with_hint(
+        return Err(ModelError::syntax(path, "the file is empty").with_hint(
             "a URDF file holds one <robot name=\"...\"> element with links and joints",
         ));
     }

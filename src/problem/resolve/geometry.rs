@@ -5,7 +5,6 @@ use nalgebra::{Rotation3, Vector3};
 
 use super::super::error::ProblemError;
 use super::super::file::{ObstacleEntry, ShapeEntry};
-use super::super::read::model_error_text;
 use super::super::{Keypoint, LinkCapsule, Obstacle, Shape};
 use super::Resolver;
 use crate::kinematics::{Frames, capsules::links_adjacent, geometry::segment_distance};
@@ -189,17 +188,16 @@ impl Resolver<'_> {
     /// The model's collision geoms as capsules between points fixed to their links.
     fn model_capsules(&self) -> Result<Vec<LinkCapsule>, ProblemError> {
         let chain = &self.chain;
-        let geoms = crate::kinematics::link_capsules(self.model, chain).map_err(|e| {
-            self.error(
+        let geoms = crate::kinematics::link_capsules(self.model, chain).map_err(|source| {
+            let e = self.parsed.model_error(
                 "robot.capsules",
-                format!(
-                    "cannot derive capsules from the model: {}",
-                    model_error_text(&e)
-                ),
-            )
-            .with_hint(e.hint.clone().unwrap_or_else(|| {
-                "give the capsules in the problem file ([[capsules]]) instead".into()
-            }))
+                "cannot derive capsules from the model",
+                source.clone(),
+            );
+            match source.diagnostic().hint {
+                Some(_) => e,
+                None => e.with_hint("give the capsules in the problem file ([[capsules]]) instead"),
+            }
         })?;
         if geoms.is_empty() {
             return Err(self
@@ -344,9 +342,9 @@ mod tests {
         let e = r
             .keypoint("capsules[0].to", "joint2")
             .expect_err("ambiguous");
-        assert!(e.message.contains("is ambiguous"), "{e}");
+        assert!(e.diagnostic().message.contains("is ambiguous"), "{e}");
         assert_eq!(
-            e.hint.as_deref(),
+            e.diagnostic().hint.as_deref(),
             Some("write 'joint1' for the joint named 'joint2'")
         );
         assert_eq!(r.keypoint("k", "joint1").ok(), Some(Keypoint::Joint(0)));

@@ -2,7 +2,7 @@
 
 use super::super::error::ProblemError;
 use super::super::file::JointValues;
-use super::super::read::{ParsedProblem, model_error_text};
+use super::super::read::ParsedProblem;
 use super::super::{JointLimits, Waypoint};
 use super::Resolver;
 use crate::kinematics::{Chain, fk};
@@ -11,15 +11,13 @@ use crate::model::RobotModel;
 /// The chain from the model's root to `robot.ee` (default: the model's unique leaf).
 pub(super) fn chain(parsed: &ParsedProblem, model: &RobotModel) -> Result<Chain, ProblemError> {
     let ee = parsed.file.robot.ee.as_deref();
-    let chain = Chain::from_model(model, ee).map_err(|e| {
+    let chain = Chain::from_model(model, ee).map_err(|source| {
         let key = if ee.is_some() {
             "robot.ee"
         } else {
             "robot.model"
         };
-        let mut pe = parsed.error(key, model_error_text(&e));
-        pe.hint = e.hint.clone();
-        pe
+        parsed.model_error(key, "cannot build the kinematic chain", source)
     })?;
     if chain.dof() == 0 {
         return Err(parsed

@@ -208,7 +208,8 @@ mod tests {
         let text = edited_reference(0, "nodes_per_segment = 2", table);
         let (parsed, model) = fixture(&text);
         let r = Resolver::new(&parsed, &model).expect("a chain");
-        r.grid(5).map_err(|e| e.key.unwrap_or_default())
+        r.grid(5)
+            .map_err(|e| e.key().unwrap_or_default().to_string())
     }
 
     #[test]
@@ -237,6 +238,7 @@ mod tests {
             .expect("a chain")
             .grid(5)
             .expect_err("no fit");
-        assert!(e.hint.expect("a hint").contains("nodes = 6 or 11"));
+        let hint = e.diagnostic().hint.as_deref().expect("a hint");
+        assert!(hint.contains("nodes = 6 or 11"), "{hint}");
     }
 }

@@ -1,0 +1,112 @@
+//! One shape for every message about a file the user gave: which file, where in it, which key or
+//! element, what is wrong, and how to fix it. Model and problem errors wrap it
+//! ([`crate::model::ModelError`], [`crate::problem::ProblemError`]).
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// What is wrong where. Displayed as
+/// `problems/x.toml:12:3: waypoints[2].tolerance: must be > 0 (got -0.01)`, followed by an
+/// indented `hint:` line when there is one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diagnostic {
+    /// The file at fault.
+    pub file: PathBuf,
+    /// 1-based line and column (in characters) of the offending key, value or element.
+    pub position: Option<(u32, u32)>,
+    /// The key path (`waypoints[2].tolerance`) or element (`joint 'j4'`) at fault.
+    pub context: Option<String>,
+    /// What is wrong.
+    pub message: String,
+    /// What would fix it.
+    pub hint: Option<String>,
+}
+
+impl Diagnostic {
+    /// A message about `file` as a whole.
+    pub fn new(file: &Path, message: impl Into<String>) -> Self {
+        Diagnostic {
+            file: file.to_path_buf(),
+            position: None,
+            context: None,
+            message: message.into(),
+            hint: None,
+        }
+    }
+
+    /// Sets the 1-based line and column.
+    pub fn at(mut self, line: u32, column: u32) -> Self {
+        self.position = Some((line, column));
+        self
+    }
+
+    /// Names the key or element at fault.
+    pub fn in_context(mut self, context: impl Into<String>) -> Self {
+        self.context = Some(context.into());
+        self
+    }
+
+    /// Says what would fix it.
+    pub fn with_hint(mut self, hint: impl Into<String>) -> Self {
+        self.hint = Some(hint.into());
+        self
+    }
+
+    /// The first line, `file:line:col: context: message`, without the hint.
+    pub fn headline(&self) -> Headline<'_> {
+        Headline(self)
+    }
+}
+
+/// [`Diagnostic::headline`].
+pub struct Headline<'a>(&'a Diagnostic);
+
+impl fmt::Display for Headline<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let d = self.0;
+        write!(f, "{}", d.file.display())?;
+        if let Some((line, column)) = d.position {
+            write!(f, ":{line}:{column}")?;
+        }
+        let parts = [d.context.as_deref(), Some(d.message.as_str())];
+        for part in parts.into_iter().flatten().filter(|p| !p.is_empty()) {
+            write!(f, ": {part}")?;
+        }
+        Ok(())
+    }
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.headline())?;
+        if let Some(hint) = &self.hint {
+            write!(f, "\n  hint: {hint}")?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn display_has_file_position_context_message_and_hint() {
+        let d = Diagnostic::new(Path::new("problems/x.toml"), "must be > 0 (got -0.01)")
+            .at(12, 3)
+            .in_context("waypoints[2].tolerance")
+            .with_hint("give a positive distance in metres");
+        assert_eq!(
+            d.to_string(),
+            "problems/x.toml:12:3: waypoints[2].tolerance: must be > 0 (got -0.01)\n  hint: give a positive distance in metres"
+        );
+        assert_eq!(
+            d.headline().to_string(),
+            "problems/x.toml:12:3: waypoints[2].tolerance: must be > 0 (got -0.01)"
+        );
+        let bare = Diagnostic::new(Path::new("a.toml"), "cannot read");
+        assert_eq!(bare.to_string(), "a.toml: cannot read");
+        let no_message = Diagnostic::new(Path::new("a.toml"), "").in_context("robot.ee");
+        assert_eq!(no_message.to_string(), "a.toml: robot.ee");
+    }
+}
