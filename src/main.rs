@@ -3,6 +3,7 @@
 
 mod cli;
 
+use std::io::ErrorKind;
 use std::process::ExitCode;
 
 use clap::Parser;
@@ -11,8 +12,10 @@ fn main() -> ExitCode {
     let args = cli::Cli::parse();
     match cli::run(args) {
         Ok(outcome) => ExitCode::from(outcome.exit_code()),
+        // The reader of stdout has gone (`trajopt … | head`): it has what it wanted.
+        Err(cli::CliError::Stdout(e)) if e.kind() == ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err}");
+            cli::note(format_args!("error: {err}"));
             ExitCode::from(2)
         }
     }

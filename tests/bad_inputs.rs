@@ -4,6 +4,13 @@
 //! with `TRAJOPT_BLESS=1 cargo test --release --test bad_inputs`).
 //!
 //! Problem cases edit the reference problem `problems/fr3v2_pick_place.toml` in one place.
+// Test code: its helpers may unwrap and print too (clippy.toml allows it in #[test] only).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::print_stdout,
+    clippy::print_stderr
+)]
 
 mod common;
 

@@ -4,6 +4,13 @@
 //! below) and the model file; the human report for its self-test line. Bad models are in
 //! `tests/bad_inputs.rs`. Models read in place from `../shared/robots/menagerie` are skipped, with a
 //! message, when that folder is absent.
+// Test code: its helpers may unwrap and print too (clippy.toml allows it in #[test] only).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::print_stdout,
+    clippy::print_stderr
+)]
 
 use std::process::Output;
 

@@ -3,6 +3,13 @@
 //! (human report only: `--json` keeps exactly its keys). A model whose collision meshes cannot be
 //! read still checks, with a note per geom. Models read in place from `../shared` are skipped,
 //! with a message, when that folder is absent.
+// Test code: its helpers may unwrap and print too (clippy.toml allows it in #[test] only).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::print_stdout,
+    clippy::print_stderr
+)]
 
 use std::path::PathBuf;
 use std::process::Output;

@@ -3,6 +3,13 @@
 //! Poses are compared with the MuJoCo-computed reference `tests/fixtures/fk/robots_fr3v2.json`
 //! (samples and the `home` keyframe) to 1e-9, and with the FR3 T_home at q = 0. Bad input is in
 //! `tests/bad_inputs.rs`.
+// Test code: its helpers may unwrap and print too (clippy.toml allows it in #[test] only).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::print_stdout,
+    clippy::print_stderr
+)]
 
 use std::io::Write as _;
 use std::process::Output;

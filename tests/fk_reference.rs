@@ -11,6 +11,13 @@
 //!
 //! Fixtures of models read in place from `../shared` (MuJoCo Menagerie) are skipped, with a
 //! message, when that folder is absent.
+// Test code: its helpers may unwrap and print too (clippy.toml allows it in #[test] only).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::print_stdout,
+    clippy::print_stderr
+)]
 
 use std::path::{Path, PathBuf};
 

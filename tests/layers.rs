@@ -3,6 +3,13 @@
 //! that know nothing of each other) nor one above. Checked on the source text: every
 //! `crate::<module>` (and, in the binary, `trajopt::<module>`) outside comments, tests included.
 //! Inside a folder, the files that name each other through `super::` form no circle either.
+// Test code: its helpers may unwrap and print too (clippy.toml allows it in #[test] only).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::print_stdout,
+    clippy::print_stderr
+)]
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};

@@ -1,6 +1,13 @@
 //! `trajopt solve` outputs for viewers: `trajectory.mcap` read back with the `mcap` crate (schemas,
 //! channels, message counts, log times, decoded messages against trajectory.csv, metadata,
 //! byte-identical reruns) and the SVG plots; `--no-mcap` / `--no-plots` leave them out.
+// Test code: its helpers may unwrap and print too (clippy.toml allows it in #[test] only).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::print_stdout,
+    clippy::print_stderr
+)]
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};

@@ -1,6 +1,13 @@
 //! Problem files that resolve: `trajopt::problem` on the reference problem and on variants of it
 //! (defaults, names, other ways of writing the same), with the real robot model
 //! robots/fr3v2.xml. Files that must be refused are in `tests/bad_inputs.rs`.
+// Test code: its helpers may unwrap and print too (clippy.toml allows it in #[test] only).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::print_stdout,
+    clippy::print_stderr
+)]
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 

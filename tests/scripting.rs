@@ -1,5 +1,12 @@
 //! Scripting: `--set` overrides, several problems in one `solve` (in parallel with `-j`), JSON
 //! Lines, and `trajopt sweep` (bad overrides: `tests/bad_inputs.rs`).
+// Test code: its helpers may unwrap and print too (clippy.toml allows it in #[test] only).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::print_stdout,
+    clippy::print_stderr
+)]
 
 use std::path::Path;
 
@@ -149,5 +156,39 @@ fn sweep_runs_the_grid_product_into_numbered_folders() {
     for (i, line) in lines.iter().enumerate() {
         assert_eq!(line["verified"], true, "run {i}");
         assert!(out.join(format!("run-{i:03}/trajectory.csv")).is_file());
+    }
+}
+
+/// `trajopt … | head`: when the reader of stdout has gone, the command ends quietly with exit code
+/// 0, as ripgrep does (it used to panic with exit code 101).
+#[test]
+fn a_closed_stdout_ends_quietly_with_exit_code_0() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("run");
+    let commands: [&[&str]; 4] = [
+        &["check", "robots/fr3v2.xml", "--json"],
+        &["check", "robots/fr3v2.xml"],
+        &["fk", "robots/fr3v2.xml", "--q", "0,0,0,0,0,0,0"],
+        &[
+            "solve",
+            ON_PATH,
+            "-q",
+            "--json",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+    ];
+    for args in commands {
+        // A pipe whose reader is closed before trajopt writes: its first write fails (EPIPE).
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let o = std::process::Command::new(assert_cmd::cargo::cargo_bin("trajopt"))
+            .current_dir(common::repo(""))
+            .args(args)
+            .stdout(writer)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", text(&o.stderr));
+        assert_eq!(text(&o.stderr), "", "{args:?}");
     }
 }

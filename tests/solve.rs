@@ -3,6 +3,13 @@
 //!
 //! The reference problem is solved twice (once plainly, once with `--json --quiet`), shared by
 //! the tests that need it; each solve takes a second or two.
+// Test code: its helpers may unwrap and print too (clippy.toml allows it in #[test] only).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::print_stdout,
+    clippy::print_stderr
+)]
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};

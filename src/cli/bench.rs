@@ -11,6 +11,7 @@ use std::time::Instant;
 use trajopt::problem::{self, Problem};
 use trajopt::scp::{self, IterationRecord};
 
+use super::print::print_line;
 use super::{CliError, Outcome};
 
 #[derive(clap::Args, Debug)]
@@ -49,19 +50,20 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
     }
     let _ = std::fs::remove_dir_all(&out);
     let (median, min, max) = stats(&mut wall);
-    println!(
-        "whole process `trajopt solve {}`, {} runs: median {median:.1} ms (min {min:.1}, max {max:.1})",
+    print_line(format_args!(
+        "whole process `trajopt solve {}`, {} runs: median {median:.1} ms (min {min:.1}, max {max:.1})\n",
         args.problem.display(),
         args.runs
-    );
-    println!();
-    println!(
-        "nodes/segment  nodes  iterations  final time s  solve ms  per iteration ms: discretize  assemble  clarabel  total"
-    );
+    ))?;
+    print_line(
+        "nodes/segment  nodes  iterations  final time s  solve ms  per iteration ms: discretize  assemble  clarabel  total",
+    )?;
     let base_density = density(&problem);
     for &nps in &args.nodes_per_segment {
         let Some(refined) = with_density(&problem, base_density, nps) else {
-            println!("{nps:>13}  (the waypoint nodes do not scale to this density)");
+            print_line(format_args!(
+                "{nps:>13}  (the waypoint nodes do not scale to this density)"
+            ))?;
             continue;
         };
         let clock = Instant::now();
@@ -76,14 +78,14 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
             per(|r| r.ms_assemble),
             per(|r| r.ms_clarabel),
         );
-        println!(
+        print_line(format_args!(
             "{nps:>13}  {:>5}  {:>10}  {:>12.4}  {solve_ms:>8.1}  {d:>28.2}  {a:>8.2}  {c:>8.2}  {:>5.2}   {}",
             refined.n_nodes,
             solution.iterations.len(),
             solution.nodes.time.last().copied().unwrap_or(f64::NAN),
             d + a + c,
             solution.status.code()
-        );
+        ))?;
     }
     Ok(Outcome::Success)
 }

@@ -9,6 +9,7 @@ use trajopt::kinematics::{self, Chain, Frames, capsules};
 use trajopt::model::{JointKind, RobotModel};
 
 use super::json::{self, matrix4};
+use super::print::{note, print, print_line};
 use super::{CliError, Outcome, load_chain};
 
 /// Configurations the PoE-vs-tree self-test samples.
@@ -51,13 +52,15 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
     let (model, chain) = load_chain(&args.robot, args.ee.as_deref())?;
     let worst = kinematics::self_test(&model, &chain, SELF_TEST_SAMPLES);
     if args.json {
-        println!("{}", json::to_string(&check_json(&model, &chain)));
+        print_line(json::to_string(&check_json(&model, &chain)))?;
     } else {
-        print!("{}", report(&model, &chain, worst));
+        print(&report(&model, &chain, worst))?;
     }
     // A PoE/tree disagreement is a bug in trajopt, not in the file; still, never hide it.
     if worst > SELF_TEST_TOLERANCE || !worst.is_finite() {
-        eprintln!("self-test failed: PoE and tree FK differ by {worst:.3e}");
+        note(format_args!(
+            "self-test failed: PoE and tree FK differ by {worst:.3e}"
+        ));
         return Ok(Outcome::NotVerified);
     }
     Ok(Outcome::Success)

@@ -31,6 +31,9 @@ pub enum CliError {
         #[source]
         source: std::io::Error,
     },
+    /// Stdout cannot be written, e.g. because its reader has gone (`main` ends quietly then).
+    #[error("cannot write to stdout: {0}")]
+    Stdout(#[source] std::io::Error),
     /// A child `trajopt` refused its input (its own message is on stderr above).
     #[error("`{command}` exited with code {code}")]
     Child { command: String, code: i32 },

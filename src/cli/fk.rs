@@ -6,6 +6,7 @@ use trajopt::diagnostic::Diagnostic;
 use trajopt::kinematics::{self, Chain};
 
 use super::json::{self, PoseJson};
+use super::print::print_line;
 use super::{CliError, Outcome, load_chain};
 
 #[derive(clap::Args, Debug)]
@@ -45,16 +46,16 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
         .collect();
     if args.json {
         match (&args.q, poses.as_slice()) {
-            (Some(_), [one]) => println!("{}", json::to_string(one)),
-            _ => println!("{}", json::to_string(&poses)),
+            (Some(_), [one]) => print_line(json::to_string(one))?,
+            _ => print_line(json::to_string(&poses))?,
         }
     } else {
         for pose in &poses {
             let [x, y, z] = pose.position;
             let [w, qx, qy, qz] = pose.quaternion_wxyz;
-            println!(
+            print_line(format_args!(
                 "position [{x:.9} {y:.9} {z:.9}]  quaternion wxyz [{w:.9} {qx:.9} {qy:.9} {qz:.9}]"
-            );
+            ))?;
         }
     }
     Ok(Outcome::Success)

@@ -5,12 +5,14 @@ mod check;
 mod error;
 mod fk;
 mod json;
+mod print;
 mod solve;
 mod sweep;
 
 use clap::{Parser, Subcommand};
 
 pub use error::CliError;
+pub use print::note;
 
 /// Time-optimal, constraint-satisfying trajectories for robot arms.
 #[derive(Parser, Debug)]

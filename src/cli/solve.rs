@@ -16,6 +16,7 @@ use trajopt::problem;
 use trajopt::scp::{self, IterationRecord};
 use trajopt::verify;
 
+use super::print::{note, print_line};
 use super::{CliError, Outcome};
 
 #[derive(clap::Args, Debug)]
@@ -75,10 +76,10 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
         let progress = Progress::new(args.quiet);
         let run = solve_one(problem, &out, &args.set, &progress, args.extras())?;
         if args.json {
-            println!("{}", pretty(&run.summary_line));
+            print_line(pretty(&run.summary_line))?;
         }
         if !args.quiet {
-            eprintln!("{}", run.message);
+            note(&run.message);
         }
         return Ok(run.outcome);
     }
@@ -101,13 +102,7 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
             Ok((p.clone(), base.join(name), args.set.clone()))
         })
         .collect::<Result<_, _>>()?;
-    Ok(run_batch_with(
-        &jobs,
-        args.jobs,
-        args.json,
-        args.quiet,
-        args.extras(),
-    ))
+    run_batch_with(&jobs, args.jobs, args.json, args.quiet, args.extras())
 }
 
 /// [`run_batch_with`] writing every optional output file.
@@ -116,19 +111,20 @@ pub fn run_batch(
     threads: usize,
     json: bool,
     quiet: bool,
-) -> Outcome {
+) -> Result<Outcome, CliError> {
     run_batch_with(jobs, threads, json, quiet, output::Extras::default())
 }
 
 /// Runs `(problem, output dir, overrides)` jobs on `threads` threads, printing results in input
-/// order; returns the worst outcome (bad input counts as such: exit code 2).
+/// order; returns the worst outcome (bad input counts as such: exit code 2). `Err` only when
+/// stdout cannot be written.
 pub fn run_batch_with(
     jobs: &[(PathBuf, PathBuf, Vec<String>)],
     threads: usize,
     json: bool,
     quiet: bool,
     extras: output::Extras,
-) -> Outcome {
+) -> Result<Outcome, CliError> {
     let results = parallel::map(jobs, threads.max(1), |(problem, out, set)| {
         solve_one(problem, out, set, &Progress::new(true), extras)
     });
@@ -137,24 +133,24 @@ pub fn run_batch_with(
         match result {
             Ok(run) => {
                 if json {
-                    println!("{}", run.summary_line);
+                    print_line(&run.summary_line)?;
                 }
                 if !quiet {
-                    eprintln!("{}", run.message);
+                    note(&run.message);
                 }
                 worst = worst.max(run.outcome);
             }
             Err(error) => {
                 if json {
                     let line = serde_json::json!({ "problem_file": problem.display().to_string(), "status": "bad_input", "error": error.to_string() });
-                    println!("{line}");
+                    print_line(line)?;
                 }
-                eprintln!("error: {error}");
+                note(format_args!("error: {error}"));
                 worst = Outcome::BadInput;
             }
         }
     }
-    worst
+    Ok(worst)
 }
 
 /// Solves one problem into `out`. `Err` is bad input (nothing written).
@@ -310,7 +306,7 @@ impl Progress {
                 bar.set_position(r.iteration as u64);
                 bar.set_message(line);
             }
-            _ => eprintln!("iteration {:>3}  {line}", r.iteration),
+            _ => note(format_args!("iteration {:>3}  {line}", r.iteration)),
         }
     }
 

@@ -51,7 +51,7 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
             (args.problem.clone(), base.join(format!("run-{i:03}")), set)
         })
         .collect();
-    Ok(run_batch(&jobs, args.jobs, args.json, args.quiet))
+    run_batch(&jobs, args.jobs, args.json, args.quiet)
 }
 
 /// `KEY=V1,V2` ⇒ ["KEY=V1", "KEY=V2"].
