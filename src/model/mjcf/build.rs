@@ -7,12 +7,13 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Matrix3, Point3, Unit, Vector3};
 
 use crate::model::{
-    Body, Geom, GeomShape, Inertial, Joint, JointKind, Keyframe, ModelError, ModelFormat,
-    RobotModel, Site,
+    Body, Geom, GeomShape, Inertial, Joint, JointKind, ModelError, ModelFormat, RobotModel, Site,
 };
 
+use super::compiler::Compiler;
 use super::defaults::{ACTUATORS, Defaults, Kind};
-use super::orient::{self, Angles};
+use super::keyframes::keyframes;
+use super::orient;
 use super::props::{ORIENTATION_ATTRS, Props};
 use super::reader::Element;
 
@@ -63,74 +64,6 @@ fn world(root: &Element) -> Body {
         sites: Vec::new(),
         line: root.children_named("worldbody").next().map(|w| w.pos.line),
     }
-}
-
-/// `<compiler>` settings this loader needs (later `<compiler>` elements override earlier ones).
-struct Compiler {
-    angles: Angles,
-    autolimits: bool,
-    /// Directory mesh files are relative to.
-    meshdir: PathBuf,
-}
-
-impl Compiler {
-    fn read(path: &Path, root: &Element) -> Result<Compiler, ModelError> {
-        let mut angles = Angles::default();
-        let mut autolimits = true;
-        let mut meshdir = None;
-        let mut assetdir = None;
-        for element in root.children_named("compiler") {
-            let props = Props::of(element);
-            if let Some(angle) = props.choice("angle", &["degree", "radian"])? {
-                angles.degrees = angle == "degree";
-            }
-            if let Some(seq) = props.get("eulerseq") {
-                angles.seq = Angles::parse_seq(seq)?;
-            }
-            autolimits = flag(&props, "autolimits")?.unwrap_or(autolimits);
-            meshdir = props.str("meshdir").or(meshdir);
-            assetdir = props.str("assetdir").or(assetdir);
-        }
-        let model_dir = path.parent().unwrap_or(Path::new(""));
-        Ok(Compiler {
-            angles,
-            autolimits,
-            // `meshdir` takes precedence over `assetdir`; both are relative to the model.
-            meshdir: model_dir.join(meshdir.or(assetdir).unwrap_or("")),
-        })
-    }
-
-    /// A `range`-like attribute under MuJoCo's `limited` rule: `flag="true"` uses it,
-    /// `"false"` ignores it, `"auto"` (or absent) uses it when it is written and `autolimits`
-    /// is on. `"0 0"` means no limits.
-    fn limits(
-        &self,
-        props: &Props,
-        flag: &str,
-        range: &str,
-    ) -> Result<Option<[f64; 2]>, ModelError> {
-        let values = props.array::<2>(range)?;
-        let limited = match props.choice(flag, &["true", "false", "auto"])? {
-            Some("true") => true,
-            Some("false") => false,
-            _ => self.autolimits && values.is_some(),
-        };
-        match values {
-            Some([lo, hi]) if limited && lo > hi => Err(props
-                .error(
-                    range,
-                    format!("'{range}' = \"{lo} {hi}\" has its lower bound above its upper bound"),
-                )
-                .with_hint(format!("write '{range}' as \"lower upper\""))),
-            Some(r) if limited && r != [0.0, 0.0] => Ok(Some(r)),
-            _ => Ok(None),
-        }
-    }
-}
-
-/// A `true`/`false` attribute.
-fn flag(props: &Props, name: &str) -> Result<Option<bool>, ModelError> {
-    Ok(props.choice(name, &["true", "false"])?.map(|v| v == "true"))
 }
 
 /// A mesh asset: its file (resolved) and scale.
@@ -615,48 +548,4 @@ fn primitive(props: &Props, kind: &str, half_length: Option<f64>) -> Result<Geom
 
 fn max_abs([lo, hi]: [f64; 2]) -> f64 {
     lo.abs().max(hi.abs())
-}
-
-/// `<keyframe><key>`s. `qpos` runs over all joints in model order (7 numbers per free joint,
-/// 4 per ball, 1 per hinge or slide); only hinge and slide values are kept.
-fn keyframes(root: &Element, bodies: &[Body]) -> Result<Vec<Keyframe>, ModelError> {
-    let joints: Vec<&Joint> = bodies.iter().flat_map(|b| &b.joints).collect();
-    let width = |j: &Joint| match j.kind {
-        JointKind::Free => 7,
-        JointKind::Ball => 4,
-        JointKind::Revolute | JointKind::Prismatic => 1,
-    };
-    let nq: usize = joints.iter().map(|j| width(j)).sum();
-    let keys = root
-        .children_named("keyframe")
-        .flat_map(|k| k.children_named("key"));
-    let mut keyframes = Vec::new();
-    for (i, key) in keys.enumerate() {
-        let props = Props::of(key);
-        let qpos = props.floats("qpos")?;
-        if let Some(q) = &qpos
-            && q.len() != nq
-        {
-            return Err(props
-                .error("qpos", format!("'qpos' has {} values but the model has {nq}", q.len()))
-                .with_hint("list one value per hinge/slide joint, 4 per ball joint and 7 per free joint, in joint order"));
-        }
-        let mut offset = 0;
-        let mut values = Vec::new();
-        for joint in &joints {
-            if width(joint) == 1 {
-                // Without `qpos` a key holds MuJoCo's qpos0: every joint at its reference.
-                let value = qpos.as_ref().map_or(joint.reference, |q| q[offset]);
-                values.push((joint.name.clone(), value));
-            }
-            offset += width(joint);
-        }
-        keyframes.push(Keyframe {
-            name: props
-                .str("name")
-                .map_or_else(|| format!("key{i}"), str::to_string),
-            qpos: values,
-        });
-    }
-    Ok(keyframes)
 }

@@ -1,12 +1,16 @@
 //! MJCF (MuJoCo XML) ⇒ [`RobotModel`].
 //!
 //! Stages: `reader` turns the XML (with its `<include>`s) into one owned element tree that
-//! remembers file, line and column; `defaults` resolves `<default>` classes; `orient` reads
-//! MuJoCo's orientation forms; `build` assembles bodies, joints, geoms, sites, actuator force
-//! limits and keyframes. Elements and attributes the model types have no use for are ignored.
+//! remembers file, line and column; `compiler` reads `<compiler>`; `defaults` resolves
+//! `<default>` classes; `props` reads an element's attributes over its class's; `orient` reads
+//! MuJoCo's orientation forms; `build` assembles bodies, joints, geoms, sites and actuator force
+//! limits, and `keyframes` the `<keyframe>`s. Elements and attributes the model types have no
+//! use for are ignored.
 
 mod build;
+mod compiler;
 mod defaults;
+mod keyframes;
 mod orient;
 mod props;
 mod reader;
