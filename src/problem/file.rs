@@ -1,7 +1,7 @@
-//! The problem file as written: a serde mirror of the TOML, with no logic and no validation.
+//! The problem file as written: a serde mirror of the TOML, checking keys and types but no values.
 //!
-//! Every table rejects unknown keys. Units are those of the format (degrees where a key says
-//! `_deg`, otherwise radians, metres, seconds); `resolve.rs` converts, applies defaults and checks
+//! Every table rejects unknown keys (an obstacle's table, the keys of other shapes). Units are those of the format (degrees where a key says
+//! `_deg`, otherwise radians, metres, seconds); `resolve/` converts, applies defaults and checks
 //! every value. The format is documented key by key in `docs/problem-format.md`.
 
 use std::fmt;
