@@ -25,6 +25,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod diagnostic;
 pub mod geometry;
 pub mod kinematics;
 pub mod model;

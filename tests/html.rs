@@ -2,6 +2,13 @@
 //! by `--no-html`, byte-identical across runs, under 3 MB for the reference problem, with nothing
 //! in it a browser could fetch, and its embedded data matching the problem and trajectory.csv.
 //! What the page draws is checked in a real browser by tests/browser/ (run by .ci/run).
+// Test code: its helpers may unwrap and print too (clippy.toml allows it in #[test] only).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::print_stdout,
+    clippy::print_stderr
+)]
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

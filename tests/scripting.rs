@@ -1,14 +1,20 @@
 //! Scripting: `--set` overrides, several problems in one `solve` (in parallel with `-j`), JSON
-//! Lines, and `trajopt sweep`.
+//! Lines, and `trajopt sweep` (bad overrides: `tests/bad_inputs.rs`).
+// Test code: its helpers may unwrap and print too (clippy.toml allows it in #[test] only).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::print_stdout,
+    clippy::print_stderr
+)]
 
 use std::path::Path;
 
 mod common;
 
-use common::run;
+use common::{REFERENCE, run};
 use serde_json::Value;
 
-const REFERENCE: &str = "problems/fr3v2_pick_place.toml";
 const ON_PATH: &str = "tests/problems/fr3v2_obstacle_on_path.toml";
 
 fn text(bytes: &[u8]) -> String {
@@ -61,40 +67,6 @@ fn set_overrides_a_nested_value_and_is_type_checked() {
     );
     // The obstacle grew: clearance is measured against the new radius and still holds.
     assert_eq!(s["checks"]["obstacle:ball"]["passed"], true);
-}
-
-#[test]
-fn bad_overrides_exit_2_naming_the_key_and_write_nothing() {
-    let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().join("run");
-    for (set, expect) in [
-        ("scp.lam_vcc=3", "did you mean `lam_vc`"),
-        (
-            "waypoints[2].tolerance=-1",
-            "value from --set waypoints[2].tolerance=-1",
-        ),
-        ("waypoints[9].tolerance=0.1", "has 6 entries"),
-        ("obstacles.0.radius=big", "obstacles[0].radius"),
-        ("scp.lam_vc", "KEY=VALUE"),
-    ] {
-        let o = run(&[
-            "solve",
-            REFERENCE,
-            "-q",
-            "-o",
-            out.to_str().unwrap(),
-            "--set",
-            set,
-        ]);
-        let err = text(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "--set {set}: {err}");
-        assert!(
-            err.contains(expect),
-            "--set {set}: expected `{expect}` in\n{err}"
-        );
-        assert!(!err.contains("panicked"));
-        assert!(!out.exists(), "--set {set} wrote {}", out.display());
-    }
 }
 
 #[test]
@@ -184,5 +156,39 @@ fn sweep_runs_the_grid_product_into_numbered_folders() {
     for (i, line) in lines.iter().enumerate() {
         assert_eq!(line["verified"], true, "run {i}");
         assert!(out.join(format!("run-{i:03}/trajectory.csv")).is_file());
+    }
+}
+
+/// `trajopt … | head`: when the reader of stdout has gone, the command ends quietly with exit code
+/// 0, as ripgrep does (it used to panic with exit code 101).
+#[test]
+fn a_closed_stdout_ends_quietly_with_exit_code_0() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("run");
+    let commands: [&[&str]; 4] = [
+        &["check", "robots/fr3v2.xml", "--json"],
+        &["check", "robots/fr3v2.xml"],
+        &["fk", "robots/fr3v2.xml", "--q", "0,0,0,0,0,0,0"],
+        &[
+            "solve",
+            ON_PATH,
+            "-q",
+            "--json",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+    ];
+    for args in commands {
+        // A pipe whose reader is closed before trajopt writes: its first write fails (EPIPE).
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let o = std::process::Command::new(assert_cmd::cargo::cargo_bin("trajopt"))
+            .current_dir(common::repo(""))
+            .args(args)
+            .stdout(writer)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", text(&o.stderr));
+        assert_eq!(text(&o.stderr), "", "{args:?}");
     }
 }

@@ -11,7 +11,8 @@ use std::time::Instant;
 use trajopt::problem::{self, Problem};
 use trajopt::scp::{self, IterationRecord};
 
-use super::Outcome;
+use super::print::print_line;
+use super::{CliError, Outcome};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -25,10 +26,10 @@ pub struct Args {
     nodes_per_segment: Vec<usize>,
 }
 
-pub fn run(args: &Args) -> Result<Outcome, String> {
-    let (problem, settings) = problem::load(&args.problem).map_err(|e| e.to_string())?;
-    let exe =
-        std::env::current_exe().map_err(|e| format!("cannot find the trajopt executable: {e}"))?;
+pub fn run(args: &Args) -> Result<Outcome, CliError> {
+    let (problem, settings) = problem::load(&args.problem)?;
+    let exe = std::env::current_exe()
+        .map_err(|e| CliError::io("cannot find the trajopt executable", e))?;
     let out = std::env::temp_dir().join(format!("trajopt-bench-{}", std::process::id()));
     let mut wall = Vec::with_capacity(args.runs);
     for _ in 0..args.runs {
@@ -40,27 +41,29 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
             .arg("-o")
             .arg(&out)
             .status()
-            .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
+            .map_err(|e| CliError::io(format!("cannot run {}", exe.display()), e))?;
         wall.push(clock.elapsed().as_secs_f64() * 1e3);
-        if status.code() == Some(2) {
-            return Err("trajopt solve rejected the problem".into());
+        if let Some(code @ 2) = status.code() {
+            let command = format!("trajopt solve {}", args.problem.display());
+            return Err(CliError::Child { command, code });
         }
     }
     let _ = std::fs::remove_dir_all(&out);
     let (median, min, max) = stats(&mut wall);
-    println!(
-        "whole process `trajopt solve {}`, {} runs: median {median:.1} ms (min {min:.1}, max {max:.1})",
+    print_line(format_args!(
+        "whole process `trajopt solve {}`, {} runs: median {median:.1} ms (min {min:.1}, max {max:.1})\n",
         args.problem.display(),
         args.runs
-    );
-    println!();
-    println!(
-        "nodes/segment  nodes  iterations  final time s  solve ms  per iteration ms: discretize  assemble     conic  total"
-    );
+    ))?;
+    print_line(
+        "nodes/segment  nodes  iterations  final time s  solve ms  per iteration ms: discretize  assemble     conic  total",
+    )?;
     let base_density = density(&problem);
     for &nps in &args.nodes_per_segment {
         let Some(refined) = with_density(&problem, base_density, nps) else {
-            println!("{nps:>13}  (the waypoint nodes do not scale to this density)");
+            print_line(format_args!(
+                "{nps:>13}  (the waypoint nodes do not scale to this density)"
+            ))?;
             continue;
         };
         let clock = Instant::now();
@@ -75,14 +78,14 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
             per(|r| r.ms_assemble),
             per(|r| r.ms_conic),
         );
-        println!(
+        print_line(format_args!(
             "{nps:>13}  {:>5}  {:>10}  {:>12.4}  {solve_ms:>8.1}  {d:>28.2}  {a:>8.2}  {c:>8.2}  {:>5.2}   {}",
             refined.n_nodes,
             solution.iterations.len(),
             solution.nodes.time.last().copied().unwrap_or(f64::NAN),
             d + a + c,
             solution.status.code()
-        );
+        ))?;
     }
     Ok(Outcome::Success)
 }

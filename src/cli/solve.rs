@@ -13,11 +13,12 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use trajopt::output::{self, Report, Timings};
 use trajopt::parallel;
-use trajopt::problem::resolve;
+use trajopt::problem;
 use trajopt::scp::{self, IterationRecord};
 use trajopt::verify;
 
-use super::Outcome;
+use super::print::{note, print_line};
+use super::{CliError, Outcome};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -71,7 +72,7 @@ pub struct Run {
     pub message: String,
 }
 
-pub fn run(args: &Args) -> Result<Outcome, String> {
+pub fn run(args: &Args) -> Result<Outcome, CliError> {
     if let [problem] = args.problems.as_slice() {
         let out = args
             .out
@@ -80,10 +81,10 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
         let progress = Progress::new(args.quiet);
         let run = solve_one(problem, &out, &args.set, &progress, args.extras())?;
         if args.json {
-            println!("{}", pretty(&run.summary_line));
+            print_line(pretty(&run.summary_line))?;
         }
         if !args.quiet {
-            eprintln!("{}", run.message);
+            note(&run.message);
         }
         return Ok(run.outcome);
     }
@@ -95,29 +96,30 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
         .map(|p| {
             let name = stem(p);
             if !seen.insert(name.clone()) {
-                return Err(format!("two problems are called '{name}' and would write to the same folder {}\n  hint: give the problem files distinct names", base.join(&name).display()));
+                return Err(CliError::argument(
+                    format!(
+                        "two problems are called '{name}' and would write to the same folder {}",
+                        base.join(&name).display()
+                    ),
+                    "give the problem files distinct names",
+                ));
             }
             Ok((p.clone(), base.join(name), args.set.clone()))
         })
         .collect::<Result<_, _>>()?;
-    Ok(run_batch_with(
-        &jobs,
-        args.jobs,
-        args.json,
-        args.quiet,
-        args.extras(),
-    ))
+    run_batch_with(&jobs, args.jobs, args.json, args.quiet, args.extras())
 }
 
 /// Runs `(problem, output dir, overrides)` jobs on `threads` threads, printing results in input
-/// order; returns the worst outcome (bad input counts as such: exit code 2).
+/// order; returns the worst outcome (bad input counts as such: exit code 2). `Err` only when
+/// stdout cannot be written.
 pub fn run_batch_with(
     jobs: &[(PathBuf, PathBuf, Vec<String>)],
     threads: usize,
     json: bool,
     quiet: bool,
     extras: output::Extras,
-) -> Outcome {
+) -> Result<Outcome, CliError> {
     let results = parallel::map(jobs, threads.max(1), |(problem, out, set)| {
         solve_one(problem, out, set, &Progress::new(true), extras)
     });
@@ -126,24 +128,24 @@ pub fn run_batch_with(
         match result {
             Ok(run) => {
                 if json {
-                    println!("{}", run.summary_line);
+                    print_line(&run.summary_line)?;
                 }
                 if !quiet {
-                    eprintln!("{}", run.message);
+                    note(&run.message);
                 }
                 worst = worst.max(run.outcome);
             }
-            Err(message) => {
+            Err(error) => {
                 if json {
-                    let line = serde_json::json!({ "problem_file": problem.display().to_string(), "status": "bad_input", "error": message });
-                    println!("{line}");
+                    let line = serde_json::json!({ "problem_file": problem.display().to_string(), "status": "bad_input", "error": error.to_string() });
+                    print_line(line)?;
                 }
-                eprintln!("error: {message}");
+                note(format_args!("error: {error}"));
                 worst = Outcome::BadInput;
             }
         }
     }
-    worst
+    Ok(worst)
 }
 
 /// Solves one problem into `out`. `Err` is bad input (nothing written).
@@ -153,16 +155,16 @@ pub fn solve_one(
     set: &[String],
     progress: &Progress,
     extras: output::Extras,
-) -> Result<Run, String> {
+) -> Result<Run, CliError> {
     let clock = Instant::now();
-    let parsed = resolve::read_with_overrides(problem_file, set).map_err(|e| e.to_string())?;
+    let parsed = problem::read_with_overrides(problem_file, set)?;
     // The file was just read whole; its fingerprint (before any --set) goes into the MCAP
     // metadata, the settings after the overrides.
     let problem_hash = std::fs::read(problem_file)
         .map(|bytes| output::fnv1a64(&bytes))
-        .map_err(|e| format!("cannot read {}: {e}", problem_file.display()))?;
-    let model = resolve::load_model(&parsed).map_err(|e| e.to_string())?;
-    let (problem, settings) = resolve::resolve(&parsed, &model).map_err(|e| e.to_string())?;
+        .map_err(|e| CliError::io(format!("cannot read {}", problem_file.display()), e))?;
+    let model = problem::load_model(&parsed)?;
+    let (problem, settings) = problem::resolve(&parsed, &model)?;
     let ms_parse = ms(clock);
 
     progress.start(settings.max_iterations);
@@ -199,7 +201,7 @@ pub fn solve_one(
     report.timings.output = ms(output_clock);
     report.timings.total = ms(clock);
     output::write_run(out, &report, extras)
-        .map_err(|e| format!("cannot write the results to {}: {e}", out.display()))?;
+        .map_err(|e| CliError::io(format!("cannot write the results to {}", out.display()), e))?;
 
     let verified = solution.converged() && verification.passed;
     let checks = if verification.passed {
@@ -299,7 +301,7 @@ impl Progress {
                 bar.set_position(r.iteration as u64);
                 bar.set_message(line);
             }
-            _ => eprintln!("iteration {:>3}  {line}", r.iteration),
+            _ => note(format_args!("iteration {:>3}  {line}", r.iteration)),
         }
     }
 

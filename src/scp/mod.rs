@@ -21,7 +21,6 @@ mod joint_vec;
 mod layout;
 mod merit;
 mod quadrature;
-mod settings;
 mod sparse;
 mod status;
 mod subproblem;
@@ -29,8 +28,8 @@ mod trust_region;
 
 use std::time::Instant;
 
+pub use crate::problem::ScpSettings;
 pub use conic::ConicStatus;
-pub use settings::ScpSettings;
 pub use status::{IterationRecord, NodeTrajectory, ScpStatus, Solution};
 
 use candidate::Judge;

@@ -10,9 +10,9 @@ use crate::kinematics::Chain;
 use crate::model::JointKind;
 use crate::model::testing::{ModelBuilder, joint, translation};
 use crate::problem::{
-    JointLimits, Keypoint, LinkCapsule, Obstacle, OrientationWindow, Problem, TimeBounds, Waypoint,
+    JointLimits, Keypoint, LinkCapsule, NodeTrajectory, Obstacle, OrientationWindow, Problem,
+    TimeBounds, Waypoint,
 };
-use crate::scp::NodeTrajectory;
 
 pub fn chain() -> Chain {
     let revolute = |name: &str| {

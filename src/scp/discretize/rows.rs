@@ -8,7 +8,7 @@ use super::super::constraints::{Gradient, PathConstraint, PointKinematics};
 use super::super::interval::{IntervalPoint, IntervalRef};
 use super::super::joint_vec::JointVec;
 use super::Discretizer;
-use super::scan::{Sample, Workspace};
+use super::scan::{Sample, Scratch, Workspace};
 
 /// Partial derivatives of a scalar on interval k with respect to that interval's variables
 /// (node k's q, w, a, node k+1's a, the fraction r_k) and the final time T.
@@ -114,13 +114,6 @@ pub struct NodeRow {
 pub struct WaypointPoint {
     pub position: Vector3<f64>,
     pub jacobian: Matrix3xX<f64>,
-}
-
-/// The gradient and a cone's Jacobian columns of the row at hand.
-pub(super) struct Scratch {
-    pub grad: Gradient,
-    /// A cone constraint's Jacobian columns ∂u/∂qⱼ.
-    pub columns: Vec<Vector3<f64>>,
 }
 
 impl Discretizer<'_> {

@@ -6,7 +6,6 @@ use nalgebra::Vector3;
 use super::super::constraints::{Constraint, Gradient, PathConstraint, PointKinematics};
 use super::super::interval::{IntervalPoint, IntervalRef};
 use super::Discretizer;
-use super::rows::Scratch;
 use crate::kinematics::geometry::Aabb;
 
 /// One evaluated point of an interval: the scaled flow at σ and the kinematics of its physical
@@ -15,6 +14,13 @@ use crate::kinematics::geometry::Aabb;
 pub struct Sample {
     pub point: IntervalPoint,
     pub at: PointKinematics,
+}
+
+/// The gradient and a cone's Jacobian columns of the row at hand.
+pub(super) struct Scratch {
+    pub grad: Gradient,
+    /// A cone constraint's Jacobian columns ∂u/∂qⱼ.
+    pub columns: Vec<Vector3<f64>>,
 }
 
 /// The storage a linearisation evaluates its points in, interval after interval (the data of
