@@ -5,10 +5,16 @@
 //! *as written*: body poses at the modelled configuration, joint axes in body frames, limits in
 //! radians/metres. The kinematic chain and its screw axes are derived from it in
 //! [`crate::kinematics`].
+//!
+//! What a file says about the physics beyond the tree (gravity, how body masses are derived from
+//! geoms) is a [`Physics`], read with [`load_with_physics`]; [`inertia::body_inertial`] gives a
+//! body's mass properties as the file defines them.
 
 mod error;
+pub mod inertia;
 pub mod mesh;
 pub mod mjcf;
+mod physics;
 mod syntax;
 pub mod urdf;
 
@@ -17,6 +23,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 
 pub use error::ModelError;
+pub use physics::{InertiaFromGeom, Physics};
 
 /// The file format a model was read from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -142,7 +149,52 @@ pub struct Geom {
     /// Whether the geom takes part in collisions (MJCF `contype`/`conaffinity` not both zero,
     /// URDF `<collision>` rather than `<visual>`).
     pub collision: bool,
+    /// How the geom would weigh in its body's mass (MuJoCo's `inertiafromgeom`).
+    pub mass: GeomMass,
     pub line: Option<u32>,
+}
+
+/// The attributes of a geom that give its mass (MJCF `mass`, `density`, `group`,
+/// `shellinertia`, and its mesh's `inertia`). Whether they count is decided by the model's
+/// [`Physics`] (see [`inertia::body_inertial`]); URDF geoms never count.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GeomMass {
+    /// `mass` (kg) when written; it then overrides the density.
+    pub mass: Option<f64>,
+    /// `density` (kg/m³, or kg/m² for a shell); MuJoCo's default is 1000.
+    pub density: f64,
+    /// `group`, compared with the compiler's `inertiagrouprange`.
+    pub group: i64,
+    /// `shellinertia`: the mass lies on the surface.
+    pub shell: bool,
+    /// For a mesh geom, its mesh's `inertia` attribute.
+    pub mesh_inertia: MeshInertia,
+}
+
+impl Default for GeomMass {
+    /// MuJoCo's defaults: density 1000, group 0, a solid.
+    fn default() -> Self {
+        GeomMass {
+            mass: None,
+            density: 1000.0,
+            group: 0,
+            shell: false,
+            mesh_inertia: MeshInertia::Legacy,
+        }
+    }
+}
+
+/// How MuJoCo computes a mesh's volume and inertia (`<mesh inertia>`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshInertia {
+    /// MuJoCo's default: every face's tetrahedron counted positive.
+    Legacy,
+    /// Signed tetrahedra: exact for a closed, consistently oriented mesh.
+    Exact,
+    /// The convex hull's volume.
+    Convex,
+    /// The mass on the surface.
+    Shell,
 }
 
 /// Shape of a [`Geom`]; lengths in metres.
@@ -213,6 +265,11 @@ impl RobotModel {
 /// Reads a robot model, choosing the format by extension (`.urdf` ⇒ URDF, `.xml`/`.mjcf` ⇒
 /// MJCF) or, failing that, by the root element.
 pub fn load(path: &Path) -> Result<RobotModel, ModelError> {
+    load_with_physics(path).map(|(model, _)| model)
+}
+
+/// [`load`], with what the file says about gravity and masses (for dynamics).
+pub fn load_with_physics(path: &Path) -> Result<(RobotModel, Physics), ModelError> {
     let text = std::fs::read_to_string(path).map_err(|e| ModelError::io(path, &e))?;
     let ext = path
         .extension()
@@ -224,8 +281,8 @@ pub fn load(path: &Path) -> Result<RobotModel, ModelError> {
         _ => text.contains("<robot"),
     };
     if is_urdf {
-        urdf::parse(path, &text)
+        Ok((urdf::parse(path, &text)?, Physics::urdf()))
     } else {
-        mjcf::parse(path, &text)
+        mjcf::parse_with_physics(path, &text)
     }
 }

@@ -7,11 +7,12 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Matrix3, Point3, Unit, Vector3};
 
 use crate::model::{
-    Body, Geom, GeomShape, Inertial, Joint, JointKind, Keyframe, ModelError, ModelFormat,
-    RobotModel, Site,
+    Body, Geom, GeomShape, Inertial, Joint, JointKind, Keyframe, MeshInertia, ModelError,
+    ModelFormat, RobotModel, Site,
 };
 
 use super::defaults::{ACTUATORS, Defaults, Kind};
+use super::mass;
 use super::orient::{self, Angles, FORMS};
 use super::props::Props;
 use super::reader::Element;
@@ -133,10 +134,11 @@ fn flag(props: &Props, name: &str) -> Result<Option<bool>, ModelError> {
     Ok(props.choice(name, &["true", "false"])?.map(|v| v == "true"))
 }
 
-/// A mesh asset: its file (resolved) and scale.
+/// A mesh asset: its file (resolved), scale and how its inertia is computed.
 struct MeshAsset {
     file: Option<PathBuf>,
     scale: Vector3<f64>,
+    inertia: MeshInertia,
 }
 
 /// `<asset><mesh>` by name; a mesh without a name is called by its file's stem.
@@ -164,6 +166,7 @@ fn meshes(
         let asset = MeshAsset {
             file: file.map(|f| compiler.meshdir.join(f)),
             scale: Vector3::from(props.array::<3>("scale")?.unwrap_or([1.0; 3])),
+            inertia: mass::mesh_inertia(&props)?,
         };
         if meshes.insert(name.clone(), asset).is_some() {
             return Err(element
@@ -448,11 +451,16 @@ impl Builder {
         };
         let contype = props.int("contype")?.unwrap_or(1);
         let conaffinity = props.int("conaffinity")?.unwrap_or(1);
+        let mesh_inertia = props
+            .str("mesh")
+            .and_then(|m| self.meshes.get(m))
+            .map_or(MeshInertia::Legacy, |m| m.inertia);
         Ok(Some(Geom {
             name: props.str("name").map(str::to_string),
             shape,
             frame: frame * pose,
             collision: !(contype == 0 && conaffinity == 0),
+            mass: mass::geom_mass(&props, mesh_inertia)?,
             line: Some(element.pos.line),
         }))
     }

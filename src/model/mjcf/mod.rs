@@ -3,10 +3,13 @@
 //! Stages: `reader` turns the XML (with its `<include>`s) into one owned element tree that
 //! remembers file, line and column; `defaults` resolves `<default>` classes; `orient` reads
 //! MuJoCo's orientation forms; `build` assembles bodies, joints, geoms, sites, actuator force
-//! limits and keyframes. Elements and attributes the model types have no use for are ignored.
+//! limits and keyframes; `mass` reads what gives bodies their mass (geom densities, the
+//! compiler's mass settings) and `<option>` gravity. Elements and attributes the model types have
+//! no use for are ignored.
 
 mod build;
 mod defaults;
+mod mass;
 mod orient;
 mod props;
 mod reader;
@@ -15,10 +18,16 @@ mod tests;
 
 use std::path::Path;
 
-use super::{ModelError, RobotModel};
+use super::{ModelError, Physics, RobotModel};
 
 /// Parses the MJCF document `text`, read from `path` (includes resolve relative to it).
 pub fn parse(path: &Path, text: &str) -> Result<RobotModel, ModelError> {
+    parse_with_physics(path, text).map(|(model, _)| model)
+}
+
+/// [`parse`], with the file's gravity and mass settings.
+pub fn parse_with_physics(path: &Path, text: &str) -> Result<(RobotModel, Physics), ModelError> {
     let root = reader::read(path, text)?;
-    build::build(path, &root)
+    let model = build::build(path, &root)?;
+    Ok((model, mass::physics(&root)?))
 }

@@ -17,7 +17,8 @@ use urdf_rs::JointType;
 
 use self::xml::RawJoint;
 use super::{
-    Body, Geom, GeomShape, Inertial, Joint, JointKind, ModelError, ModelFormat, RobotModel,
+    Body, Geom, GeomMass, GeomShape, Inertial, Joint, JointKind, ModelError, ModelFormat,
+    RobotModel,
 };
 
 /// Parses the URDF document `text`, read from `path`.
@@ -205,6 +206,7 @@ fn geoms(link: &urdf_rs::Link, raw: &xml::RawLink) -> Vec<Geom> {
         shape: shape(&v.geometry),
         frame: isometry(&v.origin),
         collision: false,
+        mass: GeomMass::default(),
         line: line(&raw.visuals, i),
     });
     let collisions = link.collision.iter().enumerate().map(|(i, c)| Geom {
@@ -212,6 +214,7 @@ fn geoms(link: &urdf_rs::Link, raw: &xml::RawLink) -> Vec<Geom> {
         shape: shape(&c.geometry),
         frame: isometry(&c.origin),
         collision: true,
+        mass: GeomMass::default(),
         line: line(&raw.collisions, i),
     });
     visuals.chain(collisions).collect()
