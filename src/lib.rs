@@ -23,6 +23,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod dynamics;
 pub mod kinematics;
 pub mod model;
 pub mod output;

@@ -421,8 +421,8 @@ fn ur5e_matches_the_published_dh_table() {
     let masses: Vec<f64> = chain
         .links()
         .iter()
-        .filter(|l| l.n_joints > 0 && l.mass > 0.0)
-        .map(|l| l.mass)
+        .filter(|l| l.n_joints > 0)
+        .filter_map(|l| model.bodies[l.body].inertial.as_ref().map(|i| i.mass))
         .collect();
     assert_eq!(masses, [3.761, 8.058, 2.846, 1.37, 1.3, 0.365]);
     assert!(model.keyframes.iter().any(|k| k.name == "home"));

@@ -36,9 +36,9 @@ pub struct ChainLink {
     pub body: usize,
     /// Number of chain joints (counted from the root) that move this link.
     pub n_joints: usize,
-    /// World pose of the link frame at q = 0.
+    /// World pose of the link frame at q = 0. (Its mass properties, with the bodies welded to
+    /// it, are [`crate::dynamics::Model`]'s.)
     pub home: Isometry3<f64>,
-    pub mass: f64,
 }
 
 /// A serial kinematic chain in Product-of-Exponentials form. Immutable once built.
@@ -94,7 +94,6 @@ impl Chain {
                 body: b,
                 n_joints: joints.len(),
                 home: world_from_body,
-                mass: body.inertial.as_ref().map_or(0.0, |i| i.mass),
             });
             world_from_parent = world_from_body;
         }
