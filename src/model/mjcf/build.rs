@@ -580,8 +580,9 @@ fn joint_axis(props: &Props) -> Result<Unit<Vector3<f64>>, ModelError> {
 fn primitive(props: &Props, kind: &str, half_length: Option<f64>) -> Result<GeomShape, ModelError> {
     let needed = match (kind, half_length) {
         ("plane", _) => return Ok(GeomShape::Plane),
-        ("sphere", _) | ("capsule" | "cylinder", Some(_)) => 1,
-        ("capsule" | "cylinder", None) | ("box" | "ellipsoid", Some(_)) => 2,
+        // With `fromto`, MuJoCo reads a box's or ellipsoid's half width from size[0] alone.
+        ("sphere", _) | (_, Some(_)) => 1,
+        ("capsule" | "cylinder", None) => 2,
         _ => 3,
     };
     let Some(size) = props.at_least("size", needed)? else {
@@ -613,12 +614,21 @@ fn primitive(props: &Props, kind: &str, half_length: Option<f64>) -> Result<Geom
             half_length: length(1),
         },
         "box" => GeomShape::Box {
-            half_extents: Vector3::new(size[0], size[1], length(2)),
+            half_extents: cross_section(&size, half_length),
         },
         _ => GeomShape::Ellipsoid {
-            radii: Vector3::new(size[0], size[1], length(2)),
+            radii: cross_section(&size, half_length),
         },
     })
+}
+
+/// A box's or ellipsoid's half sizes: from `size`, or with `fromto` size[0] twice and the
+/// segment's half length (MuJoCo's rule).
+fn cross_section(size: &[f64], half_length: Option<f64>) -> Vector3<f64> {
+    match half_length {
+        Some(h) => Vector3::new(size[0], size[0], h),
+        None => Vector3::new(size[0], size[1], size[2]),
+    }
 }
 
 fn max_abs([lo, hi]: [f64; 2]) -> f64 {

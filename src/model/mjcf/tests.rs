@@ -595,11 +595,12 @@ fn fromto_replaces_pos_and_orientation() {
         &(capsule.frame.rotation * Vector3::z()),
         &Vector3::x()
     ));
+    // Along a fromto, MuJoCo makes a box size[0] wide both ways (size[1] is not read).
     let boxed = &m.bodies[0].geoms[1];
     assert_eq!(
         boxed.shape,
         GeomShape::Box {
-            half_extents: Vector3::new(0.1, 0.2, 1.0)
+            half_extents: Vector3::new(0.1, 0.1, 1.0)
         }
     );
     assert!(close(
