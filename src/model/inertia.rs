@@ -56,12 +56,15 @@ pub fn body_inertial(
         b.inertial.clone()
     };
     if model.format == super::ModelFormat::Mjcf {
-        inertial = Some(bounded(
-            model,
-            physics,
-            b,
-            inertial.unwrap_or_else(massless),
-        )?);
+        // A body with no mass source gets MuJoCo's: nothing, at the inertial frame MuJoCo gives
+        // it — the body's own pose in its parent, read in the body's frame (which only matters
+        // once `boundmass` gives it a mass).
+        let none = || Inertial {
+            mass: 0.0,
+            frame: b.parent_from_body,
+            inertia: Matrix3::zeros(),
+        };
+        inertial = Some(bounded(model, physics, b, inertial.unwrap_or_else(none))?);
     } else if let Some(i) = inertial {
         inertial = Some(checked(model, physics, b, i)?);
     }
@@ -80,14 +83,6 @@ pub fn mass_scale(model: &RobotModel, physics: &Physics) -> Result<f64, ModelErr
     }
     // As mj_setTotalmass: avoid zeros.
     Ok((total / mass.max(1e-15)).max(1e-15))
-}
-
-fn massless() -> Inertial {
-    Inertial {
-        mass: 0.0,
-        frame: Isometry3::identity(),
-        inertia: Matrix3::zeros(),
-    }
 }
 
 /// The mass properties of one geom: mass, frame of its principal axes, principal moments.
