@@ -14,6 +14,10 @@
       (+-2.7437, +-1.7837, +-2.9007, [-3.0421, -0.1518], +-2.8065, [0.5445, 4.5169], +-3.0159), the
       ones used by the original OpenSCvx example as angle_min/angle_max.
     * effort limits: joint_limits.yaml (87 N·m for joints 1-4, 12 N·m for 5-7) as actuatorfrcrange.
+    * joint armature (the motor and gearbox's reflected rotor inertia, added to the mass matrix's
+      diagonal): 0.195 kg·m² for every joint, the value MuJoCo Menagerie's franka_fr3_v2 model
+      (google-deepmind/mujoco_menagerie, franka_fr3_v2/fr3v2.xml, class "fr3v2") publishes.
+      frictionloss is kept for MuJoCo; trajopt's dynamics do not model joint friction.
       Velocity limits (2.62 2.62 2.62 2.62 5.26 4.18 5.26 rad/s, joint_limits.yaml) have no place in
       MJCF and are not written here.
     * collision capsules: radii/lengths of franka_description's self-collision capsules
@@ -32,7 +36,7 @@
 
   <default>
     <default class="fr3v2">
-      <joint type="hinge" axis="0 0 1" damping="0.003" frictionloss="0.2"/>
+      <joint type="hinge" axis="0 0 1" damping="0.003" armature="0.195" frictionloss="0.2"/>
       <default class="collision">
         <geom type="capsule" group="3" rgba="0.8 0.8 0.8 0.4"/>
       </default>
