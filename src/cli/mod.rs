@@ -2,6 +2,7 @@
 
 mod bench;
 mod check;
+mod dynamics;
 mod fk;
 mod json;
 mod solve;
@@ -24,6 +25,8 @@ enum Command {
     Check(check::Args),
     /// End-effector pose for joint values.
     Fk(fk::Args),
+    /// Rigid-body dynamics at one state: torques, mass matrix, gravity and bias terms.
+    Dynamics(dynamics::Args),
     /// Solve a trajectory problem, verify it on the dense rollout and write the results.
     Solve(solve::Args),
     /// Solve a grid of variants of one problem (a Cartesian product of --set overrides).
@@ -59,6 +62,7 @@ pub fn run(cli: Cli) -> Result<Outcome, String> {
     match cli.command {
         Command::Check(args) => check::run(&args),
         Command::Fk(args) => fk::run(&args),
+        Command::Dynamics(args) => dynamics::run(&args),
         Command::Solve(args) => solve::run(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Bench(args) => bench::run(&args),
