@@ -62,13 +62,15 @@ pub fn inertia_matrix(m: f64, c: &Vector3<f64>, ic: &Matrix3<f64>) -> Matrix6<f6
 /// B = H(I v) − X − Xᵀ, where H(h) s = s ×* h.
 pub fn coriolis_matrix(inertia: &Matrix6<f64>, v: &Vector6<f64>) -> Matrix6<f64> {
     let (lin, ang) = split(v);
-    // v× = [[ω×, v×], [0, ω×]]
-    let mut ad = Matrix6::zeros();
     let (wx, vx) = (skew(&ang), skew(&lin));
-    ad.fixed_view_mut::<3, 3>(0, 0).copy_from(&wx);
-    ad.fixed_view_mut::<3, 3>(0, 3).copy_from(&vx);
-    ad.fixed_view_mut::<3, 3>(3, 3).copy_from(&wx);
-    let x = inertia * ad;
+    // v× = [[ω×, v×], [0, ω×]], so X = I (v×) = [I_left ω×, I_left v× + I_right ω×] with
+    // I_left, I_right the first and last three columns of I.
+    let left = inertia.fixed_columns::<3>(0);
+    let right = inertia.fixed_columns::<3>(3);
+    let mut x = Matrix6::zeros();
+    x.fixed_columns_mut::<3>(0).copy_from(&(left * wx));
+    x.fixed_columns_mut::<3>(3)
+        .copy_from(&(left * vx + right * wx));
     let h = inertia * v;
     let (hf, hn) = split(&h);
     // s ×* h = [s_ω × h_f; s_ω × h_n + s_v × h_f] = [[0, −[h_f]×], [−[h_f]×, −[h_n]×]] s
