@@ -1,7 +1,8 @@
 //! trajopt: time-optimal, constraint-satisfying trajectories for robot arms.
 //!
 //! The pipeline, one module per stage: [`model`] (MJCF/URDF ⇒ kinematic tree) →
-//! [`kinematics`] (screw axes, PoE forward kinematics, Jacobians) → [`problem`] (TOML ⇒ resolved
+//! [`kinematics`] (screw axes, PoE forward kinematics, Jacobians) and [`dynamics`] (inverse and
+//! forward rigid-body dynamics with analytic derivatives) → [`problem`] (TOML ⇒ resolved
 //! problem) → [`scp`] (successive convexification) → [`verify`] (dense rollout and checks) →
 //! [`output`] (CSV, JSON, MCAP, SVG).
 //!
