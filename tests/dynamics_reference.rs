@@ -13,6 +13,11 @@
 //! entries that are zero but for rounding, such as a vertical joint's gravity torque). q̈ from
 //! forward dynamics: ≤ 1e-8 (|q̈| + 1), M⁻¹ amplifying the rounding of τ.
 //!
+//! One exception, `mjcf_dynamics_meshes`: MuJoCo stores a mesh's unit-density inertia (~1e-7)
+//! as principal moments found by a Jacobi iteration that stops once the off-diagonal entries are
+//! below 1e-12 in absolute terms, so its masses carry that residual (up to ~2e-10 N·m here, for a
+//! mesh read in a turned `refquat` frame); trajopt keeps the exact tensor. Its floor is 1e-9.
+//!
 //! Models read in place from `../shared` (MuJoCo Menagerie; `TRAJOPT_SHARED` names another
 //! folder, e.g. from a git worktree) are skipped, with a message, when that folder is absent.
 //! `cargo test --release --test dynamics_reference -- --nocapture` prints the worst differences.
@@ -27,6 +32,8 @@ use trajopt::model;
 
 const RTOL: f64 = 1e-9;
 const ATOL: f64 = 1e-12;
+/// The floor for masses from meshes (see the module docs).
+const MESH_ATOL: f64 = 1e-9;
 
 #[derive(Debug, Deserialize)]
 struct Fixture {
@@ -86,13 +93,18 @@ struct Worst {
 impl Worst {
     fn add(&mut self, what: &str, actual: &[f64], expected: &[f64], failures: &mut Vec<String>) {
         assert_eq!(actual.len(), expected.len(), "{what}: sizes");
+        let atol = if what.contains("mjcf_dynamics_meshes") {
+            MESH_ATOL
+        } else {
+            ATOL
+        };
         for (i, (a, e)) in actual.iter().zip(expected).enumerate() {
             let d = (a - e).abs();
             self.abs = self.abs.max(d);
             if e.abs() >= 1e-6 {
                 self.rel = self.rel.max(d / e.abs());
             }
-            if d.is_nan() || d > RTOL * e.abs() + ATOL {
+            if d.is_nan() || d > RTOL * e.abs() + atol {
                 failures.push(format!("{what}[{i}]: trajopt {a:e}, reference {e:e}"));
             }
         }

@@ -16,6 +16,8 @@
 //! | cylinder r, half length h | 2πr²h | m(3r²+4h²)/12 (x, y), mr²/2 (z) |
 //! | capsule r, h | πr²(2h + 4r/3) | cylinder part + two hemispheres, see [`capsule`] |
 //!
+//! A mesh geom's volume, centre and inertia are its mesh's, computed from its file as MuJoCo
+//! does (see [`super::mesh_inertia`]); a missing file is an error naming the body and the fix.
 //! Several geoms combine about their common centre of mass (parallel-axis theorem). Then, as
 //! in MuJoCo, the mass is raised to `boundmass` and each principal moment to `boundinertia`,
 //! and principal moments that violate A + B ≥ C are an error unless `balanceinertia` makes
@@ -24,8 +26,9 @@
 use std::f64::consts::PI;
 use std::path::Path;
 
-use nalgebra::{Isometry3, Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{Isometry3, Matrix3, SymmetricEigen, Translation3, UnitQuaternion, Vector3};
 
+use super::mesh_inertia::mesh_mass;
 use super::{Body, Geom, GeomShape, InertiaFromGeom, Inertial, ModelError, Physics, RobotModel};
 
 /// MuJoCo's `mjEPS`: geoms lighter than this, and volumes smaller, do not count.
@@ -85,11 +88,12 @@ pub fn mass_scale(model: &RobotModel, physics: &Physics) -> Result<f64, ModelErr
     Ok((total / mass.max(1e-15)).max(1e-15))
 }
 
-/// The mass properties of one geom: mass, frame of its principal axes, principal moments.
+/// The mass properties of one geom: mass, a frame at its centre of mass, and its inertia about
+/// that centre in that frame's axes.
 struct GeomInertia {
     mass: f64,
     frame: Isometry3<f64>,
-    moments: Vector3<f64>,
+    inertia: Matrix3<f64>,
 }
 
 /// The inertial of the body's weighing geoms combined, `None` when none weighs.
@@ -116,7 +120,7 @@ fn geoms_inertial(
         [one] => Some(Inertial {
             mass: one.mass,
             frame: one.frame,
-            inertia: Matrix3::from_diagonal(&one.moments),
+            inertia: one.inertia,
         }),
         _ => {
             let mass: f64 = parts.iter().map(|p| p.mass).sum();
@@ -128,7 +132,7 @@ fn geoms_inertial(
             let mut inertia = Matrix3::zeros();
             for p in &parts {
                 let r = p.frame.rotation.to_rotation_matrix().into_inner();
-                inertia += r * Matrix3::from_diagonal(&p.moments) * r.transpose();
+                inertia += r * p.inertia * r.transpose();
                 inertia += off_centre(p.mass, &(p.frame.translation.vector - com));
             }
             Some(Inertial {
@@ -167,54 +171,73 @@ fn geom_inertia(
     Ok(Some(GeomInertia {
         mass,
         frame: geom.frame,
-        moments: moments(&geom.shape, mass, shell),
+        inertia: Matrix3::from_diagonal(&moments(&geom.shape, mass, shell)),
     }))
 }
 
-/// A mesh geom's mass properties: its file must exist.
+/// A mesh geom's mass properties, from its file's triangles (see [`super::mesh_inertia`]).
 fn mesh_geom(
     model: &RobotModel,
     body: &Body,
     geom: &Geom,
     file: Option<&Path>,
-    _scale: &Vector3<f64>,
+    scale: &Vector3<f64>,
 ) -> Result<Option<GeomInertia>, ModelError> {
-    if geom.mass.mass == Some(0.0) || (geom.mass.mass.is_none() && geom.mass.density == 0.0) {
+    let gm = &geom.mass;
+    if gm.mass == Some(0.0) || (gm.mass.is_none() && gm.density == 0.0) {
         return Ok(None);
     }
     let what = geom_label(geom);
     let fix = format!(
-        "give body '{}' an <inertial> (then MuJoCo's default inertiafromgeom=\"auto\" ignores its geoms), or mass=\"0\" to the geom",
+        "give body '{}' an <inertial> (then MuJoCo's default inertiafromgeom=\"auto\" ignores its geoms), or the geom mass=\"0\"",
         body.name
     );
-    let err = match file {
-        Some(f) if !f.exists() => ModelError::new(
-            &model.source,
-            format!(
-                "body '{}' takes its mass from {what}, whose file '{}' does not exist",
-                body.name,
-                f.display()
-            ),
+    let fail = |message: String, hint: String| {
+        located(
+            ModelError::new(&model.source, message).with_hint(hint),
+            body,
+            geom,
         )
-        .with_hint(format!("put the mesh file there (check meshdir), or {fix}")),
-        Some(_) => ModelError::new(
-            &model.source,
-            format!(
-                "body '{}' takes its mass from {what}: trajopt does not compute mesh volumes",
-                body.name
-            ),
-        )
-        .with_hint(fix),
-        None => ModelError::new(
-            &model.source,
-            format!(
-                "body '{}' takes its mass from {what}, which names no file",
-                body.name
-            ),
-        )
-        .with_hint(fix),
     };
-    Err(located(err, body, geom))
+    let Some(file) = file else {
+        let message = format!(
+            "body '{}' takes its mass from {what}, which names no file",
+            body.name
+        );
+        return Err(fail(message, fix));
+    };
+    if !file.exists() {
+        let message = format!(
+            "body '{}' takes its mass from {what}, whose file '{}' does not exist",
+            body.name,
+            file.display()
+        );
+        return Err(fail(
+            message,
+            format!("put the mesh file there (check meshdir), or {fix}"),
+        ));
+    }
+    let mesh = super::mesh::read_triangles(file)
+        .and_then(|t| mesh_mass(&t, &gm.mesh_reference, scale, gm.mesh_inertia))
+        .map_err(|reason| {
+            let message = format!(
+                "body '{}' takes its mass from {what} ('{}'), but {reason}",
+                body.name,
+                file.display()
+            );
+            fail(message, format!("fix the mesh, or {fix}"))
+        })?;
+    let mass = match gm.mass {
+        Some(_) if mesh.volume <= EPS => return Ok(None),
+        Some(m) => m,
+        None => gm.density * mesh.volume,
+    };
+    let centre = Isometry3::from_parts(Translation3::from(mesh.com), UnitQuaternion::identity());
+    Ok(Some(GeomInertia {
+        mass,
+        frame: geom.frame * centre,
+        inertia: mesh.inertia * (mass / mesh.volume),
+    }))
 }
 
 fn geom_label(geom: &Geom) -> String {

@@ -1,6 +1,7 @@
 //! Vertices of a mesh file, for fitting collision capsules: STL (ASCII and binary) and Wavefront
-//! OBJ (`v` lines). Only vertex positions are read; faces, normals and materials are ignored
-//! (a capsule that encloses every vertex encloses their convex hull, hence the mesh).
+//! OBJ (`v` lines); faces, normals and materials are ignored there (a capsule that encloses
+//! every vertex encloses their convex hull, hence the mesh). [`read_triangles`] also reads the
+//! faces, for a mesh's volume and inertia.
 
 use std::path::Path;
 
@@ -82,6 +83,96 @@ fn obj(text: &str) -> Result<Vec<Vector3<f64>>, String> {
     Ok(vertices)
 }
 
+/// A triangle mesh as MuJoCo reads it for its volume: vertices rounded to `f32` (MuJoCo stores
+/// them so), faces as vertex indices.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Triangles {
+    pub vertices: Vec<Vector3<f64>>,
+    pub faces: Vec<[usize; 3]>,
+}
+
+/// Reads the triangles of an `.stl` (binary or ASCII; MuJoCo itself reads binary only) or `.obj`
+/// file. OBJ polygons are split into fans (MuJoCo splits quads the same way), and as in MuJoCo
+/// only the faces of the file's first object or group are read.
+pub fn read_triangles(path: &Path) -> Result<Triangles, String> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read the file: {e}"))?;
+    let mesh = match ext.as_deref() {
+        Some("stl") => {
+            let corners = stl(&bytes)?;
+            let faces = (0..corners.len() / 3)
+                .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
+                .collect();
+            Triangles {
+                vertices: corners,
+                faces,
+            }
+        }
+        Some("obj") => obj_triangles(&String::from_utf8_lossy(&bytes))?,
+        _ => return Err("unsupported mesh format (trajopt reads .stl and .obj)".into()),
+    };
+    let mesh = Triangles {
+        vertices: mesh
+            .vertices
+            .iter()
+            .map(|v| v.map(|x| x as f32 as f64))
+            .collect(),
+        faces: mesh.faces,
+    };
+    if let Some(v) = mesh
+        .vertices
+        .iter()
+        .find(|v| !v.iter().all(|x| x.is_finite()))
+    {
+        return Err(format!("non-finite vertex ({}, {}, {})", v.x, v.y, v.z));
+    }
+    if mesh.faces.is_empty() {
+        return Err("the mesh has no faces".into());
+    }
+    Ok(mesh)
+}
+
+/// OBJ `v` lines and the `f` lines of the first object or group, fan-triangulated; indices are
+/// 1-based, or negative counting back from the last vertex read.
+fn obj_triangles(text: &str) -> Result<Triangles, String> {
+    let mut vertices = Vec::new();
+    let mut faces = Vec::new();
+    let mut first_shape_done = false;
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => vertices.push(three_numbers(words, i + 1)?),
+            Some("o" | "g") if !faces.is_empty() => first_shape_done = true,
+            Some("f") if !first_shape_done => {
+                let mut corners = Vec::new();
+                for word in words {
+                    let index = word.split('/').next().unwrap_or_default();
+                    let k: i64 = index
+                        .parse()
+                        .map_err(|_| format!("line {}: '{word}' is not a face index", i + 1))?;
+                    let n = vertices.len() as i64;
+                    let k = if k < 0 { n + k } else { k - 1 };
+                    if !(0..n).contains(&k) {
+                        return Err(format!("line {}: face index {index} has no vertex", i + 1));
+                    }
+                    corners.push(k as usize);
+                }
+                if corners.len() < 3 {
+                    return Err(format!("line {}: a face needs three vertices", i + 1));
+                }
+                for k in 1..corners.len() - 1 {
+                    faces.push([corners[0], corners[k], corners[k + 1]]);
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(Triangles { vertices, faces })
+}
+
 fn three_numbers<'a>(
     mut words: impl Iterator<Item = &'a str>,
     line: usize,
@@ -156,6 +247,34 @@ mod tests {
             v,
             vec![Vector3::new(1.0, 2.0, 3.0), Vector3::new(4.0, 5.0, 6.0)]
         );
+    }
+
+    #[test]
+    fn reads_triangles_of_stl_and_obj() {
+        let dir = tempfile::tempdir().unwrap();
+        let bin = dir.path().join("t.stl");
+        std::fs::write(
+            &bin,
+            binary_stl(&[[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.1, 0.5]]]),
+        )
+        .unwrap();
+        let t = read_triangles(&bin).unwrap();
+        assert_eq!(t.faces, vec![[0, 1, 2]]);
+        assert_eq!(t.vertices[2], Vector3::new(0.0, 0.1f32 as f64, 0.5));
+        let obj = dir.path().join("t.obj");
+        std::fs::write(
+            &obj,
+            "o first\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1/1 2//2 3/3/3 -1\no second\nv 0 0 1\nf 1 2 5\n",
+        )
+        .unwrap();
+        let t = read_triangles(&obj).unwrap();
+        // The quad is a fan of two triangles; the second object's face is not read.
+        assert_eq!(t.faces, vec![[0, 1, 2], [0, 2, 3]]);
+        assert_eq!(t.vertices.len(), 5);
+        std::fs::write(&obj, "v 0 0 0\nf 1 2 3\n").unwrap();
+        assert!(read_triangles(&obj).unwrap_err().contains("no vertex"));
+        std::fs::write(&obj, "v 0 0 0\n").unwrap();
+        assert!(read_triangles(&obj).unwrap_err().contains("no faces"));
     }
 
     #[test]

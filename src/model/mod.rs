@@ -13,6 +13,7 @@
 mod error;
 pub mod inertia;
 pub mod mesh;
+mod mesh_inertia;
 pub mod mjcf;
 mod physics;
 mod syntax;
@@ -169,6 +170,8 @@ pub struct GeomMass {
     pub shell: bool,
     /// For a mesh geom, its mesh's `inertia` attribute.
     pub mesh_inertia: MeshInertia,
+    /// For a mesh geom, its mesh's `refpos`/`refquat`: the frame its vertices are read in.
+    pub mesh_reference: Isometry3<f64>,
 }
 
 impl Default for GeomMass {
@@ -180,6 +183,7 @@ impl Default for GeomMass {
             group: 0,
             shell: false,
             mesh_inertia: MeshInertia::Legacy,
+            mesh_reference: Isometry3::identity(),
         }
     }
 }

@@ -283,3 +283,44 @@ fn option_gravity_and_flags() {
     assert_eq!(p.gravity, Vector3::zeros());
     assert!(!p.damping);
 }
+
+#[test]
+fn a_mesh_geom_weighs_its_volume() {
+    let dir = env!("CARGO_MANIFEST_DIR");
+    // cube.stl: a 0.1 m cube centred at the origin (ASCII STL, which trajopt reads too).
+    let i = inertial(
+        &format!(
+            r#"<compiler meshdir="{dir}/tests/models/meshes"/><asset><mesh file="cube.stl"/></asset>"#
+        ),
+        r#"<body name="b"><geom type="mesh" mesh="cube" pos="0 0 0.3"/></body>"#,
+    );
+    assert!(
+        close(i.mass, 1.0) || (i.mass - 1.0).abs() < 1e-6,
+        "{}",
+        i.mass
+    );
+    assert!((i.frame.translation.vector - Vector3::new(0.0, 0.0, 0.3)).norm() < 1e-8);
+    let side = 0.1f32 as f64;
+    let m = i.mass;
+    let expected = m * 2.0 * side * side / 12.0;
+    assert_diag_loose(&i, expected);
+    // With `mass`, the density follows.
+    let i = inertial(
+        &format!(
+            r#"<compiler meshdir="{dir}/tests/models/meshes"/><asset><mesh file="cube.stl"/></asset>"#
+        ),
+        r#"<body name="b"><geom type="mesh" mesh="cube" mass="3"/></body>"#,
+    );
+    assert_eq!(i.mass, 3.0);
+}
+
+fn assert_diag_loose(i: &Inertial, d: f64) {
+    let m = body_inertia(i);
+    for k in 0..3 {
+        assert!(
+            (m[(k, k)] - d).abs() < 1e-9 * d,
+            "moment {k}: {} vs {d}",
+            m[(k, k)]
+        );
+    }
+}

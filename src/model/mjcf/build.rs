@@ -134,11 +134,11 @@ fn flag(props: &Props, name: &str) -> Result<Option<bool>, ModelError> {
     Ok(props.choice(name, &["true", "false"])?.map(|v| v == "true"))
 }
 
-/// A mesh asset: its file (resolved), scale and how its inertia is computed.
+/// A mesh asset: its file (resolved), scale, and how its inertia is computed and in which frame.
 struct MeshAsset {
     file: Option<PathBuf>,
     scale: Vector3<f64>,
-    inertia: MeshInertia,
+    inertia: (MeshInertia, Isometry3<f64>),
 }
 
 /// `<asset><mesh>` by name; a mesh without a name is called by its file's stem.
@@ -166,7 +166,7 @@ fn meshes(
         let asset = MeshAsset {
             file: file.map(|f| compiler.meshdir.join(f)),
             scale: Vector3::from(props.array::<3>("scale")?.unwrap_or([1.0; 3])),
-            inertia: mass::mesh_inertia(&props)?,
+            inertia: (mass::mesh_inertia(&props)?, mass::mesh_reference(&props)?),
         };
         if meshes.insert(name.clone(), asset).is_some() {
             return Err(element
@@ -454,7 +454,7 @@ impl Builder {
         let mesh_inertia = props
             .str("mesh")
             .and_then(|m| self.meshes.get(m))
-            .map_or(MeshInertia::Legacy, |m| m.inertia);
+            .map_or((MeshInertia::Legacy, Isometry3::identity()), |m| m.inertia);
         Ok(Some(Geom {
             name: props.str("name").map(str::to_string),
             shape,

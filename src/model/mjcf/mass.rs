@@ -7,7 +7,7 @@
 //! ([`crate::model::inertia`]), so that a model whose mesh files are absent still loads for
 //! kinematics.
 
-use nalgebra::Vector3;
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 use crate::model::{GeomMass, InertiaFromGeom, MeshInertia, ModelError, Physics};
 
@@ -67,8 +67,12 @@ pub(super) fn physics(root: &Element) -> Result<Physics, ModelError> {
     Ok(physics)
 }
 
-/// A geom's mass attributes (its own over its class's).
-pub(super) fn geom_mass(props: &Props, mesh_inertia: MeshInertia) -> Result<GeomMass, ModelError> {
+/// A geom's mass attributes (its own over its class's); `mesh` is its mesh's `inertia` and
+/// `refpos`/`refquat` frame.
+pub(super) fn geom_mass(
+    props: &Props,
+    (mesh_inertia, mesh_reference): (MeshInertia, Isometry3<f64>),
+) -> Result<GeomMass, ModelError> {
     let defaults = GeomMass::default();
     let mass = non_negative(props, "mass")?;
     let density = non_negative(props, "density")?.unwrap_or(defaults.density);
@@ -85,7 +89,21 @@ pub(super) fn geom_mass(props: &Props, mesh_inertia: MeshInertia) -> Result<Geom
         group,
         shell,
         mesh_inertia,
+        mesh_reference,
     })
+}
+
+/// A `<mesh>`'s `refpos` and `refquat` (deprecated in MuJoCo, still honoured).
+pub(super) fn mesh_reference(props: &Props) -> Result<Isometry3<f64>, ModelError> {
+    let pos = Vector3::from(props.array::<3>("refpos")?.unwrap_or_default());
+    let [w, x, y, z] = props.array::<4>("refquat")?.unwrap_or([1.0, 0.0, 0.0, 0.0]);
+    let rotation =
+        UnitQuaternion::try_new(Quaternion::new(w, x, y, z), f64::EPSILON).ok_or_else(|| {
+            props
+                .error("refquat", "'refquat' has a zero-length quaternion")
+                .with_hint("write a non-zero quaternion, e.g. refquat=\"1 0 0 0\"")
+        })?;
+    Ok(Isometry3::from_parts(Translation3::from(pos), rotation))
 }
 
 /// A `<mesh>`'s `inertia` (MuJoCo's default: `legacy`).
