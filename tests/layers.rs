@@ -22,11 +22,12 @@ const LAYERS: &[(&str, u32)] = &[
     ("model", 1),
     ("geometry", 2),
     ("kinematics", 3),
-    ("problem", 4),
-    ("scp", 5),
-    ("verify", 5),
-    ("output", 6),
-    ("cli", 7),
+    ("dynamics", 4),
+    ("problem", 5),
+    ("scp", 6),
+    ("verify", 6),
+    ("output", 7),
+    ("cli", 8),
 ];
 
 fn layer(module: &str) -> Option<u32> {

@@ -7,12 +7,14 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Matrix3, Point3, Unit, Vector3};
 
 use crate::model::{
-    Body, Geom, GeomShape, Inertial, Joint, JointKind, ModelError, ModelFormat, RobotModel, Site,
+    Body, Geom, GeomShape, Inertial, Joint, JointKind, MeshInertia, ModelError, ModelFormat,
+    RobotModel, Site,
 };
 
 use super::compiler::Compiler;
 use super::defaults::{ACTUATORS, Defaults, Kind};
 use super::keyframes::keyframes;
+use super::mass;
 use super::orient;
 use super::props::{ORIENTATION_ATTRS, Props};
 use super::reader::Element;
@@ -66,10 +68,11 @@ fn world(root: &Element) -> Body {
     }
 }
 
-/// A mesh asset: its file (resolved) and scale.
+/// A mesh asset: its file (resolved), scale, and how its inertia is computed and in which frame.
 struct MeshAsset {
     file: Option<PathBuf>,
     scale: Vector3<f64>,
+    inertia: (MeshInertia, Isometry3<f64>),
 }
 
 /// `<asset><mesh>` by name; a mesh without a name is called by its file's stem.
@@ -97,6 +100,7 @@ fn meshes(
         let asset = MeshAsset {
             file: file.map(|f| compiler.meshdir.join(f)),
             scale: Vector3::from(props.array::<3>("scale")?.unwrap_or([1.0; 3])),
+            inertia: (mass::mesh_inertia(&props)?, mass::mesh_reference(&props)?),
         };
         if meshes.insert(name.clone(), asset).is_some() {
             return Err(element
@@ -381,11 +385,16 @@ impl Builder {
         };
         let contype = props.int("contype")?.unwrap_or(1);
         let conaffinity = props.int("conaffinity")?.unwrap_or(1);
+        let mesh_inertia = props
+            .str("mesh")
+            .and_then(|m| self.meshes.get(m))
+            .map_or((MeshInertia::Legacy, Isometry3::identity()), |m| m.inertia);
         Ok(Some(Geom {
             name: props.str("name").map(str::to_string),
             shape,
             frame: frame * pose,
             collision: !(contype == 0 && conaffinity == 0),
+            mass: mass::geom_mass(&props, mesh_inertia)?,
             line: Some(element.pos.line),
         }))
     }
@@ -505,8 +514,9 @@ fn joint_axis(props: &Props) -> Result<Unit<Vector3<f64>>, ModelError> {
 fn primitive(props: &Props, kind: &str, half_length: Option<f64>) -> Result<GeomShape, ModelError> {
     let needed = match (kind, half_length) {
         ("plane", _) => return Ok(GeomShape::Plane),
-        ("sphere", _) | ("capsule" | "cylinder", Some(_)) => 1,
-        ("capsule" | "cylinder", None) | ("box" | "ellipsoid", Some(_)) => 2,
+        // With `fromto`, MuJoCo reads a box's or ellipsoid's half width from size[0] alone.
+        ("sphere", _) | (_, Some(_)) => 1,
+        ("capsule" | "cylinder", None) => 2,
         _ => 3,
     };
     let Some(size) = props.at_least("size", needed)? else {
@@ -538,12 +548,21 @@ fn primitive(props: &Props, kind: &str, half_length: Option<f64>) -> Result<Geom
             half_length: length(1),
         },
         "box" => GeomShape::Box {
-            half_extents: Vector3::new(size[0], size[1], length(2)),
+            half_extents: cross_section(&size, half_length),
         },
         _ => GeomShape::Ellipsoid {
-            radii: Vector3::new(size[0], size[1], length(2)),
+            radii: cross_section(&size, half_length),
         },
     })
+}
+
+/// A box's or ellipsoid's half sizes: from `size`, or with `fromto` size[0] twice and the
+/// segment's half length (MuJoCo's rule).
+fn cross_section(size: &[f64], half_length: Option<f64>) -> Vector3<f64> {
+    match half_length {
+        Some(h) => Vector3::new(size[0], size[0], h),
+        None => Vector3::new(size[0], size[1], size[2]),
+    }
 }
 
 fn max_abs([lo, hi]: [f64; 2]) -> f64 {

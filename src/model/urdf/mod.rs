@@ -17,7 +17,8 @@ use urdf_rs::JointType;
 
 use self::xml::RawJoint;
 use super::{
-    Body, Geom, GeomShape, Inertial, Joint, JointKind, ModelError, ModelFormat, RobotModel, mesh,
+    Body, Geom, GeomMass, GeomShape, Inertial, Joint, JointKind, ModelError, ModelFormat,
+    RobotModel, mesh,
 };
 
 /// Parses the URDF document `text`, read from `path`.
@@ -208,6 +209,7 @@ fn geoms(path: &Path, link: &urdf_rs::Link, raw: &xml::RawLink) -> Vec<Geom> {
         shape: shape(&v.geometry),
         frame: isometry(&v.origin),
         collision: false,
+        mass: GeomMass::default(),
         line: line(&raw.visuals, i),
     });
     let collisions = link.collision.iter().enumerate().map(|(i, c)| Geom {
@@ -215,6 +217,7 @@ fn geoms(path: &Path, link: &urdf_rs::Link, raw: &xml::RawLink) -> Vec<Geom> {
         shape: shape(&c.geometry),
         frame: isometry(&c.origin),
         collision: true,
+        mass: GeomMass::default(),
         line: line(&raw.collisions, i),
     });
     visuals.chain(collisions).collect()
