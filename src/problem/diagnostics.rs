@@ -9,6 +9,7 @@ use toml::de::{DeTable, DeValue};
 
 use super::error::ProblemError;
 use super::key_path::{KeyPath, Segment};
+use super::settings::FORMER_NAMES;
 use crate::diagnostic::Diagnostic;
 
 /// What is wrong at `key` of the file at `path` whose text is `text`, positioned at the key's
@@ -151,7 +152,13 @@ pub fn toml_error(
     let message = if let Some(rest) = raw.strip_prefix("unknown field `") {
         // serde: "unknown field `x`, expected one of `a`, `b`" / "expected `a`" / "there are no fields"
         let (field, tail) = rest.split_once('`').unwrap_or((rest, ""));
-        let valid: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
+        // Former names are still read, but the hint names the current ones only.
+        let valid: Vec<&str> = tail
+            .split('`')
+            .skip(1)
+            .step_by(2)
+            .filter(|k| !FORMER_NAMES.contains(k))
+            .collect();
         unknown_key = true;
         let named = |k: &str| k == field || k.ends_with(&format!(".{field}"));
         if key.as_deref().is_none_or(|k| !named(k)) {

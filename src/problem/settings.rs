@@ -92,15 +92,23 @@ settings! {
         /// size of the subproblem, not its solution. Rows the last step, taken again, would
         /// bring within the threshold are carried too.
         pub screen_threshold: f64 = 0.05,
-        /// Clarabel iteration limit per subproblem.
-        pub clarabel_max_iterations: u32 = 100,
-        /// Clarabel's duality-gap (absolute and relative) and feasibility tolerance per
-        /// subproblem: two orders below what the SCP loop's own tests can see (its steps are
-        /// judged on the nonlinear problem), with fewer interior-point iterations than
-        /// Clarabel's own 1e-8 at the same SCP iterations.
-        pub clarabel_tolerance: f64 = 1e-5,
+        /// Iteration limit of the conic solver per subproblem (`clarabel_max_iterations`
+        /// in 0.1, still accepted).
+        #[serde(alias = "clarabel_max_iterations")]
+        pub conic_max_iterations: u32 = 100,
+        /// The conic solver's duality-gap (absolute and relative) and feasibility tolerance
+        /// per subproblem: two orders below what the SCP loop's own tests can see (its steps
+        /// are judged on the nonlinear problem), with fewer interior-point iterations than an
+        /// interior-point solver's usual 1e-8 at the same SCP iterations
+        /// (`clarabel_tolerance` in 0.1, still accepted).
+        #[serde(alias = "clarabel_tolerance")]
+        pub conic_tolerance: f64 = 1e-5,
     }
 }
+
+/// Former names of settings, still accepted (serde aliases above) but no longer advertised: the
+/// "valid keys" of an error message leave them out.
+pub(crate) const FORMER_NAMES: &[&str] = &["clarabel_max_iterations", "clarabel_tolerance"];
 
 /// A setting outside its range: the key (as written in `[scp]`), what is wrong, and the fix.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -133,11 +141,7 @@ impl ScpSettings {
             ("tol_defect", self.tol_defect, d.tol_defect),
             ("tol_constraint", self.tol_constraint, d.tol_constraint),
             ("ctcs_epsilon", self.ctcs_epsilon, d.ctcs_epsilon),
-            (
-                "clarabel_tolerance",
-                self.clarabel_tolerance,
-                d.clarabel_tolerance,
-            ),
+            ("conic_tolerance", self.conic_tolerance, d.conic_tolerance),
         ];
         for (key, value, default) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -274,6 +278,26 @@ mod tests {
         assert_eq!(s.rho, [0.0, 0.2, 0.8]);
         assert_eq!(s.max_iterations, ScpSettings::default().max_iterations);
         assert!(toml::from_str::<ScpSettings>("lam_vcc = 1").is_err());
+    }
+
+    #[test]
+    fn the_clarabel_names_of_0_1_still_set_the_conic_solver() {
+        let old: ScpSettings =
+            toml::from_str("clarabel_max_iterations = 40\nclarabel_tolerance = 1e-7")
+                .expect("the old names are aliases");
+        assert_eq!((old.conic_max_iterations, old.conic_tolerance), (40, 1e-7));
+        let both =
+            toml::from_str::<ScpSettings>("conic_tolerance = 1e-7\nclarabel_tolerance = 1e-6");
+        assert!(
+            both.is_err_and(|e| e.to_string().contains("duplicate field")),
+            "one setting, two names"
+        );
+        let written = toml::to_string(&ScpSettings::default()).expect("serialisable");
+        assert!(written.contains("conic_tolerance") && !written.contains("clarabel"));
+        for former in FORMER_NAMES {
+            let table = format!("{former} = 1");
+            assert!(toml::from_str::<ScpSettings>(&table).is_ok(), "{former}");
+        }
     }
 
     #[test]

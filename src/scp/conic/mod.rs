@@ -86,8 +86,8 @@ pub struct ConicSettings {
 impl ConicSettings {
     pub fn from_scp(settings: &ScpSettings) -> Self {
         ConicSettings {
-            max_iterations: settings.clarabel_max_iterations,
-            tolerance: settings.clarabel_tolerance,
+            max_iterations: settings.conic_max_iterations,
+            tolerance: settings.conic_tolerance,
         }
     }
 }

@@ -343,7 +343,7 @@ mod tests {
         // differences a wrongly screened row makes.
         let settings = ScpSettings {
             screen_threshold: threshold,
-            clarabel_tolerance: 1e-8,
+            conic_tolerance: 1e-8,
             ..settings.clone()
         };
         let disc = Discretizer::new(problem, &settings);
