@@ -246,9 +246,24 @@ fn check_mcap(run: &Path, bytes: &[u8]) {
         format!("{:016x}", trajopt::output::fnv1a64(&file))
     );
     assert_eq!(m["status"], "converged");
+    // The settings as serialised: every key of [scp] with its value, and the whole table.
     assert_eq!(m["scp.max_iterations"], "200");
-    assert_eq!(m["scp.rho"], "[0.0, 0.1, 0.9]");
-    assert!(m["scp_settings"].starts_with("ScpSettings {"));
+    assert_eq!(m["scp.rho"], "[0.0,0.1,0.9]");
+    assert_eq!(m["scp.conic_tolerance"].parse::<f64>().unwrap(), 1e-5);
+    let settings: serde_json::Value = serde_json::from_str(&m["scp_settings"]).unwrap();
+    let table = settings.as_object().unwrap();
+    assert_eq!(table["lam_vc"], 100.0);
+    for key in table.keys() {
+        assert_eq!(
+            m[&format!("scp.{key}")],
+            table[key].to_string(),
+            "scp.{key}"
+        );
+    }
+    assert_eq!(
+        m.keys().filter(|k| k.starts_with("scp.")).count(),
+        table.len()
+    );
 }
 
 fn check_plots(run: &Path) {

@@ -3,42 +3,29 @@
 use std::collections::BTreeMap;
 
 use crate::output::Report;
+use crate::problem::ScpSettings;
 
-/// The `Debug` form `Name { a: 1, b: [2, 3] }` as (`a`, `1`), (`b`, `[2, 3]`); empty if the
-/// text does not have that shape.
-fn debug_fields(text: &str) -> Vec<(String, String)> {
-    let Some(inner) = text
-        .split_once(" { ")
-        .and_then(|(_, rest)| rest.strip_suffix(" }"))
-    else {
+/// The solver settings as serialised (serde, the names of `[scp]`): one `scp.<key>` entry per
+/// setting with its value as JSON, which reads as TOML too (`key = value` under `[scp]` sets it
+/// back), and `scp_settings`, the whole table as one JSON object in the order of the struct.
+/// Empty if the settings do not serialise (they always do: numbers, booleans, arrays of them).
+fn settings_entries(settings: &ScpSettings) -> Vec<(String, String)> {
+    let (Ok(table), Ok(serde_json::Value::Object(fields))) = (
+        serde_json::to_string(settings),
+        serde_json::to_value(settings),
+    ) else {
         return vec![];
     };
-    let mut fields = Vec::new();
-    let mut depth = 0i32;
-    let mut start = 0;
-    let mut push = |part: &str| {
-        if let Some((k, v)) = part.split_once(": ") {
-            fields.push((k.trim().to_string(), v.trim().to_string()));
-        }
-    };
-    for (i, ch) in inner.char_indices() {
-        match ch {
-            '[' | '(' | '{' => depth += 1,
-            ']' | ')' | '}' => depth -= 1,
-            ',' if depth == 0 => {
-                push(&inner[start..i]);
-                start = i + 1;
-            }
-            _ => {}
-        }
-    }
-    push(&inner[start..]);
-    fields
+    let mut entries: Vec<(String, String)> = fields
+        .iter()
+        .map(|(key, value)| (format!("scp.{key}"), value.to_string()))
+        .collect();
+    entries.push(("scp_settings".into(), table));
+    entries
 }
 
 /// The `trajopt` metadata record.
 pub(super) fn metadata(report: &Report) -> BTreeMap<String, String> {
-    let settings = format!("{:?}", report.settings);
     let mut m = BTreeMap::new();
     m.insert(
         "trajopt_version".into(),
@@ -63,26 +50,43 @@ pub(super) fn metadata(report: &Report) -> BTreeMap<String, String> {
         "final_time".into(),
         format!("{}", report.verification.final_time),
     );
-    for (k, v) in debug_fields(&settings) {
-        m.insert(format!("scp.{k}"), v);
-    }
-    m.insert("scp_settings".into(), settings);
+    m.extend(settings_entries(report.settings));
     m
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scp::ScpSettings;
 
     #[test]
-    fn settings_debug_splits_into_fields() {
-        let fields = debug_fields(&format!("{:?}", ScpSettings::default()));
-        let get = |k: &str| fields.iter().find(|(n, _)| n == k).map(|(_, v)| v.as_str());
-        assert_eq!(get("max_iterations"), Some("200"));
-        assert_eq!(get("trust_weight_bounds"), Some("[0.001, 1000000.0]"));
-        assert_eq!(get("second_order_correction"), Some("true"));
-        assert_eq!(fields.len(), 21);
-        assert!(debug_fields("not a struct").is_empty());
+    fn every_setting_is_an_entry_that_reads_back_as_toml() {
+        let settings = ScpSettings {
+            conic_tolerance: 1e-7,
+            rho: [0.0, 0.2, 0.8],
+            ..ScpSettings::default()
+        };
+        let entries = settings_entries(&settings);
+        let get = |k: &str| {
+            let found = entries.iter().find(|(n, _)| n == k);
+            found.map(|(_, v)| v.as_str())
+        };
+        assert_eq!(get("scp.max_iterations"), Some("200"));
+        assert_eq!(get("scp.rho"), Some("[0.0,0.2,0.8]"));
+        assert_eq!(get("scp.conic_tolerance"), Some("1e-7"));
+        assert_eq!(get("scp.second_order_correction"), Some("true"));
+        // One entry per setting, and `key = value` lines make the same settings again.
+        let table = toml::Table::try_from(&settings).expect("serialisable");
+        assert_eq!(entries.len(), table.len() + 1);
+        let lines: Vec<String> = entries
+            .iter()
+            .filter_map(|(k, v)| Some(format!("{} = {v}", k.strip_prefix("scp.")?)))
+            .collect();
+        let back: ScpSettings = toml::from_str(&lines.join("\n")).expect("valid TOML");
+        assert_eq!(back, settings);
+        // The whole table as JSON, in the order of the struct.
+        let json = get("scp_settings").expect("the table");
+        assert!(json.starts_with("{\"max_iterations\":200,"), "{json}");
+        let back: ScpSettings = serde_json::from_str(json).expect("valid JSON");
+        assert_eq!(back, settings);
     }
 }

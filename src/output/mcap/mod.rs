@@ -28,8 +28,9 @@
 //! File metadata record `trajopt`: `trajopt_version`, `problem`, `problem_file`,
 //! `problem_file_fnv1a64` (16 hex digits of [`super::fnv1a64`] of the file's bytes), `overrides`
 //! (the `--set` overrides, space-separated),
-//! `robot_model`, `status`, `final_time`, `scp_settings` (the settings' `Debug` form) and one
-//! `scp.<field>` entry per setting.
+//! `robot_model`, `status`, `final_time`, `scp_settings` (the `[scp]` settings of the run as one
+//! JSON object, every key given) and one `scp.<key>` entry per setting, its value as JSON (which
+//! is also how TOML writes it: `scp.rho` is `[0.0,0.1,0.9]`).
 
 mod convert;
 mod metadata;
