@@ -27,6 +27,7 @@ pub mod kinematics;
 pub mod model;
 pub mod output;
 pub mod parallel;
+pub mod planning;
 pub mod problem;
 pub mod scp;
 #[cfg(test)]
