@@ -102,6 +102,27 @@ impl Clearance {
             && self.window >= s.angle_clearance
     }
 
+    /// The constraints whose slack misses its bound, as `kind slack` phrases.
+    pub fn shortfalls(&self, s: &CheckSettings) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut add = |name: &str, slack: f64, bound: f64, unit: &str| {
+            if short(slack, bound) {
+                out.push(format!("{name} {slack:.4} {unit}"));
+            }
+        };
+        add("joint limits", self.limits, 0.0, "rad");
+        add("obstacle clearance", self.obstacle, s.clearance, "m");
+        add("self-collision gap", self.self_gap, s.clearance, "m");
+        add("floor height", self.floor, s.clearance, "m");
+        add(
+            "orientation-window slack",
+            self.window,
+            s.angle_clearance,
+            "rad",
+        );
+        out
+    }
+
     /// The lesser slack of each kind of two clearances.
     pub fn min(&self, other: &Clearance) -> Clearance {
         let nearest = if other.obstacle < self.obstacle {
@@ -163,6 +184,21 @@ impl<'a> Checker<'a> {
                 .map(|(k, _)| k)
                 .collect();
         }
+        checker
+    }
+
+    /// A checker of every constraint of `problem` with the orientation windows of the given
+    /// indices.
+    pub fn with_windows(
+        problem: &'a Problem,
+        windows: Vec<usize>,
+        settings: CheckSettings,
+    ) -> Self {
+        let mut checker = Checker::new(problem, settings);
+        checker.windows = windows
+            .into_iter()
+            .filter(|&k| k < problem.orientation_windows.len())
+            .collect();
         checker
     }
 

@@ -12,16 +12,19 @@
 
 mod checker;
 mod density;
+pub mod project;
 pub mod rng;
 mod rrt;
 mod shortcut;
 pub mod timing;
+mod turns;
 
 pub use checker::{CheckSettings, Checker, Clearance, window_angle};
 pub use density::{MAX_INTERVALS, MotionBound};
 pub use rng::Rng;
 pub use rrt::{RrtReport, RrtSettings, rrt_connect};
 pub use shortcut::{path_length, shortcut};
+pub use turns::{centered, equivalents};
 
 use crate::problem::Problem;
 
@@ -84,8 +87,14 @@ pub enum PlanError {
     InvalidStart(Clearance),
     /// The goal configuration itself violates a constraint.
     InvalidGoal(Clearance),
-    /// RRT-Connect used its whole sample budget.
-    NotFound { samples: usize, nodes: usize },
+    /// RRT-Connect used its whole sample budget; `straight` holds the least slacks along the
+    /// straight segment (what blocks it).
+    NotFound {
+        samples: usize,
+        nodes: usize,
+        straight: Option<Clearance>,
+        settings: CheckSettings,
+    },
 }
 
 impl std::fmt::Display for PlanError {
@@ -99,10 +108,25 @@ impl std::fmt::Display for PlanError {
         match self {
             PlanError::InvalidStart(c) => write!(f, "the start is not valid ({})", slack(c)),
             PlanError::InvalidGoal(c) => write!(f, "the goal is not valid ({})", slack(c)),
-            PlanError::NotFound { samples, nodes } => write!(
-                f,
-                "RRT-Connect found no path in {samples} samples ({nodes} tree nodes)"
-            ),
+            PlanError::NotFound {
+                samples,
+                nodes,
+                straight,
+                settings,
+            } => {
+                write!(
+                    f,
+                    "RRT-Connect found no path in {samples} samples ({nodes} tree nodes)"
+                )?;
+                if let Some(c) = straight {
+                    write!(
+                        f,
+                        "; the straight path misses: {}",
+                        c.shortfalls(settings).join(", ")
+                    )?;
+                }
+                Ok(())
+            }
         }
     }
 }
@@ -152,6 +176,8 @@ pub fn connect_with(
         return Err(PlanError::NotFound {
             samples: report.samples,
             nodes: report.nodes,
+            straight: checker.segment_clearance(start, goal),
+            settings: s,
         });
     };
     let path = shortcut(checker, path, settings.shortcut_attempts, &mut rng);

@@ -3,11 +3,15 @@
 //! greedily connects to the new node. Every edge is a straight joint segment checked by
 //! [`Checker::segment_valid`], so the path found is valid as a whole.
 //!
+//! Under orientation windows, samples and extension steps are projected into the windows
+//! ([`super::project`]) before they are checked, as in CBiRRT.
+//!
 //! Deterministic: the samples come from [`Rng`] seeded by the caller, nearest neighbours are
 //! found by a linear scan that breaks ties by insertion order, and the budget is a count of
 //! samples, never a clock.
 
 use super::checker::Checker;
+use super::project;
 use super::rng::Rng;
 
 /// Settings of [`rrt_connect`].
@@ -15,6 +19,8 @@ use super::rng::Rng;
 pub struct RrtSettings {
     /// Largest joint-space step of one extension (Euclidean norm, rad or m). Default 0.3.
     pub extend: f64,
+    /// The same under orientation windows, whose projections need short steps. Default 0.1.
+    pub extend_constrained: f64,
     /// Samples drawn before giving up. Default 3000.
     pub max_samples: usize,
 }
@@ -23,6 +29,7 @@ impl Default for RrtSettings {
     fn default() -> Self {
         RrtSettings {
             extend: 0.3,
+            extend_constrained: 0.1,
             max_samples: 3000,
         }
     }
@@ -85,12 +92,19 @@ fn distance2(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
 }
 
-/// One step of at most `extend` from the tree's nearest node towards `target`.
+/// Slack below a window's max angle that projections aim at (rad): room for the turn between
+/// two projected configurations beyond the checker's own slack.
+fn aim(checker: &Checker) -> f64 {
+    2.0 * checker.settings().angle_clearance
+}
+
+/// One step of at most `extend` from the tree's nearest node towards `target` (projected into
+/// the windows when there are any).
 fn extend(tree: &mut Tree, target: &[f64], checker: &mut Checker, step: f64) -> Step {
     let near = tree.nearest(target);
     let from = tree.q[near].clone();
     let d = distance2(&from, target).sqrt();
-    let (to, reached) = if d <= step {
+    let (mut to, mut reached) = if d <= step {
         (target.to_vec(), true)
     } else {
         let t = step / d;
@@ -102,6 +116,20 @@ fn extend(tree: &mut Tree, target: &[f64], checker: &mut Checker, step: f64) -> 
             false,
         )
     };
+    if !checker.windows().is_empty() {
+        match project::into_windows(checker, &to, aim(checker)) {
+            Some(p) => {
+                reached &= p == to;
+                to = p;
+            }
+            None => return Step::Trapped,
+        }
+        // A projection that undoes most of the step makes too little progress (and would let
+        // a connection creep on forever).
+        if !reached && distance2(&to, target).sqrt() > d - 0.25 * step {
+            return Step::Trapped;
+        }
+    }
     if !checker.segment_valid(&from, &to) {
         return Step::Trapped;
     }
@@ -140,15 +168,29 @@ pub fn rrt_connect(
     // `a` is the tree grown from `start` when this is false.
     let mut swapped = false;
     let mut sample = vec![0.0; start.len()];
+    let constrained = !checker.windows().is_empty();
+    let step = if constrained {
+        settings.extend_constrained
+    } else {
+        settings.extend
+    };
     for samples in 1..=settings.max_samples {
         for (j, v) in sample.iter_mut().enumerate() {
             *v = rng.range(lo[j], hi[j]);
         }
-        if let Step::Reached(new) | Step::Advanced(new) =
-            extend(&mut a, &sample, checker, settings.extend)
-        {
+        if constrained {
+            match project::into_windows(checker, &sample, aim(checker)) {
+                Some(p) => sample = p,
+                None => {
+                    std::mem::swap(&mut a, &mut b);
+                    swapped = !swapped;
+                    continue;
+                }
+            }
+        }
+        if let Step::Reached(new) | Step::Advanced(new) = extend(&mut a, &sample, checker, step) {
             let target = a.q[new].clone();
-            if let Step::Reached(joint) = connect(&mut b, &target, checker, settings.extend) {
+            if let Step::Reached(joint) = connect(&mut b, &target, checker, step) {
                 let (from_start, from_goal) = if swapped {
                     (b.branch(joint), a.branch(new))
                 } else {
