@@ -30,6 +30,7 @@ pub mod parallel;
 pub mod planning;
 pub mod problem;
 pub mod scp;
+pub mod tasks;
 #[cfg(test)]
 pub(crate) mod testing;
 pub mod verify;

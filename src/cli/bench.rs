@@ -1,4 +1,6 @@
 //! `trajopt bench PROBLEM [--runs N] [--nodes-per-segment 2,4,8,16]`: how fast `solve` is.
+//! With `--tasks N`, the benchmark of random tasks generated from PROBLEM instead
+//! (`bench_tasks.rs`).
 //!
 //! Two measurements: the whole `trajopt solve PROBLEM` process, run N times as a child process
 //! (median, min, max wall time), and in-process solves for each grid density, with the median
@@ -23,9 +25,15 @@ pub struct Args {
     /// Grid densities (nodes per segment between waypoints) for the per-iteration breakdown.
     #[arg(long, value_delimiter = ',', default_value = "2,4,8,16")]
     nodes_per_segment: Vec<usize>,
+    /// Random tasks from PROBLEM instead (--tasks N): bench_tasks.rs.
+    #[command(flatten)]
+    tasks: super::bench_tasks::TaskArgs,
 }
 
 pub fn run(args: &Args) -> Result<Outcome, String> {
+    if let Some(n) = args.tasks.tasks {
+        return super::bench_tasks::run(&args.problem, n, &args.tasks);
+    }
     let (problem, settings) = problem::load(&args.problem).map_err(|e| e.to_string())?;
     let exe =
         std::env::current_exe().map_err(|e| format!("cannot find the trajopt executable: {e}"))?;

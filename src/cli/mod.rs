@@ -1,6 +1,7 @@
 //! Command-line interface: argument definitions and dispatch, one file per subcommand.
 
 mod bench;
+mod bench_tasks;
 mod check;
 mod fk;
 mod json;
@@ -28,7 +29,8 @@ enum Command {
     Solve(solve::Args),
     /// Solve a grid of variants of one problem (a Cartesian product of --set overrides).
     Sweep(sweep::Args),
-    /// Time `solve`: whole-process runs and a per-iteration breakdown by grid density.
+    /// Time `solve`: whole-process runs and a per-iteration breakdown by grid density; with
+    /// --tasks N, success rates and times on N random certified tasks made from the problem.
     Bench(bench::Args),
 }
 
