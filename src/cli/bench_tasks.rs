@@ -86,7 +86,13 @@ pub fn run(base_path: &Path, n: usize, args: &TaskArgs) -> Result<Outcome, Strin
     let clock = Instant::now();
     let indices: Vec<usize> = (0..n).collect();
     let generated = parallel::map(&indices, jobs, |&i| {
-        tasks::generate(&base, args.seed, i, &dir)
+        tasks::generate(&base, args.seed, i, &dir).map_err(|e| {
+            format!(
+                "{}: task {i} of seed {}: {e}",
+                base_path.display(),
+                args.seed
+            )
+        })
     });
     let tasks: Vec<Task> = generated.into_iter().collect::<Result<_, _>>()?;
     for t in &tasks {

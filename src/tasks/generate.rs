@@ -289,25 +289,39 @@ fn windowed_end(
     last.ok_or_else(no_configuration)
 }
 
-/// Whether every capsule that moves keeps its whole body above the floor (none without one).
-/// The problem constrains only the end-effector; this keeps waypoints physically sensible.
+/// Whether a keypoint moves with no joint (the base, the first joint's anchor, a point of a
+/// link before the first joint).
+fn fixed(k: &Keypoint) -> bool {
+    matches!(
+        k,
+        Keypoint::Base | Keypoint::Joint(0) | Keypoint::Link { n_joints: 0, .. }
+    )
+}
+
+/// Whether every capsule keeps its whole body above the floor, or (a capsule that reaches below
+/// it at the problem's IK seed, such as a base link standing on it) no lower than there. Without
+/// a floor, always. The problem constrains only the end-effector; this keeps waypoints
+/// physically sensible.
 pub fn links_above_floor(p: &Problem, q: &[f64]) -> bool {
     let Some(floor) = p.floor else {
         return true;
     };
-    let frames = Frames::new(&p.chain, q);
-    p.capsules.iter().all(|c| {
-        let fixed = |k: &Keypoint| matches!(k, Keypoint::Base | Keypoint::Joint(0));
-        if fixed(&c.from) && fixed(&c.to) {
-            return true;
-        }
-        let low = c
-            .from
-            .position(&p.chain, &frames)
-            .z
-            .min(c.to.position(&p.chain, &frames).z);
-        low - c.radius >= floor
-    })
+    let lowest = |q: &[f64]| -> Vec<f64> {
+        let frames = Frames::new(&p.chain, q);
+        p.capsules
+            .iter()
+            .map(|c| {
+                let a = c.from.position(&p.chain, &frames).z;
+                let b = c.to.position(&p.chain, &frames).z;
+                a.min(b) - c.radius
+            })
+            .collect()
+    };
+    let at_seed = lowest(&p.ik_seed);
+    lowest(q)
+        .iter()
+        .zip(&at_seed)
+        .all(|(low, seed)| *low >= floor.min(seed - 1e-9))
 }
 
 /// A sphere near the straight joint path of a random segment: at a random point of a random
@@ -317,11 +331,7 @@ pub fn links_above_floor(p: &Problem, q: &[f64]) -> bool {
 /// above the floor. `None` after [`MAX_SPHERE_DRAWS`] draws.
 fn sphere(p: &Problem, configs: &[Vec<f64>], rng: &mut Rng) -> Option<Sphere> {
     let moving: Vec<usize> = (0..p.capsules.len())
-        .filter(|&i| {
-            let c = &p.capsules[i];
-            !matches!(c.from, Keypoint::Base | Keypoint::Joint(0))
-                || !matches!(c.to, Keypoint::Base | Keypoint::Joint(0))
-        })
+        .filter(|&i| !(fixed(&p.capsules[i].from) && fixed(&p.capsules[i].to)))
         .collect();
     if moving.is_empty() || configs.len() < 2 {
         return None;
