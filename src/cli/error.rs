@@ -6,6 +6,7 @@ use std::path::Path;
 use trajopt::diagnostic::Diagnostic;
 use trajopt::model::ModelError;
 use trajopt::problem::ProblemError;
+use trajopt::tasks::TaskError;
 
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
@@ -15,6 +16,13 @@ pub enum CliError {
     /// A problem file, or a `--set` on it.
     #[error(transparent)]
     Problem(#[from] ProblemError),
+    /// A benchmark task that cannot be made from its base problem (`bench --tasks`).
+    #[error("{context}: {source}")]
+    Task {
+        context: String,
+        #[source]
+        source: Box<TaskError>,
+    },
     /// Another file named on the command line (e.g. `--q-file`), or a line of it.
     #[error("{0}")]
     Input(Diagnostic),
