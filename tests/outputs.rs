@@ -256,36 +256,35 @@ fn check_plots(run: &Path) {
     let conv = read("convergence.svg");
     for label in [
         "iteration",
-        "final time (s)",
+        "final time t_f (s)",
         "virtual control",
+        "virtual buffers",
         "trust step",
-        "1e0",
+        "scp.tol_constraint",
+        "stationary below scp.tol_reduction",
     ] {
         assert!(conv.contains(label), "convergence.svg: {label}");
     }
-    assert!(polylines(&conv) >= 3, "one line per series");
+    assert!(polylines(&conv) >= 4, "one line per series");
 
     let joints = read("joints.svg");
-    for label in [
-        "time (s)",
-        "joint positions",
-        "joint velocities",
-        "joint torques",
-    ] {
-        assert!(joints.contains(label), "joints.svg: {label}");
-    }
+    assert!(joints.contains("time (s)"), "joints.svg");
+    assert!(
+        joints.contains("torque of the problem dynamics model"),
+        "joints.svg"
+    );
     for j in 1..=7 {
-        assert_eq!(
-            // plotters writes a text element's content on a line of its own.
-            joints
-                .matches(&format!("\nfr3v2_joint{j}\n</text>"))
-                .count(),
-            3,
-            "joint {j} in every panel's legend"
-        );
+        for what in ["position q (rad)", "velocity q̇ (rad/s)", "torque τ (N·m)"] {
+            let caption = format!("fr3v2_joint{j} — {what}");
+            assert!(joints.contains(&caption), "joints.svg: {caption}");
+        }
     }
-    // 7 joints × 3 panels, plus legend samples.
+    // 7 joints × 3 panels.
     assert!(polylines(&joints) >= 21, "{}", polylines(&joints));
+    assert!(
+        !joints.contains("note:"),
+        "nothing left out of the reference plots"
+    );
 
     let ee = read("ee_path.svg");
     for label in [

@@ -124,7 +124,7 @@ fn renderers<'r>(report: &'r Report, extras: Extras) -> Vec<(&'static str, Rende
         let problem = report.problem;
         files.push((
             CONVERGENCE_SVG,
-            Box::new(|| Ok(plots::convergence_svg(iterations)?.into_bytes())),
+            Box::new(|| Ok(plots::convergence_svg(iterations, report.settings)?.into_bytes())),
         ));
         files.push((
             JOINTS_SVG,
