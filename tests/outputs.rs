@@ -8,6 +8,7 @@ use std::process::Command;
 
 use foxglove::Decode;
 use foxglove::messages::{FrameTransforms, JointStates, Log, SceneUpdate};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -171,22 +172,32 @@ fn check_mcap(run: &Path, bytes: &[u8]) {
             "/tf" => {
                 let tf = FrameTransforms::decode(&m.data[..]).unwrap();
                 let row = &rows[samples];
-                let ee = tf
+                // The kinematic tree: compose parent → child from world down to ee.
+                let mut world: BTreeMap<String, Isometry3<f64>> =
+                    BTreeMap::from([("world".to_string(), Isometry3::identity())]);
+                for t in &tf.transforms {
+                    let parent = *world
+                        .get(&t.parent_frame_id)
+                        .unwrap_or_else(|| panic!("{} before its parent", t.child_frame_id));
+                    let (p, r) = (t.translation.unwrap(), t.rotation.unwrap());
+                    let pose = Isometry3::from_parts(
+                        Translation3::new(p.x, p.y, p.z),
+                        UnitQuaternion::from_quaternion(Quaternion::new(r.w, r.x, r.y, r.z)),
+                    );
+                    world.insert(t.child_frame_id.clone(), parent * pose);
+                }
+                let parents: BTreeMap<&str, &str> = tf
                     .transforms
                     .iter()
-                    .find(|t| t.child_frame_id == "ee")
-                    .expect("an ee frame");
-                assert_eq!(ee.parent_frame_id, "world");
-                let p = ee.translation.unwrap();
-                for (v, c) in [(p.x, "ee_x"), (p.y, "ee_y"), (p.z, "ee_z")] {
+                    .map(|t| (t.child_frame_id.as_str(), t.parent_frame_id.as_str()))
+                    .collect();
+                assert_eq!(parents["fr3v2_link1"], "fr3v2_link0");
+                assert_eq!(parents["fr3v2_link8"], "fr3v2_link7");
+                assert_eq!(parents["ee"], "fr3v2_link8");
+                let ee = world["ee"].translation.vector;
+                for (v, c) in [(ee.x, "ee_x"), (ee.y, "ee_y"), (ee.z, "ee_z")] {
                     assert!((v - row[col(c)]).abs() < 1e-12, "{c}: {v}");
                 }
-                assert!(
-                    tf.transforms
-                        .iter()
-                        .any(|t| t.child_frame_id == "fr3v2_link8"),
-                    "link frames named as in the model"
-                );
             }
             "/robot" => {
                 let s = SceneUpdate::decode(&m.data[..]).unwrap();
@@ -352,4 +363,75 @@ fn no_mcap_and_no_plots_leave_them_out() {
         listing(&out.join("plots")),
         ["convergence.svg", "ee_path.svg", "joints.svg"]
     );
+}
+
+/// The link meshes of a model with mesh files: embedded (the file's bytes, its media type, no
+/// URL) by default, `file://` links with `--meshes link`, absent with `--meshes none`.
+#[test]
+fn meshes_are_embedded_linked_or_left_out() {
+    let tmp = tempfile::tempdir().unwrap();
+    let problem = repo().join("tests/problems/mesh_arm_reach.toml");
+    let models = |mode: &str| -> (u64, Vec<foxglove::messages::ModelPrimitive>) {
+        let out = tmp.path().join(mode);
+        assert_eq!(
+            solve(
+                &problem,
+                &out,
+                &["--no-plots", "--no-html", "--meshes", mode]
+            ),
+            0
+        );
+        let bytes = std::fs::read(out.join("trajectory.mcap")).unwrap();
+        let mut models = Vec::new();
+        for m in mcap::MessageStream::new(&bytes).unwrap() {
+            let m = m.unwrap();
+            if m.channel.topic == "/robot" {
+                let s = SceneUpdate::decode(&m.data[..]).unwrap();
+                for e in s.entities.iter().filter(|e| e.id.starts_with("mesh:")) {
+                    assert!(e.frame_locked);
+                    models.extend(e.models.iter().cloned());
+                }
+            }
+        }
+        (bytes.len() as u64, models)
+    };
+    let meshes = repo().join("tests/models/meshes");
+    let files = ["cube.stl", "link.obj", "wedge_binary.stl"];
+    let (embedded_size, embedded) = models("embed");
+    assert_eq!(embedded.len(), 3);
+    for (m, file) in embedded.iter().zip(files) {
+        assert_eq!(m.url, "", "{file}: no file beside the recording is needed");
+        assert_eq!(
+            &m.data[..],
+            &std::fs::read(meshes.join(file)).unwrap()[..],
+            "{file}"
+        );
+        let media = if file.ends_with(".obj") {
+            "model/obj"
+        } else {
+            "model/stl"
+        };
+        assert_eq!(m.media_type, media);
+    }
+    let (linked_size, linked) = models("link");
+    assert_eq!(linked.len(), 3);
+    for (m, file) in linked.iter().zip(files) {
+        assert!(m.data.is_empty());
+        assert!(
+            m.url.starts_with("file:///") && m.url.ends_with(file),
+            "{}",
+            m.url
+        );
+    }
+    let (bare_size, none) = models("none");
+    assert!(none.is_empty());
+    let total: u64 = files
+        .iter()
+        .map(|f| std::fs::metadata(meshes.join(f)).unwrap().len())
+        .sum();
+    assert!(
+        embedded_size + 1000 >= linked_size + total,
+        "{embedded_size} vs {linked_size}"
+    );
+    assert!(bare_size < linked_size);
 }

@@ -49,6 +49,9 @@ pub struct Args {
     /// Do not write trajectory.html.
     #[arg(long)]
     no_html: bool,
+    /// Link meshes in trajectory.mcap: embed (inside the file), link (file:// URLs) or none.
+    #[arg(long, value_name = "embed|link|none", default_value = "embed")]
+    meshes: output::Meshes,
 }
 
 impl Args {
@@ -58,6 +61,7 @@ impl Args {
             mcap: !self.no_mcap,
             plots: !self.no_plots,
             html: !self.no_html,
+            meshes: self.meshes,
         }
     }
 }

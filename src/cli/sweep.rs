@@ -36,6 +36,9 @@ pub struct Args {
     /// Do not write trajectory.html in the runs' folders.
     #[arg(long)]
     no_html: bool,
+    /// Link meshes in trajectory.mcap: embed (inside the file), link (file:// URLs) or none.
+    #[arg(long, value_name = "embed|link|none", default_value = "embed")]
+    meshes: trajopt::output::Meshes,
 }
 
 pub fn run(args: &Args) -> Result<Outcome, String> {
@@ -59,6 +62,7 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
         .collect();
     let extras = Extras {
         html: !args.no_html,
+        meshes: args.meshes,
         ..Extras::default()
     };
     Ok(run_batch_with(

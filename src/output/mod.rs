@@ -3,10 +3,11 @@
 //! [`write_run`] writes the result files of a run into one directory through
 //! [`atomic::write_rendered`], the only file writer: `trajectory.csv` (the dense rollout),
 //! `nodes.csv` (the solver's nodes), `iterations.csv` (one row per SCP iteration),
-//! `summary.json`, and unless turned off by [`Extras`] `trajectory.mcap` (for Foxglove and
-//! Rerun, see [`mod@mcap`]), `plots/*.svg` (see [`plots`]) and `trajectory.html` (a
-//! self-contained animated view, see [`html`]).
+//! `summary.json`, and unless turned off by [`Extras`] `trajectory.mcap` (for Foxglove, see
+//! [`mod@mcap`]), `plots/*.svg` (see [`plots`]) and `trajectory.html` (a self-contained animated
+//! view, see [`html`]).
 
+pub mod acceleration;
 pub mod atomic;
 pub mod csv;
 pub mod html;
@@ -15,6 +16,7 @@ pub mod plots;
 pub mod summary;
 #[cfg(test)]
 pub(crate) mod testing;
+pub mod tf;
 
 use std::io;
 use std::path::Path;
@@ -62,6 +64,35 @@ pub struct Report<'a> {
     pub meshes: &'a [LinkMesh],
 }
 
+/// How `trajectory.mcap` carries the link meshes whose files exist.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Meshes {
+    /// The files' bytes inside the recording: it shows the meshes on any machine.
+    #[default]
+    Embed,
+    /// `file://` URLs of the files: a small recording that shows them where the files are.
+    Link,
+    /// No meshes (the problem's capsules only).
+    None,
+}
+
+impl std::str::FromStr for Meshes {
+    type Err = String;
+
+    /// `embed`, `link` or `none`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "embed" => Ok(Meshes::Embed),
+            "link" => Ok(Meshes::Link),
+            "none" => Ok(Meshes::None),
+            _ => Err(format!(
+                "'{s}' is not a mesh mode: use embed (meshes inside the MCAP), link (file:// URLs) \
+                 or none"
+            )),
+        }
+    }
+}
+
 /// Which of the optional files [`render`] makes besides the CSV and JSON files.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Extras {
@@ -71,15 +102,18 @@ pub struct Extras {
     pub plots: bool,
     /// `trajectory.html`.
     pub html: bool,
+    /// The link meshes in `trajectory.mcap`.
+    pub meshes: Meshes,
 }
 
 impl Default for Extras {
-    /// Everything.
+    /// Everything; meshes embedded.
     fn default() -> Self {
         Extras {
             mcap: true,
             plots: true,
             html: true,
+            meshes: Meshes::Embed,
         }
     }
 }
@@ -118,7 +152,11 @@ fn renderers<'r>(report: &'r Report, extras: Extras) -> Vec<(&'static str, Rende
         ),
     ];
     if extras.mcap {
-        files.push((TRAJECTORY_MCAP, Box::new(|| mcap::trajectory_mcap(report))));
+        let meshes = extras.meshes;
+        files.push((
+            TRAJECTORY_MCAP,
+            Box::new(move || mcap::trajectory_mcap(report, meshes)),
+        ));
     }
     if extras.plots {
         let problem = report.problem;
@@ -184,6 +222,7 @@ mod tests {
             mcap: false,
             plots: false,
             html: false,
+            ..Extras::default()
         };
         write_run(&dir, &report, none).unwrap();
         assert_eq!(

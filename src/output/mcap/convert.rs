@@ -68,10 +68,16 @@ pub(super) fn z_onto(d: &nalgebra::Vector3<f64>) -> UnitQuaternion<f64> {
     })
 }
 
-pub(super) fn transform(ns: u64, child: &str, pose: &Isometry3<f64>) -> FrameTransform {
+/// `child`'s pose in `parent`'s frame at log time `ns`.
+pub(super) fn transform(
+    ns: u64,
+    parent: &str,
+    child: &str,
+    pose: &Isometry3<f64>,
+) -> FrameTransform {
     FrameTransform {
         timestamp: Some(timestamp(ns)),
-        parent_frame_id: WORLD_FRAME.into(),
+        parent_frame_id: parent.into(),
         child_frame_id: child.into(),
         translation: Some(vector(&pose.translation.vector)),
         rotation: Some(quaternion(&pose.rotation)),

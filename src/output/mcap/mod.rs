@@ -15,9 +15,9 @@
 //! |---|---|---|---|
 //! | `/world` | `foxglove.SceneUpdate` | once, t0 | obstacles (alpha 0.5: spheres; capsules as a cylinder and two spheres; boxes as cubes; half-spaces as a 2 m square slab on the boundary plane), waypoint markers with their tolerance spheres and labels, the EE path as a line strip, the floor as a thin cube — all in frame `world` |
 //! | `/log` | `foxglove.Log` | t0 | the final status (info when converged and verified, warning otherwise), then one error per failed check |
-//! | `/tf` | `foxglove.FrameTransforms` | every dense sample | `world` → every chain link (named as in the model) and `world` → `ee` |
-//! | `/robot` | `foxglove.SceneUpdate` | every dense sample | per problem capsule one entity `capsule:<name>` (a cylinder and two end spheres) in frame `world`, not frame-locked; and once at t0, when the model's mesh files exist, one frame-locked `mesh:<i>` model primitive per link mesh (`file://` URL) |
-//! | `/joint_states` | `foxglove.JointStates` | every dense sample | per joint: name, position, velocity, acceleration (τ / inertia), effort (τ) |
+//! | `/tf` | `foxglove.FrameTransforms` | every dense sample | the kinematic tree ([`super::tf`]): `world` → first chain link → … → last link → `ee`, each frame (named as in the model) in its parent's |
+//! | `/robot` | `foxglove.SceneUpdate` | every dense sample | per problem capsule one entity `capsule:<name>` (a cylinder and two end spheres) in frame `world`, not frame-locked; and once at t0, when the model's mesh files exist, one frame-locked `mesh:<i>` model primitive per link mesh: the file's bytes in `data` with its media type ([`Meshes::Embed`], the default: the recording is self-contained), or a `file://` URL ([`Meshes::Link`]) |
+//! | `/joint_states` | `foxglove.JointStates` | every dense sample | per joint: name, position, velocity, acceleration (the problem model's, [`super::acceleration`]), effort (τ) |
 //! | `/scp/iterations` | `scpiteration.ScpIteration` | per SCP iteration | the iterations.csv fields but the wall-clock `ms_*` timings (not reproducible) |
 //!
 //! Capsules are published in `world` at every sample rather than frame-locked to a link: a
@@ -38,16 +38,19 @@ mod scene;
 use std::io::{self, Cursor};
 use std::sync::Arc;
 
-use foxglove::messages::{
-    FrameTransform, FrameTransforms, JointState, JointStates, Log, SceneUpdate, log,
-};
+use foxglove::messages::{FrameTransforms, JointState, JointStates, Log, SceneUpdate, log};
 use foxglove::{Context, Encode, FoxgloveError, McapWriteOptions, PartialMetadata, RawChannel};
 
 use self::convert::{timestamp, transform};
 use self::scene::{mesh_scene, robot_scene, world_scene};
-use super::Report;
+use super::acceleration::accelerations;
+use super::tf::frame_tree;
+use super::{Meshes, Report};
 use crate::kinematics::Frames;
 use crate::scp::IterationRecord;
+
+/// The frames' former home, kept so older paths compile.
+pub use super::tf::{EE_FRAME, WORLD_FRAME};
 
 /// The link meshes' former home, kept so older paths compile.
 pub use crate::kinematics::{LinkMesh, link_meshes};
@@ -56,10 +59,6 @@ pub use crate::kinematics::{LinkMesh, link_meshes};
 pub const BASE_TIME_NS: u64 = 1_767_225_600 * 1_000_000_000;
 /// Log-time spacing of the SCP iterations on `/scp/iterations` (1 ms).
 pub const ITERATION_SPACING_NS: u64 = 1_000_000;
-/// The world frame every transform and world entity refers to.
-pub const WORLD_FRAME: &str = "world";
-/// The frame of the end-effector on `/tf`.
-pub const EE_FRAME: &str = "ee";
 
 /// One SCP iteration on `/scp/iterations`: the iterations.csv fields except the wall-clock
 /// timings (`ms_*`), which differ from run to run and would make the file non-reproducible.
@@ -181,14 +180,14 @@ fn log_messages(report: &Report, ns: u64) -> Vec<Log> {
 }
 
 /// Every message of the recording with its log time, in writing order.
-fn messages(report: &Report) -> Vec<(u64, Message)> {
+fn messages(report: &Report, meshes: Meshes) -> Vec<(u64, Message)> {
     let problem = report.problem;
     let chain = &problem.chain;
     let dense = report.dense;
     let t0 = log_time(0.0);
     let mut out: Vec<(u64, Message)> = vec![(t0, Message::World(world_scene(report, t0)))];
-    if !report.meshes.is_empty() {
-        out.push((t0, Message::Robot(mesh_scene(report, t0))));
+    if !report.meshes.is_empty() && meshes != Meshes::None {
+        out.push((t0, Message::Robot(mesh_scene(report, t0, meshes))));
     }
     out.extend(
         log_messages(report, t0)
@@ -199,28 +198,23 @@ fn messages(report: &Report) -> Vec<(u64, Message)> {
         let ns = log_time(t);
         let q = &dense.q[i];
         let frames = Frames::new(chain, q);
-        let mut transforms: Vec<FrameTransform> = chain
-            .links()
+        let transforms = frame_tree(chain, &frames)
             .iter()
-            .enumerate()
-            .map(|(l, link)| transform(ns, &link.name, &frames.link_pose(chain, l)))
+            .map(|e| transform(ns, e.parent, e.child, &e.pose))
             .collect();
-        transforms.push(transform(ns, EE_FRAME, &frames.ee));
         out.push((ns, Message::Tf(FrameTransforms { transforms })));
         out.push((ns, Message::Robot(robot_scene(report, &frames, ns))));
+        let acc = accelerations(problem, &dense.tau[i]);
         let joints = chain
             .joints()
             .iter()
             .enumerate()
-            .map(|(j, joint)| {
-                let tau = dense.tau[i][j];
-                JointState {
-                    name: joint.name.clone(),
-                    position: Some(q[j]),
-                    velocity: Some(dense.qd[i][j]),
-                    acceleration: Some(tau / problem.inertia[j]),
-                    effort: Some(tau),
-                }
+            .map(|(j, joint)| JointState {
+                name: joint.name.clone(),
+                position: Some(q[j]),
+                velocity: Some(dense.qd[i][j]),
+                acceleration: Some(acc[j]),
+                effort: Some(dense.tau[i][j]),
             })
             .collect();
         out.push((
@@ -261,8 +255,9 @@ fn log<T: Encode>(channel: &RawChannel, buf: &mut Vec<u8>, msg: &T, ns: u64) -> 
     Ok(())
 }
 
-/// Renders `trajectory.mcap` into memory (the atomic writer puts it on disk).
-pub fn trajectory_mcap(report: &Report) -> io::Result<Vec<u8>> {
+/// Renders `trajectory.mcap` into memory (the atomic writer puts it on disk), with the link
+/// meshes as `meshes` says.
+pub fn trajectory_mcap(report: &Report, meshes: Meshes) -> io::Result<Vec<u8>> {
     // One context per file: nothing else can log into it, and the global context stays unused.
     let ctx = Context::new();
     let writer = ctx
@@ -276,7 +271,7 @@ pub fn trajectory_mcap(report: &Report) -> io::Result<Vec<u8>> {
     let joints = channel::<JointStates>(&ctx, "/joint_states")?;
     let iterations = channel::<ScpIteration>(&ctx, "/scp/iterations")?;
     let mut buf = Vec::new();
-    for (ns, m) in messages(report) {
+    for (ns, m) in messages(report, meshes) {
         match &m {
             Message::World(s) => log(&world, &mut buf, s, ns),
             Message::Log(l) => log(&logs, &mut buf, l, ns),
@@ -315,8 +310,12 @@ mod tests {
             problem_hash: 42,
             ..run.report()
         };
-        let bytes = trajectory_mcap(&report).unwrap();
-        assert_eq!(bytes, trajectory_mcap(&report).unwrap(), "deterministic");
+        let bytes = trajectory_mcap(&report, Meshes::Embed).unwrap();
+        assert_eq!(
+            bytes,
+            trajectory_mcap(&report, Meshes::Embed).unwrap(),
+            "deterministic"
+        );
         let logs: Vec<Log> = ::mcap::MessageStream::new(&bytes)
             .unwrap()
             .map(Result::unwrap)

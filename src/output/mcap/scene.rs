@@ -10,8 +10,10 @@ use nalgebra::UnitQuaternion;
 use super::convert::{at, capsule, color, entity, pose, sphere, vector, z_onto};
 use crate::geometry::{Capsule, Cuboid, HalfSpace, Shape, Sphere};
 use crate::kinematics::Frames;
-use crate::output::Report;
+use crate::output::html::MAX_FILE_BYTES;
+use crate::output::{Meshes, Report};
 use crate::problem::Obstacle;
+use std::path::Path;
 
 /// Side of the square slab that shows a half-space (m) and its thickness.
 const HALF_SPACE_SIZE: f64 = 2.0;
@@ -167,8 +169,19 @@ pub(super) fn world_scene(report: &Report, ns: u64) -> SceneUpdate {
     }
 }
 
-/// `/robot` once at t0: the link meshes, frame-locked to their links.
-pub(super) fn mesh_scene(report: &Report, ns: u64) -> SceneUpdate {
+/// A mesh file's bytes for [`ModelPrimitive::data`], or `None` (then linked by URL) when it
+/// cannot be read or is larger than [`MAX_FILE_BYTES`].
+fn mesh_bytes(file: &Path) -> Option<Vec<u8>> {
+    let size = std::fs::metadata(file).ok()?.len();
+    if size > MAX_FILE_BYTES {
+        return None;
+    }
+    std::fs::read(file).ok()
+}
+
+/// `/robot` once at t0: the link meshes, frame-locked to their links, embedded or linked as
+/// `meshes` says (a file that cannot be read is linked).
+pub(super) fn mesh_scene(report: &Report, ns: u64, meshes: Meshes) -> SceneUpdate {
     let entities = report
         .meshes
         .iter()
@@ -187,6 +200,15 @@ pub(super) fn mesh_scene(report: &Report, ns: u64) -> SceneUpdate {
                 Some("glb") => "model/gltf-binary",
                 _ => "",
             };
+            let data = match meshes {
+                Meshes::Embed => mesh_bytes(&m.file),
+                _ => None,
+            };
+            let url = if data.is_some() {
+                String::new()
+            } else {
+                format!("file://{}", m.file.display())
+            };
             SceneEntity {
                 frame_id: m.link.clone(),
                 id: format!("mesh:{i}"),
@@ -196,9 +218,9 @@ pub(super) fn mesh_scene(report: &Report, ns: u64) -> SceneUpdate {
                     scale: Some(vector(&m.scale)),
                     color: None,
                     override_color: false,
-                    url: format!("file://{}", m.file.display()),
+                    url,
                     media_type: media_type.into(),
-                    data: Default::default(),
+                    data: data.unwrap_or_default().into(),
                 }],
                 ..entity(ns, String::new())
             }
