@@ -435,3 +435,37 @@ fn meshes_are_embedded_linked_or_left_out() {
     );
     assert!(bare_size < linked_size);
 }
+
+/// `--ros2` (or `[output] ros2 = true`) adds the ROS 2 bag and trajectory.json, whose points are
+/// trajectory.csv's rows; without either they are not written.
+#[test]
+fn ros2_files_come_with_the_flag_or_the_output_key() {
+    let tmp = tempfile::tempdir().unwrap();
+    let problem = quick_problem(tmp.path());
+    let plain = tmp.path().join("plain");
+    solve(&problem, &plain, &["--no-mcap", "--no-plots", "--no-html"]);
+    assert!(!plain.join("trajectory_ros2.mcap").exists());
+    assert!(!plain.join("trajectory.json").exists());
+    for (name, extra) in [
+        ("flag", &["--ros2"][..]),
+        ("key", &["--set", "output.ros2=true"][..]),
+    ] {
+        let out = tmp.path().join(name);
+        let mut args = vec!["--no-mcap", "--no-plots", "--no-html"];
+        args.extend(extra);
+        solve(&problem, &out, &args);
+        let bag = std::fs::read(out.join("trajectory_ros2.mcap")).unwrap();
+        let summary = mcap::Summary::read(&bag).unwrap().unwrap();
+        assert_eq!(summary.channels.len(), 3, "{name}");
+        let (header, rows) = read_csv(&out.join("trajectory.csv"));
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("trajectory.json")).unwrap())
+                .unwrap();
+        let points = json["points"].as_array().unwrap();
+        assert_eq!(points.len(), rows.len());
+        let q1 = header.iter().position(|h| h == "q_fr3v2_joint1").unwrap();
+        for (p, row) in points.iter().zip(&rows) {
+            assert_eq!(p["positions"][0].as_f64().unwrap(), row[q1]);
+        }
+    }
+}

@@ -49,6 +49,10 @@ pub struct Args {
     /// Do not write trajectory.html.
     #[arg(long)]
     no_html: bool,
+    /// Also write trajectory_ros2.mcap (a ROS 2 bag) and trajectory.json (its JointTrajectory);
+    /// the problem file's `[output] ros2 = true` asks for them too.
+    #[arg(long)]
+    ros2: bool,
     /// Link meshes in trajectory.mcap: embed (inside the file), link (file:// URLs) or none.
     #[arg(long, value_name = "embed|link|none", default_value = "embed")]
     meshes: output::Meshes,
@@ -61,6 +65,7 @@ impl Args {
             mcap: !self.no_mcap,
             plots: !self.no_plots,
             html: !self.no_html,
+            ros2: self.ros2,
             meshes: self.meshes,
         }
     }
@@ -160,6 +165,10 @@ pub fn solve_one(
 ) -> Result<Run, String> {
     let clock = Instant::now();
     let parsed = resolve::read_with_overrides(problem_file, set).map_err(|e| e.to_string())?;
+    let extras = output::Extras {
+        ros2: extras.ros2 || parsed.file.output.as_ref().and_then(|o| o.ros2) == Some(true),
+        ..extras
+    };
     // The file was just read whole; its fingerprint (before any --set) goes into the MCAP
     // metadata, the settings after the overrides.
     let problem_hash = std::fs::read(problem_file)

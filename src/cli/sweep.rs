@@ -36,6 +36,9 @@ pub struct Args {
     /// Do not write trajectory.html in the runs' folders.
     #[arg(long)]
     no_html: bool,
+    /// Also write trajectory_ros2.mcap and trajectory.json in the runs' folders.
+    #[arg(long)]
+    ros2: bool,
     /// Link meshes in trajectory.mcap: embed (inside the file), link (file:// URLs) or none.
     #[arg(long, value_name = "embed|link|none", default_value = "embed")]
     meshes: trajopt::output::Meshes,
@@ -62,6 +65,7 @@ pub fn run(args: &Args) -> Result<Outcome, String> {
         .collect();
     let extras = Extras {
         html: !args.no_html,
+        ros2: args.ros2,
         meshes: args.meshes,
         ..Extras::default()
     };

@@ -5,7 +5,10 @@
 //! `nodes.csv` (the solver's nodes), `iterations.csv` (one row per SCP iteration),
 //! `summary.json`, and unless turned off by [`Extras`] `trajectory.mcap` (for Foxglove, see
 //! [`mod@mcap`]), `plots/*.svg` (see [`plots`]) and `trajectory.html` (a self-contained animated
-//! view, see [`html`]).
+//! view, see [`html`]); when asked for ([`Extras::ros2`]), `trajectory_ros2.mcap` (a ROS 2 bag,
+//! see [`ros2`]) and `trajectory.json` (its `JointTrajectory` as JSON, see
+//! [`trajectory_json`]). Every file, column, key and channel is documented in
+//! `docs/outputs.md`.
 
 pub mod acceleration;
 pub mod atomic;
@@ -13,10 +16,12 @@ pub mod csv;
 pub mod html;
 pub mod mcap;
 pub mod plots;
+pub mod ros2;
 pub mod summary;
 #[cfg(test)]
 pub(crate) mod testing;
 pub mod tf;
+pub mod trajectory_json;
 
 use std::io;
 use std::path::Path;
@@ -35,6 +40,8 @@ pub const NODES_CSV: &str = "nodes.csv";
 pub const ITERATIONS_CSV: &str = "iterations.csv";
 pub const SUMMARY_JSON: &str = "summary.json";
 pub const TRAJECTORY_MCAP: &str = "trajectory.mcap";
+pub const TRAJECTORY_ROS2_MCAP: &str = "trajectory_ros2.mcap";
+pub const TRAJECTORY_JSON: &str = "trajectory.json";
 pub const TRAJECTORY_HTML: &str = "trajectory.html";
 pub const CONVERGENCE_SVG: &str = "plots/convergence.svg";
 pub const JOINTS_SVG: &str = "plots/joints.svg";
@@ -102,17 +109,20 @@ pub struct Extras {
     pub plots: bool,
     /// `trajectory.html`.
     pub html: bool,
+    /// `trajectory_ros2.mcap` and `trajectory.json`.
+    pub ros2: bool,
     /// The link meshes in `trajectory.mcap`.
     pub meshes: Meshes,
 }
 
 impl Default for Extras {
-    /// Everything; meshes embedded.
+    /// Every file written by default: all but the ROS 2 ones; meshes embedded.
     fn default() -> Self {
         Extras {
             mcap: true,
             plots: true,
             html: true,
+            ros2: false,
             meshes: Meshes::Embed,
         }
     }
@@ -156,6 +166,16 @@ fn renderers<'r>(report: &'r Report, extras: Extras) -> Vec<(&'static str, Rende
         files.push((
             TRAJECTORY_MCAP,
             Box::new(move || mcap::trajectory_mcap(report, meshes)),
+        ));
+    }
+    if extras.ros2 {
+        files.push((
+            TRAJECTORY_ROS2_MCAP,
+            Box::new(|| ros2::trajectory_ros2_mcap(report)),
+        ));
+        files.push((
+            TRAJECTORY_JSON,
+            Box::new(|| Ok(trajectory_json::trajectory_json(report).into_bytes())),
         ));
     }
     if extras.plots {
@@ -263,5 +283,21 @@ mod tests {
             assert!(svg.contains("<svg"), "{plot}");
         }
         assert!(!std::fs::read(dir.join(TRAJECTORY_MCAP)).unwrap().is_empty());
+
+        // The ROS 2 files only when asked for.
+        let ros2 = Extras { ros2: true, ..none };
+        let dir = tmp.path().join("ros2");
+        write_run(&dir, &report, ros2).unwrap();
+        assert_eq!(
+            listing(&dir),
+            [
+                "iterations.csv",
+                "nodes.csv",
+                "summary.json",
+                "trajectory.csv",
+                "trajectory.json",
+                "trajectory_ros2.mcap"
+            ]
+        );
     }
 }

@@ -161,6 +161,8 @@ pub struct TimeSection {
 #[serde(deny_unknown_fields)]
 pub struct OutputSection {
     pub sample_period: Option<f64>,
+    /// Also write the ROS 2 files (`trajectory_ros2.mcap`, `trajectory.json`), as `--ros2` does.
+    pub ros2: Option<bool>,
 }
 
 /// `[scp]`: every field of [`crate::scp::ScpSettings`], same names, all optional.

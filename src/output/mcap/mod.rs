@@ -255,6 +255,11 @@ fn log<T: Encode>(channel: &RawChannel, buf: &mut Vec<u8>, msg: &T, ns: u64) -> 
     Ok(())
 }
 
+/// The `trajopt` metadata record of the recordings (see the module docs).
+pub(crate) fn metadata_record(report: &Report) -> std::collections::BTreeMap<String, String> {
+    metadata::metadata(report)
+}
+
 /// Renders `trajectory.mcap` into memory (the atomic writer puts it on disk), with the link
 /// meshes as `meshes` says.
 pub fn trajectory_mcap(report: &Report, meshes: Meshes) -> io::Result<Vec<u8>> {
