@@ -6,7 +6,7 @@
 //! ```text
 //! {
 //!   "problem": name, "problem_file": path,
-//!   "robot": { "model": path, "ee": name },
+//!   "robot": { "model": path, "ee": name },   // model: lexically normalised (no `.`/`..`)
 //!   "trajopt_version": "x.y.z",
 //!   "status": code, "status_message": sentence, "converged": bool,
 //!   "verified": bool,                       // every check and waypoint passed
@@ -16,6 +16,7 @@
 //!                    "orientation_error_deg", "passed" } ],
 //!   "checks": { name: { "value", "limit", "passed" } },   // object keyed by check name
 //!   "violations": { name: worst violation ≥ 0 }          // checks, then "waypoint:<name>"
+//!                                                        // ("waypoint:<name>#<k>" when shared)
 //! }
 //! ```
 //!
@@ -23,6 +24,8 @@
 //! order the checks were made; `value`/`limit` follow the convention of [`crate::verify`]
 //! (value = worst signed excess over the bound, passed = value ≤ limit). Every non-finite number
 //! (NaN, ±∞) is written as `null`.
+
+use std::path::{Component, Path, PathBuf};
 
 use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
@@ -37,6 +40,30 @@ pub struct Timings {
     pub solve: f64,
     pub output: f64,
     pub total: f64,
+}
+
+/// `path` with its `.` segments dropped and each `dir/..` pair removed, without touching the
+/// file system (symbolic links are not followed): `problems/../robots/./fr3v2.xml` →
+/// `robots/fr3v2.xml`. Leading `..` of a relative path stay; `..` above a root is dropped.
+pub fn lexical(path: &Path) -> PathBuf {
+    let mut out: Vec<Component> = Vec::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => match out.last() {
+                Some(Component::Normal(_)) => {
+                    out.pop();
+                }
+                Some(Component::RootDir | Component::Prefix(_)) => {}
+                _ => out.push(c),
+            },
+            _ => out.push(c),
+        }
+    }
+    if out.is_empty() {
+        return PathBuf::from(".");
+    }
+    out.iter().collect()
 }
 
 /// A JSON number, or `None` (written `null`) when not finite; −0.0 becomes 0.
@@ -140,7 +167,7 @@ fn summary(report: &Report) -> Summary {
         problem_file_fnv1a64: format!("{:016x}", report.problem_hash),
         overrides: report.overrides.to_vec(),
         robot: Robot {
-            model: report.robot_model.display().to_string(),
+            model: lexical(report.robot_model).display().to_string(),
             ee: report.problem.chain.ee_name().to_string(),
         },
         trajopt_version: env!("CARGO_PKG_VERSION"),
@@ -209,12 +236,40 @@ fn summary(report: &Report) -> Summary {
             }
         },
         violations: Ordered(
-            v.violations()
-                .into_iter()
+            unique_keys(v.violations())
                 .map(|(k, x)| (k, finite(x)))
                 .collect(),
         ),
     }
+}
+
+/// The entries with every key that occurs more than once suffixed `#<k>`, k its 0-based position
+/// among the entries of its prefix (`waypoint:pre_grasp` twice ⇒ `waypoint:pre_grasp#1`,
+/// `waypoint:pre_grasp#3` for waypoints 1 and 3), so that the JSON object has no duplicate keys.
+fn unique_keys(entries: Vec<(String, f64)>) -> impl Iterator<Item = (String, f64)> {
+    let count = |k: &str| entries.iter().filter(|(e, _)| e == k).count();
+    let counts: Vec<usize> = entries.iter().map(|(k, _)| count(k)).collect();
+    // The index among the entries of the same kind (waypoints count from the first waypoint).
+    let first_waypoint = entries
+        .iter()
+        .position(|(k, _)| k.starts_with("waypoint:"))
+        .unwrap_or(0);
+    entries
+        .into_iter()
+        .zip(counts)
+        .enumerate()
+        .map(move |(i, ((k, x), n))| {
+            if n > 1 {
+                let index = if k.starts_with("waypoint:") {
+                    i - first_waypoint
+                } else {
+                    i
+                };
+                (format!("{k}#{index}"), x)
+            } else {
+                (k, x)
+            }
+        })
 }
 
 /// `summary.json`, pretty-printed, with a final newline.
@@ -230,7 +285,47 @@ mod tests {
     use super::*;
     use crate::output::testing::Run;
     use serde_json::Value;
-    use std::path::Path;
+
+    #[test]
+    fn shared_waypoint_names_get_their_index_in_violations() {
+        let entries = vec![
+            ("torque".to_string(), 0.0),
+            ("waypoint:home".to_string(), 0.0),
+            ("waypoint:pre".to_string(), 1.0),
+            ("waypoint:grasp".to_string(), 0.0),
+            ("waypoint:pre".to_string(), 2.0),
+        ];
+        let keys: Vec<(String, f64)> = unique_keys(entries).collect();
+        assert_eq!(
+            keys,
+            [
+                ("torque".to_string(), 0.0),
+                ("waypoint:home".to_string(), 0.0),
+                ("waypoint:pre#1".to_string(), 1.0),
+                ("waypoint:grasp".to_string(), 0.0),
+                ("waypoint:pre#3".to_string(), 2.0),
+            ]
+        );
+    }
+
+    #[test]
+    fn model_paths_are_normalised_lexically() {
+        let n = |p: &str| lexical(Path::new(p)).display().to_string();
+        assert_eq!(n("problems/../robots/./fr3v2.xml"), "robots/fr3v2.xml");
+        assert_eq!(n("./a/b/../../c.xml"), "c.xml");
+        assert_eq!(n("../../robots/x.urdf"), "../../robots/x.urdf");
+        assert_eq!(n("a/../../x.xml"), "../x.xml");
+        assert_eq!(n("/work/p/../r/./m.xml"), "/work/r/m.xml");
+        assert_eq!(n("/../m.xml"), "/m.xml");
+        assert_eq!(n("a/.."), ".");
+        let run = Run::passing(0);
+        let report = Report {
+            robot_model: Path::new("problems/../robots/fr3v2.xml"),
+            ..run.report()
+        };
+        let s: Value = serde_json::from_str(&summary_json(&report)).unwrap();
+        assert_eq!(s["robot"]["model"], "robots/fr3v2.xml");
+    }
 
     #[test]
     fn summary_parses_and_has_every_key() {

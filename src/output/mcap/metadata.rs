@@ -56,7 +56,9 @@ pub(super) fn metadata(report: &Report) -> BTreeMap<String, String> {
     m.insert("overrides".into(), report.overrides.join(" "));
     m.insert(
         "robot_model".into(),
-        report.robot_model.display().to_string(),
+        crate::output::summary::lexical(report.robot_model)
+            .display()
+            .to_string(),
     );
     m.insert("status".into(), report.solution.status.code().into());
     m.insert(
