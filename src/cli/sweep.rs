@@ -36,6 +36,12 @@ pub struct Args {
     /// Do not write trajectory.html in the runs' folders.
     #[arg(long)]
     no_html: bool,
+    /// Also write trajectory_ros2.mcap and trajectory.json in the runs' folders.
+    #[arg(long)]
+    ros2: bool,
+    /// Link meshes in trajectory.mcap: embed (inside the file), link (file:// URLs) or none.
+    #[arg(long, value_name = "embed|link|none", default_value = "embed")]
+    meshes: trajopt::output::Meshes,
 }
 
 pub fn run(args: &Args) -> Result<Outcome, CliError> {
@@ -59,6 +65,8 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
         .collect();
     let extras = Extras {
         html: !args.no_html,
+        ros2: args.ros2,
+        meshes: args.meshes,
         ..Extras::default()
     };
     run_batch_with(&jobs, args.jobs, args.json, args.quiet, extras)
