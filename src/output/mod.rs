@@ -3,18 +3,25 @@
 //! [`write_run`] writes the result files of a run into one directory through
 //! [`atomic::write_rendered`], the only file writer: `trajectory.csv` (the dense rollout),
 //! `nodes.csv` (the solver's nodes), `iterations.csv` (one row per SCP iteration),
-//! `summary.json`, and unless turned off by [`Extras`] `trajectory.mcap` (for Foxglove and
-//! Rerun, see [`mod@mcap`]), `plots/*.svg` (see [`plots`]) and `trajectory.html` (a
-//! self-contained animated view, see [`html`]).
+//! `summary.json`, and unless turned off by [`Extras`] `trajectory.mcap` (for Foxglove, see
+//! [`mod@mcap`]), `plots/*.svg` (see [`plots`]) and `trajectory.html` (a self-contained animated
+//! view, see [`html`]); when asked for ([`Extras::ros2`]), `trajectory_ros2.mcap` (a ROS 2 bag,
+//! see [`ros2`]) and `trajectory.json` (its `JointTrajectory` as JSON, see
+//! [`trajectory_json`]). Every file, column, key and channel is documented in
+//! `docs/outputs.md`.
 
+pub mod acceleration;
 pub mod atomic;
 pub mod csv;
 pub mod html;
 pub mod mcap;
 pub mod plots;
+pub mod ros2;
 pub mod summary;
 #[cfg(test)]
 pub(crate) mod testing;
+pub mod tf;
+pub mod trajectory_json;
 
 use std::io;
 use std::path::Path;
@@ -33,6 +40,8 @@ pub const NODES_CSV: &str = "nodes.csv";
 pub const ITERATIONS_CSV: &str = "iterations.csv";
 pub const SUMMARY_JSON: &str = "summary.json";
 pub const TRAJECTORY_MCAP: &str = "trajectory.mcap";
+pub const TRAJECTORY_ROS2_MCAP: &str = "trajectory_ros2.mcap";
+pub const TRAJECTORY_JSON: &str = "trajectory.json";
 pub const TRAJECTORY_HTML: &str = "trajectory.html";
 pub const CONVERGENCE_SVG: &str = "plots/convergence.svg";
 pub const JOINTS_SVG: &str = "plots/joints.svg";
@@ -62,6 +71,35 @@ pub struct Report<'a> {
     pub meshes: &'a [LinkMesh],
 }
 
+/// How `trajectory.mcap` carries the link meshes whose files exist.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Meshes {
+    /// The files' bytes inside the recording: it shows the meshes on any machine.
+    #[default]
+    Embed,
+    /// `file://` URLs of the files: a small recording that shows them where the files are.
+    Link,
+    /// No meshes (the problem's capsules only).
+    None,
+}
+
+impl std::str::FromStr for Meshes {
+    type Err = String;
+
+    /// `embed`, `link` or `none`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "embed" => Ok(Meshes::Embed),
+            "link" => Ok(Meshes::Link),
+            "none" => Ok(Meshes::None),
+            _ => Err(format!(
+                "'{s}' is not a mesh mode: use embed (meshes inside the MCAP), link (file:// URLs) \
+                 or none"
+            )),
+        }
+    }
+}
+
 /// Which of the optional files [`render`] makes besides the CSV and JSON files.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Extras {
@@ -71,15 +109,21 @@ pub struct Extras {
     pub plots: bool,
     /// `trajectory.html`.
     pub html: bool,
+    /// `trajectory_ros2.mcap` and `trajectory.json`.
+    pub ros2: bool,
+    /// The link meshes in `trajectory.mcap`.
+    pub meshes: Meshes,
 }
 
 impl Default for Extras {
-    /// Everything.
+    /// Every file written by default: all but the ROS 2 ones; meshes embedded.
     fn default() -> Self {
         Extras {
             mcap: true,
             plots: true,
             html: true,
+            ros2: false,
+            meshes: Meshes::Embed,
         }
     }
 }
@@ -118,13 +162,27 @@ fn renderers<'r>(report: &'r Report, extras: Extras) -> Vec<(&'static str, Rende
         ),
     ];
     if extras.mcap {
-        files.push((TRAJECTORY_MCAP, Box::new(|| mcap::trajectory_mcap(report))));
+        let meshes = extras.meshes;
+        files.push((
+            TRAJECTORY_MCAP,
+            Box::new(move || mcap::trajectory_mcap(report, meshes)),
+        ));
+    }
+    if extras.ros2 {
+        files.push((
+            TRAJECTORY_ROS2_MCAP,
+            Box::new(|| ros2::trajectory_ros2_mcap(report)),
+        ));
+        files.push((
+            TRAJECTORY_JSON,
+            Box::new(|| Ok(trajectory_json::trajectory_json(report).into_bytes())),
+        ));
     }
     if extras.plots {
         let problem = report.problem;
         files.push((
             CONVERGENCE_SVG,
-            Box::new(|| Ok(plots::convergence_svg(iterations)?.into_bytes())),
+            Box::new(|| Ok(plots::convergence_svg(iterations, report.settings)?.into_bytes())),
         ));
         files.push((
             JOINTS_SVG,
@@ -184,6 +242,7 @@ mod tests {
             mcap: false,
             plots: false,
             html: false,
+            ..Extras::default()
         };
         write_run(&dir, &report, none).unwrap();
         assert_eq!(
@@ -224,5 +283,21 @@ mod tests {
             assert!(svg.contains("<svg"), "{plot}");
         }
         assert!(!std::fs::read(dir.join(TRAJECTORY_MCAP)).unwrap().is_empty());
+
+        // The ROS 2 files only when asked for.
+        let ros2 = Extras { ros2: true, ..none };
+        let dir = tmp.path().join("ros2");
+        write_run(&dir, &report, ros2).unwrap();
+        assert_eq!(
+            listing(&dir),
+            [
+                "iterations.csv",
+                "nodes.csv",
+                "summary.json",
+                "trajectory.csv",
+                "trajectory.json",
+                "trajectory_ros2.mcap"
+            ]
+        );
     }
 }
