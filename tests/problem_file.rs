@@ -12,8 +12,8 @@
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use trajopt::problem::ScpSettings;
 use trajopt::problem::{self, Keypoint, Problem, load};
-use trajopt::scp::ScpSettings;
 
 mod common;
 
@@ -101,7 +101,7 @@ fn reference_problem_resolves_to_the_example() {
     assert_eq!(p.obstacles.len(), 1);
     assert_eq!(
         p.obstacles[0].shape,
-        trajopt::problem::Shape::Sphere(trajopt::geometry::Sphere {
+        trajopt::geometry::Shape::Sphere(trajopt::geometry::Sphere {
             center: Vector3::new(0.45, 0.0, 0.28),
             radius: 0.055
         })

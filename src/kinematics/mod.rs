@@ -25,17 +25,6 @@ pub use link_capsules::{
 };
 pub use link_meshes::{LinkMesh, link_meshes};
 
-/// The geometry that lived here before [`crate::geometry`], kept so older paths compile.
-pub use crate::geometry;
-
-/// The collision capsules' former module, split into [`mod@link_capsules`], [`adjacency`] and
-/// [`crate::geometry::capsule_fit`]; kept so older paths compile.
-pub mod capsules {
-    pub use super::adjacency::links_adjacent;
-    pub use super::link_capsules::*;
-    pub use crate::geometry::Capsule;
-}
-
 pub mod ik;
 #[cfg(test)]
 pub(crate) mod test_chain;

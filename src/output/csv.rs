@@ -10,7 +10,8 @@
 use std::fmt::Write;
 
 use crate::kinematics::{Chain, so3};
-use crate::scp::{IterationRecord, NodeTrajectory};
+use crate::problem::NodeTrajectory;
+use crate::scp::IterationRecord;
 use crate::verify::DenseTrajectory;
 
 /// A number as written to CSV: shortest round-trip digits, plain decimal for 1e-5 ≤ |x| < 1e16

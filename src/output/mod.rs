@@ -32,7 +32,8 @@ pub use summary::{Timings, summary_json};
 use crate::kinematics::LinkMesh;
 use crate::parallel;
 use crate::problem::Problem;
-use crate::scp::{ScpSettings, Solution};
+use crate::problem::ScpSettings;
+use crate::scp::Solution;
 use crate::verify::{DenseTrajectory, Verification};
 
 pub const TRAJECTORY_CSV: &str = "trajectory.csv";

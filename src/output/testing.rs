@@ -6,7 +6,8 @@ use std::path::Path;
 
 use super::{Report, Timings};
 use crate::problem::Problem;
-use crate::scp::{IterationRecord, ScpSettings, ScpStatus, Solution};
+use crate::problem::ScpSettings;
+use crate::scp::{IterationRecord, ScpStatus, Solution};
 use crate::verify::{DenseTrajectory, Verification, rollout, test_problem, verify};
 
 /// Everything a [`Report`] borrows, owned.

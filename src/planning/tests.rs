@@ -245,9 +245,9 @@ fn rrt_connect_routes_around_a_blocked_straight_path() {
     assert!(plan.path.len() >= 3);
     // Independently of the checker's density: every piece sampled at 0.2 mm of point motion
     // keeps the ball clear.
-    let ball = crate::problem::Shape::Sphere(crate::geometry::Sphere {
+    let ball = crate::geometry::Shape::Sphere(crate::geometry::Sphere {
         center: match &p.obstacles[0].shape {
-            crate::problem::Shape::Sphere(s) => s.center,
+            crate::geometry::Shape::Sphere(s) => s.center,
             _ => unreachable!(),
         },
         radius: 0.06,

@@ -21,7 +21,7 @@ use std::path::Path;
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-pub use crate::geometry::Shape;
+use crate::geometry::Shape;
 use crate::kinematics::Chain;
 
 pub use error::ProblemError;

@@ -28,9 +28,8 @@ mod trust_region;
 
 use std::time::Instant;
 
-pub use crate::problem::ScpSettings;
 pub use conic::ConicStatus;
-pub use status::{IterationRecord, NodeTrajectory, ScpStatus, Solution};
+pub use status::{IterationRecord, ScpStatus, Solution};
 
 use candidate::Judge;
 use discretize::{Discretizer, Linearization, Workspace};
@@ -39,7 +38,7 @@ use layout::Layout;
 use subproblem::{Scales, Step, Subproblem, Weights};
 use trust_region::Verdict;
 
-use crate::problem::Problem;
+use crate::problem::{NodeTrajectory, Problem, ScpSettings};
 
 /// Largest factor the penalty weights may grow to, relative to their initial values.
 const PENALTY_GROWTH_LIMIT: f64 = 1e4;

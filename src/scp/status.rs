@@ -2,7 +2,7 @@
 //! iteration. Non-convergence is a status, not an error.
 
 use super::conic::ConicStatus;
-pub use crate::problem::NodeTrajectory;
+use crate::problem::NodeTrajectory;
 
 /// How the SCP loop ended.
 #[derive(Clone, Debug, PartialEq)]

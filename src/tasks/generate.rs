@@ -29,9 +29,10 @@
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::TaskError;
+use crate::geometry::Shape;
 use crate::kinematics::Frames;
 use crate::planning::{self, CheckSettings, Checker, PlannerSettings, Rng, project, window_angle};
-use crate::problem::{Keypoint, Obstacle, Problem, Shape};
+use crate::problem::{Keypoint, Obstacle, Problem};
 
 /// Waypoints per task: uniform in this range (inclusive).
 pub const WAYPOINTS: (usize, usize) = (3, 6);

@@ -6,9 +6,10 @@ use nalgebra::Vector3;
 
 use super::certificate::{certify, certify_with};
 use super::*;
+use crate::geometry::Shape;
 use crate::kinematics::{Frames, fk};
 use crate::planning::{PlannerSettings, RrtSettings};
-use crate::problem::{Keypoint, Obstacle, Shape};
+use crate::problem::{Keypoint, Obstacle};
 use crate::verify::point_segment_distance;
 
 fn base(name: &str) -> Base {

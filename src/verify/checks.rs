@@ -6,9 +6,10 @@
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::rollout::{JointFlow, Propagation};
+use crate::geometry::Shape;
 use crate::geometry::{Capsule, Cuboid, HalfSpace, Sphere};
 use crate::kinematics::{Chain, se3};
-use crate::problem::{Keypoint, Obstacle, Problem, Shape};
+use crate::problem::{Keypoint, Obstacle, Problem};
 
 /// The larger of two values; NaN if either is NaN.
 pub fn worse(a: f64, b: f64) -> f64 {

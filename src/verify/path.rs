@@ -22,8 +22,9 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use super::checks::{self, LANES, Poses, Search, lesser, worse};
 use super::rollout::{Propagation, TIME_EPS};
 use crate::geometry::HalfSpace;
+use crate::geometry::Shape;
 use crate::kinematics::so3;
-use crate::problem::{Problem, Shape};
+use crate::problem::Problem;
 
 /// More than the rounding of a search result or a bound (~1e-15 m) and far less than any
 /// distance that matters (m): a bound must exceed the best result by this to skip a search.
@@ -298,8 +299,9 @@ fn skippable(bound: f64, best: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::Shape;
     use crate::geometry::{Capsule, Cuboid, Sphere};
-    use crate::kinematics::{Frames, geometry::Shape};
+    use crate::kinematics::Frames;
     use crate::problem::{Keypoint, LinkCapsule, Obstacle};
     use crate::verify::test_problem;
 

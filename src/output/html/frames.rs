@@ -30,7 +30,7 @@ use nalgebra::{Isometry3, Vector3};
 use serde_json::{Map, Value};
 
 use super::encode;
-use crate::kinematics::geometry::{segment_distance, segment_shape_signed_distance};
+use crate::geometry::{segment_distance, segment_shape_signed_distance};
 use crate::kinematics::{Frames, point_jacobian, so3};
 use crate::problem::Problem;
 use crate::verify::{DenseTrajectory, TIME_EPS};

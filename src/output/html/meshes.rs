@@ -20,7 +20,7 @@ use serde_json::{Value, json};
 
 use super::encode;
 use crate::kinematics::Chain;
-use crate::output::mcap::LinkMesh;
+use crate::kinematics::LinkMesh;
 
 /// Largest mesh file read (bytes).
 pub const MAX_FILE_BYTES: u64 = 256 << 20;
@@ -316,7 +316,7 @@ mod tests {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/models/capsules");
         let model = crate::model::load(&dir.join("mesh_arm.xml")).expect("test model");
         let chain = Chain::from_model(&model, Some("tcp")).expect("chain");
-        let links = crate::output::mcap::link_meshes(&model, &chain);
+        let links = crate::kinematics::link_meshes(&model, &chain);
         let set = embed(&links, &chain);
         assert!(set.notes.is_empty(), "{:?}", set.notes);
         let files: Vec<&str> = set.meshes.iter().map(|m| m.file.as_str()).collect();

@@ -7,7 +7,7 @@
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use serde_json::{Value, json};
 
-use crate::problem::Shape;
+use crate::geometry::Shape;
 
 /// The unit solids of the page.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

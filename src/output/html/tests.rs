@@ -8,9 +8,10 @@ use serde_json::Value;
 
 use super::encode::decode;
 use super::*;
+use crate::geometry::Shape;
 use crate::output::Timings;
-use crate::problem::{Obstacle, Shape};
-use crate::scp::{IterationRecord, ScpSettings, ScpStatus, Solution};
+use crate::problem::{Obstacle, ScpSettings};
+use crate::scp::{IterationRecord, ScpStatus, Solution};
 use crate::verify::{rollout, test_problem, verify};
 
 /// Renders the page of the passing test case with `edit` applied to its problem.
@@ -260,7 +261,7 @@ fn link_meshes_are_embedded_with_their_links() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/models/capsules");
     let model = crate::model::load(&dir.join("mesh_arm.xml")).expect("test model");
     let chain = crate::kinematics::Chain::from_model(&model, Some("tcp")).expect("chain");
-    let meshes = crate::output::mcap::link_meshes(&model, &chain);
+    let meshes = crate::kinematics::link_meshes(&model, &chain);
     let set = meshes::embed(&meshes, &chain);
     let (mut problem, _) = test_problem::passing_case();
     problem.chain = chain;

@@ -7,7 +7,7 @@ use foxglove::messages::{
 };
 use nalgebra::{Isometry3, UnitQuaternion};
 
-use super::WORLD_FRAME;
+use crate::output::tf::WORLD_FRAME;
 
 pub(super) fn timestamp(ns: u64) -> Timestamp {
     Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)

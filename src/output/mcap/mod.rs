@@ -50,12 +50,6 @@ use super::{Meshes, Report};
 use crate::kinematics::Frames;
 use crate::scp::IterationRecord;
 
-/// The frames' former home, kept so older paths compile.
-pub use super::tf::{EE_FRAME, WORLD_FRAME};
-
-/// The link meshes' former home, kept so older paths compile.
-pub use crate::kinematics::{LinkMesh, link_meshes};
-
 /// Log time of trajectory time 0: 2026-01-01T00:00:00Z in nanoseconds since the Unix epoch.
 pub const BASE_TIME_NS: u64 = 1_767_225_600 * 1_000_000_000;
 /// Log-time spacing of the SCP iterations on `/scp/iterations` (1 ms).

@@ -14,7 +14,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{DrawResult, bounds, padded, series_color, short, svg};
-use crate::scp::{IterationRecord, ScpSettings};
+use crate::problem::ScpSettings;
+use crate::scp::IterationRecord;
 
 /// Smallest and largest magnitude drawn on the log axis, and the most decades it spans below
 /// its largest value (smaller values sit on the axis floor).

@@ -5,8 +5,9 @@ use nalgebra::{Rotation3, Vector3};
 
 use super::super::error::ProblemError;
 use super::super::file::{ObstacleEntry, ShapeEntry};
-use super::super::{Keypoint, LinkCapsule, Obstacle, Shape};
+use super::super::{Keypoint, LinkCapsule, Obstacle};
 use super::Resolver;
+use crate::geometry::Shape;
 use crate::geometry::{Capsule, Cuboid, HalfSpace, Sphere, segment_distance};
 use crate::kinematics::{Frames, Skip, links_adjacent, self_collision_pairs};
 

@@ -20,7 +20,7 @@ mod self_collision;
 
 use nalgebra::Vector3;
 
-use crate::kinematics::geometry::Aabb;
+use crate::geometry::Aabb;
 use crate::problem::Problem;
 
 use super::ScpSettings;
@@ -271,7 +271,7 @@ impl Constraint {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kinematics::geometry::Shape;
+    use crate::geometry::Shape;
     use crate::kinematics::{Chain, test_chain};
     use crate::problem::{Keypoint, LinkCapsule, Obstacle, OrientationWindow as Window};
     use crate::testing;

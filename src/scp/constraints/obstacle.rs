@@ -6,9 +6,7 @@
 //! Gradient: with s the parameter of the segment's nearest point and n the direction that
 //! increases the distance there ([`segment_shape_distance`]), `∂d = n · ((1 − s) ∂a + s ∂b)`.
 
-use crate::kinematics::geometry::{
-    Aabb, Shape, segment_shape_distance, segment_shape_signed_distance,
-};
+use crate::geometry::{Aabb, Shape, segment_shape_distance, segment_shape_signed_distance};
 use crate::problem::{Keypoint, LinkCapsule, Obstacle, Problem};
 
 use super::{Gradient, PathConstraint, PointKinematics, clears};

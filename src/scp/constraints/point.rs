@@ -2,7 +2,7 @@
 
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
 
-use crate::kinematics::geometry::Aabb;
+use crate::geometry::Aabb;
 use crate::kinematics::{Chain, Frames, point_jacobian_column};
 use crate::problem::{Keypoint, LinkCapsule};
 

@@ -5,7 +5,7 @@
 
 use nalgebra::Vector3;
 
-use crate::kinematics::geometry::{Aabb, closest_segment_parameters, segment_distance};
+use crate::geometry::{Aabb, closest_segment_parameters, segment_distance};
 use crate::problem::{Keypoint, LinkCapsule, Problem};
 
 use super::{Gradient, PathConstraint, PointKinematics, clears};

@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 use super::super::constraints::{Constraint, Gradient, PathConstraint, PointKinematics};
 use super::super::interval::{IntervalPoint, IntervalRef};
 use super::Discretizer;
-use crate::kinematics::geometry::Aabb;
+use crate::geometry::Aabb;
 
 /// One evaluated point of an interval: the scaled flow at σ and the kinematics of its physical
 /// state.
