@@ -101,6 +101,64 @@ enum Outcome {
     Skipped,
 }
 
+/// The mismatches of one fixture and the worst error seen.
+#[derive(Default)]
+struct Findings {
+    problems: Vec<String>,
+    worst: f64,
+}
+
+impl Findings {
+    /// Records an error: the worst so far, and a problem described by `what` if over [`TOL`].
+    fn error(&mut self, err: f64, what: impl FnOnce(f64) -> String) {
+        self.worst = self.worst.max(err);
+        if err > TOL {
+            self.problems.push(what(err));
+        }
+    }
+}
+
+/// Keyframes (MJCF `<key>`): the loader's qpos for the chain joints, and their FK.
+fn check_keyframes(model: &model::RobotModel, chain: &Chain, fx: &Fixture, found: &mut Findings) {
+    for key in &fx.keyframes {
+        let Some(kf) = model.keyframes.iter().find(|k| k.name == key.name) else {
+            found.problems.push(format!(
+                "keyframe '{}' missing from the loaded model",
+                key.name
+            ));
+            continue;
+        };
+        let mut q = Vec::with_capacity(fx.joints.len());
+        for joint in &fx.joints {
+            match kf.qpos.iter().find(|(n, _)| n == joint) {
+                Some((_, v)) => q.push(*v),
+                None => {
+                    found
+                        .problems
+                        .push(format!("keyframe '{}' has no qpos for {joint}", key.name));
+                    q.push(f64::NAN);
+                }
+            }
+        }
+        let qerr = q
+            .iter()
+            .zip(&key.q)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        if qerr.is_nan() || qerr > 1e-12 {
+            found.problems.push(format!(
+                "keyframe '{}' qpos {q:?}, expected {:?}",
+                key.name, key.q
+            ));
+            continue;
+        }
+        let got = kinematics::fk(chain, &q[..]).to_homogeneous();
+        found.error(max_abs_diff4(&got, &matrix4(&key.matrix)), |err| {
+            format!("keyframe '{}': FK off by {err:.3e}", key.name)
+        });
+    }
+}
+
 /// Checks one fixture; `Err` describes every mismatch found.
 fn check_fixture(file: &Path) -> Result<Outcome, String> {
     let fx = read_fixture(file);
@@ -124,9 +182,7 @@ fn check_fixture(file: &Path) -> Result<Outcome, String> {
         ));
     }
 
-    let mut problems = Vec::new();
-    let mut worst = 0.0_f64;
-
+    let mut found = Findings::default();
     let screws = chain.screw_axes();
     if screws.len() != fx.screw_axes.len() {
         return Err(format!(
@@ -136,71 +192,26 @@ fn check_fixture(file: &Path) -> Result<Outcome, String> {
         ));
     }
     for (i, (got, want)) in screws.iter().zip(&fx.screw_axes).enumerate() {
-        let err = max_abs_diff6(got, want);
-        worst = worst.max(err);
-        if err > TOL {
-            problems.push(format!(
+        found.error(max_abs_diff6(got, want), |err| {
+            format!(
                 "screw axis {i} ({}): got {:?}, expected {want:?} (error {err:.3e})",
                 fx.joints[i],
                 got.as_slice()
-            ));
-        }
+            )
+        });
     }
-
     let home = chain.home().to_homogeneous();
-    let err = max_abs_diff4(&home, &matrix4(&fx.t_home));
-    worst = worst.max(err);
-    if err > TOL {
-        problems.push(format!("T_home off by {err:.3e}: got {home}"));
-    }
-
+    found.error(max_abs_diff4(&home, &matrix4(&fx.t_home)), |err| {
+        format!("T_home off by {err:.3e}: got {home}")
+    });
     for (k, s) in fx.samples.iter().enumerate() {
         let got = kinematics::fk(&chain, &s.q[..]).to_homogeneous();
-        let err = max_abs_diff4(&got, &matrix4(&s.matrix));
-        worst = worst.max(err);
-        if err > TOL {
-            problems.push(format!("sample {k} q = {:?}: FK off by {err:.3e}", s.q));
-        }
+        found.error(max_abs_diff4(&got, &matrix4(&s.matrix)), |err| {
+            format!("sample {k} q = {:?}: FK off by {err:.3e}", s.q)
+        });
     }
-
-    // Keyframes (MJCF <key>): the loader's qpos for the chain joints, and their FK.
-    for key in &fx.keyframes {
-        let Some(kf) = model.keyframes.iter().find(|k| k.name == key.name) else {
-            problems.push(format!(
-                "keyframe '{}' missing from the loaded model",
-                key.name
-            ));
-            continue;
-        };
-        let mut q = Vec::with_capacity(fx.joints.len());
-        for joint in &fx.joints {
-            match kf.qpos.iter().find(|(n, _)| n == joint) {
-                Some((_, v)) => q.push(*v),
-                None => {
-                    problems.push(format!("keyframe '{}' has no qpos for {joint}", key.name));
-                    q.push(f64::NAN);
-                }
-            }
-        }
-        let qerr = q
-            .iter()
-            .zip(&key.q)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        if qerr.is_nan() || qerr > 1e-12 {
-            problems.push(format!(
-                "keyframe '{}' qpos {q:?}, expected {:?}",
-                key.name, key.q
-            ));
-            continue;
-        }
-        let got = kinematics::fk(&chain, &q[..]).to_homogeneous();
-        let err = max_abs_diff4(&got, &matrix4(&key.matrix));
-        worst = worst.max(err);
-        if err > TOL {
-            problems.push(format!("keyframe '{}': FK off by {err:.3e}", key.name));
-        }
-    }
+    check_keyframes(&model, &chain, &fx, &mut found);
+    let Findings { problems, worst } = found;
 
     println!(
         "{label:32} {:<16} ee {:24} {} joints, {} samples: worst error {worst:.3e}",

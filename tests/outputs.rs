@@ -105,38 +105,7 @@ fn check_mcap(run: &Path, bytes: &[u8]) {
     let summary = mcap::Summary::read(bytes)
         .unwrap()
         .expect("a summary section");
-    let schemas: BTreeSet<&str> = summary.schemas.values().map(|s| s.name.as_str()).collect();
-    for s in [
-        "foxglove.FrameTransforms",
-        "foxglove.SceneUpdate",
-        "foxglove.JointStates",
-        "foxglove.Log",
-        "scpiteration.ScpIteration",
-    ] {
-        assert!(schemas.contains(s), "schema {s} in {schemas:?}");
-    }
-    let channels: BTreeMap<&str, &str> = summary
-        .channels
-        .values()
-        .map(|c| {
-            assert_eq!(c.message_encoding, "protobuf");
-            (
-                c.topic.as_str(),
-                c.schema.as_ref().map_or("", |s| s.name.as_str()),
-            )
-        })
-        .collect();
-    assert_eq!(
-        channels,
-        BTreeMap::from([
-            ("/joint_states", "foxglove.JointStates"),
-            ("/log", "foxglove.Log"),
-            ("/robot", "foxglove.SceneUpdate"),
-            ("/scp/iterations", "scpiteration.ScpIteration"),
-            ("/tf", "foxglove.FrameTransforms"),
-            ("/world", "foxglove.SceneUpdate"),
-        ])
-    );
+    check_channels(&summary);
 
     // Messages: counts, log times, contents.
     let mut counts: BTreeMap<String, usize> = BTreeMap::new();
@@ -176,36 +145,7 @@ fn check_mcap(run: &Path, bytes: &[u8]) {
                 );
                 samples += 1;
             }
-            "/tf" => {
-                let tf = FrameTransforms::decode(&m.data[..]).unwrap();
-                let row = &rows[samples];
-                // The kinematic tree: compose parent → child from world down to ee.
-                let mut world: BTreeMap<String, Isometry3<f64>> =
-                    BTreeMap::from([("world".to_string(), Isometry3::identity())]);
-                for t in &tf.transforms {
-                    let parent = *world
-                        .get(&t.parent_frame_id)
-                        .unwrap_or_else(|| panic!("{} before its parent", t.child_frame_id));
-                    let (p, r) = (t.translation.unwrap(), t.rotation.unwrap());
-                    let pose = Isometry3::from_parts(
-                        Translation3::new(p.x, p.y, p.z),
-                        UnitQuaternion::from_quaternion(Quaternion::new(r.w, r.x, r.y, r.z)),
-                    );
-                    world.insert(t.child_frame_id.clone(), parent * pose);
-                }
-                let parents: BTreeMap<&str, &str> = tf
-                    .transforms
-                    .iter()
-                    .map(|t| (t.child_frame_id.as_str(), t.parent_frame_id.as_str()))
-                    .collect();
-                assert_eq!(parents["fr3v2_link1"], "fr3v2_link0");
-                assert_eq!(parents["fr3v2_link8"], "fr3v2_link7");
-                assert_eq!(parents["ee"], "fr3v2_link8");
-                let ee = world["ee"].translation.vector;
-                for (v, c) in [(ee.x, "ee_x"), (ee.y, "ee_y"), (ee.z, "ee_z")] {
-                    assert!((v - row[col(c)]).abs() < 1e-12, "{c}: {v}");
-                }
-            }
+            "/tf" => check_tf(&m.data, &rows[samples], &col),
             "/robot" => {
                 let s = SceneUpdate::decode(&m.data[..]).unwrap();
                 assert_eq!(s.entities.len(), 8, "one entity per capsule");
@@ -215,20 +155,7 @@ fn check_mcap(run: &Path, bytes: &[u8]) {
                     assert_eq!(e.frame_id, "world");
                 }
             }
-            "/world" => {
-                let s = SceneUpdate::decode(&m.data[..]).unwrap();
-                let ids: Vec<&str> = s.entities.iter().map(|e| e.id.as_str()).collect();
-                assert!(ids.contains(&"obstacle:ball"), "{ids:?}");
-                assert!(ids.contains(&"ee_path"), "{ids:?}");
-                assert!(ids.contains(&"floor"), "{ids:?}");
-                assert_eq!(ids.iter().filter(|i| i.starts_with("waypoint:")).count(), 6);
-                let ball = &s.entities[ids.iter().position(|i| *i == "obstacle:ball").unwrap()];
-                let size = ball.spheres[0].size.unwrap();
-                assert!((size.x - 0.11).abs() < 1e-12, "size is the diameter");
-                assert_eq!(ball.spheres[0].color.unwrap().a, 0.5);
-                let path = &s.entities[ids.iter().position(|i| *i == "ee_path").unwrap()];
-                assert_eq!(path.lines[0].points.len(), rows.len());
-            }
+            "/world" => check_world(&m.data, rows.len()),
             "/log" => {
                 let log = Log::decode(&m.data[..]).unwrap();
                 assert!(log.message.contains("converged"), "{}", log.message);
@@ -245,7 +172,95 @@ fn check_mcap(run: &Path, bytes: &[u8]) {
     assert_eq!(counts["/log"], 1, "converged and verified: the status only");
     assert_eq!(counts["/scp/iterations"], iterations);
 
-    // Metadata.
+    check_metadata(bytes, &summary);
+}
+
+/// The schemas and channels of trajectory.mcap.
+fn check_channels(summary: &mcap::Summary) {
+    let schemas: BTreeSet<&str> = summary.schemas.values().map(|s| s.name.as_str()).collect();
+    for s in [
+        "foxglove.FrameTransforms",
+        "foxglove.SceneUpdate",
+        "foxglove.JointStates",
+        "foxglove.Log",
+        "scpiteration.ScpIteration",
+    ] {
+        assert!(schemas.contains(s), "schema {s} in {schemas:?}");
+    }
+    let channels: BTreeMap<&str, &str> = summary
+        .channels
+        .values()
+        .map(|c| {
+            assert_eq!(c.message_encoding, "protobuf");
+            (
+                c.topic.as_str(),
+                c.schema.as_ref().map_or("", |s| s.name.as_str()),
+            )
+        })
+        .collect();
+    assert_eq!(
+        channels,
+        BTreeMap::from([
+            ("/joint_states", "foxglove.JointStates"),
+            ("/log", "foxglove.Log"),
+            ("/robot", "foxglove.SceneUpdate"),
+            ("/scp/iterations", "scpiteration.ScpIteration"),
+            ("/tf", "foxglove.FrameTransforms"),
+            ("/world", "foxglove.SceneUpdate"),
+        ])
+    );
+}
+
+/// One `/tf` message: the kinematic tree from world down to ee, where trajectory.csv has the
+/// end-effector.
+fn check_tf(data: &[u8], row: &[f64], col: &dyn Fn(&str) -> usize) {
+    let tf = FrameTransforms::decode(data).unwrap();
+    // The kinematic tree: compose parent → child from world down to ee.
+    let mut world: BTreeMap<String, Isometry3<f64>> =
+        BTreeMap::from([("world".to_string(), Isometry3::identity())]);
+    for t in &tf.transforms {
+        let parent = *world
+            .get(&t.parent_frame_id)
+            .unwrap_or_else(|| panic!("{} before its parent", t.child_frame_id));
+        let (p, r) = (t.translation.unwrap(), t.rotation.unwrap());
+        let pose = Isometry3::from_parts(
+            Translation3::new(p.x, p.y, p.z),
+            UnitQuaternion::from_quaternion(Quaternion::new(r.w, r.x, r.y, r.z)),
+        );
+        world.insert(t.child_frame_id.clone(), parent * pose);
+    }
+    let parents: BTreeMap<&str, &str> = tf
+        .transforms
+        .iter()
+        .map(|t| (t.child_frame_id.as_str(), t.parent_frame_id.as_str()))
+        .collect();
+    assert_eq!(parents["fr3v2_link1"], "fr3v2_link0");
+    assert_eq!(parents["fr3v2_link8"], "fr3v2_link7");
+    assert_eq!(parents["ee"], "fr3v2_link8");
+    let ee = world["ee"].translation.vector;
+    for (v, c) in [(ee.x, "ee_x"), (ee.y, "ee_y"), (ee.z, "ee_z")] {
+        assert!((v - row[col(c)]).abs() < 1e-12, "{c}: {v}");
+    }
+}
+
+/// The `/world` scene: the obstacle, the path (one point per sample), the floor, the waypoints.
+fn check_world(data: &[u8], samples: usize) {
+    let s = SceneUpdate::decode(data).unwrap();
+    let ids: Vec<&str> = s.entities.iter().map(|e| e.id.as_str()).collect();
+    assert!(ids.contains(&"obstacle:ball"), "{ids:?}");
+    assert!(ids.contains(&"ee_path"), "{ids:?}");
+    assert!(ids.contains(&"floor"), "{ids:?}");
+    assert_eq!(ids.iter().filter(|i| i.starts_with("waypoint:")).count(), 6);
+    let ball = &s.entities[ids.iter().position(|i| *i == "obstacle:ball").unwrap()];
+    let size = ball.spheres[0].size.unwrap();
+    assert!((size.x - 0.11).abs() < 1e-12, "size is the diameter");
+    assert_eq!(ball.spheres[0].color.unwrap().a, 0.5);
+    let path = &s.entities[ids.iter().position(|i| *i == "ee_path").unwrap()];
+    assert_eq!(path.lines[0].points.len(), samples);
+}
+
+/// The `trajopt` metadata record: version, problem file hash, status, the settings.
+fn check_metadata(bytes: &[u8], summary: &mcap::Summary) {
     assert_eq!(summary.metadata_indexes.len(), 1);
     let meta = mcap::read::metadata(bytes, &summary.metadata_indexes[0]).unwrap();
     assert_eq!(meta.name, "trajopt");

@@ -63,6 +63,20 @@ fn reference_problem_resolves_to_the_example() {
         assert_eq!(w.tolerance, 0.01);
         assert!(w.orientation.angle_to(&down) < 1e-12);
     }
+    check_windows(&p, &down);
+    check_limits_and_seed(&p);
+    check_collision_geometry(&p);
+    assert_eq!(p.time.max_duration, 5.0);
+    assert_eq!(p.time.horizon_guess, 5.0);
+    assert_eq!(p.time.dilation, [1.5, 15.0]);
+    let [lo, hi] = p.interval_bounds();
+    assert!((lo - 0.15).abs() < 1e-15 && (hi - 1.5).abs() < 1e-15);
+    assert_eq!(p.output_period, 0.01);
+    assert_eq!(scp, ScpSettings::default());
+}
+
+/// The reference's orientation windows: node spans, angles, targets pointing down.
+fn check_windows(p: &Problem, down: &UnitQuaternion<f64>) {
     let windows: Vec<(usize, usize, f64)> = p
         .orientation_windows
         .iter()
@@ -78,8 +92,12 @@ fn reference_problem_resolves_to_the_example() {
     );
     assert!((p.orientation_windows[0].max_angle - std::f64::consts::FRAC_PI_3).abs() < 1e-15);
     for w in &p.orientation_windows {
-        assert!(w.target.angle_to(&down) < 1e-12);
+        assert!(w.target.angle_to(down) < 1e-12);
     }
+}
+
+/// The reference's joint limits, inertia and IK seed (the `home` keyframe).
+fn check_limits_and_seed(p: &Problem) {
     let l = &p.limits;
     assert_eq!(
         l.q_min,
@@ -97,6 +115,10 @@ fn reference_problem_resolves_to_the_example() {
     for (s, h) in p.ik_seed.iter().zip(home) {
         assert!((s - h).abs() < 1e-12, "ik_seed {:?}", p.ik_seed);
     }
+}
+
+/// The reference's floor, obstacle, capsules and their keypoints.
+fn check_collision_geometry(p: &Problem) {
     assert_eq!(p.floor, Some(0.0));
     assert_eq!(p.obstacles.len(), 1);
     assert_eq!(
@@ -144,13 +166,6 @@ fn reference_problem_resolves_to_the_example() {
             j.anchor_home
         );
     }
-    assert_eq!(p.time.max_duration, 5.0);
-    assert_eq!(p.time.horizon_guess, 5.0);
-    assert_eq!(p.time.dilation, [1.5, 15.0]);
-    let [lo, hi] = p.interval_bounds();
-    assert!((lo - 0.15).abs() < 1e-15 && (hi - 1.5).abs() < 1e-15);
-    assert_eq!(p.output_period, 0.01);
-    assert_eq!(scp, ScpSettings::default());
 }
 
 #[test]

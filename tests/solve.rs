@@ -283,7 +283,11 @@ fn reference_trajectory_rechecked_from_the_csv() {
         }
     }
 
-    // The EE pose columns against `trajopt fk` on a few rows.
+    check_ee_against_fk(rows, &q, &ee);
+}
+
+/// The EE pose columns of trajectory.csv against `trajopt fk` on a few rows.
+fn check_ee_against_fk(rows: &[Vec<f64>], q: &[usize], ee: &[usize]) {
     let picks: Vec<usize> = vec![
         0,
         rows.len() / 4,
