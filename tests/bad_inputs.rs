@@ -154,7 +154,7 @@ cases! {
 // ---- obstacles, capsules, self-collision ----
 cases! {
     zero_obstacle_radius: problem(0, "radius = 0.055", "radius = 0.0");
-    obstacle_of_an_unknown_shape: obstacle("shape = \"cylinder\"\ncenter = [0.45, 0.0, 0.28]");
+    obstacle_of_an_unknown_shape: obstacle("shape = \"cone\"\ncenter = [0.45, 0.0, 0.28]");
     obstacle_key_of_another_shape: problem(0, "radius = 0.055", "radius = 0.055\nhalf_extents = [5, 5, 5]");
     obstacle_key_with_a_near_miss: problem(0, "radius = 0.055", "raduis = 0.055");
     capsule_obstacle_without_radius: obstacle(
@@ -164,6 +164,13 @@ cases! {
     box_with_a_zero_half_extent: obstacle(
         "shape = \"box\"\ncenter = [0.45, 0.0, 0.28]\nhalf_extents = [0.1, 0.0, 0.1]",
     );
+    cylinder_with_a_zero_length_axis: obstacle(
+        "shape = \"cylinder\"\nfrom = [0.45, 0.0, 0.2]\nto = [0.45, 0.0, 0.2]\nradius = 0.05",
+    );
+    cylinder_with_a_centre: obstacle(
+        "shape = \"cylinder\"\ncenter = [0.45, 0.0, 0.28]\nradius = 0.05",
+    );
+    cylinder_without_to: obstacle("shape = \"cylinder\"\nfrom = [0.45, 0.0, 0.2]\nradius = 0.05");
     half_space_with_a_zero_normal: obstacle(
         "shape = \"half_space\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 0.0]",
     );

@@ -17,6 +17,6 @@ pub use capsule_fit::{fit_box, fit_cylinder, fit_ellipsoid, fit_points};
 pub(crate) use golden::{golden_minimum, golden_section};
 pub use segment::{closest_parameter, closest_segment_parameters, point_at, segment_distance};
 pub use shape::{
-    Away, Capsule, Cuboid, HalfSpace, Nearest, Shape, Solid, Sphere, segment_shape_distance,
-    segment_shape_signed_distance,
+    Away, Capsule, Cuboid, Cylinder, HalfSpace, Nearest, Shape, Solid, Sphere,
+    segment_shape_distance, segment_shape_signed_distance,
 };

@@ -133,6 +133,12 @@ pub enum ShapeEntry {
         half_extents: [f64; 3],
         orientation_wxyz: Option<[f64; 4]>,
     },
+    /// The solid cylinder of `radius` around the axis `from`–`to` (the caps' centres).
+    Cylinder {
+        from: [f64; 3],
+        to: [f64; 3],
+        radius: f64,
+    },
     /// A `point` on the plane and the `normal` pointing to the free side.
     HalfSpace {
         point: [f64; 3],
@@ -147,6 +153,7 @@ pub enum ShapeKind {
     Sphere,
     Capsule,
     Box,
+    Cylinder,
     HalfSpace,
 }
 
@@ -164,6 +171,7 @@ impl ShapeKind {
                 "orientation_wxyz",
                 "margin",
             ],
+            ShapeKind::Cylinder => &["name", "shape", "from", "to", "radius", "margin"],
             ShapeKind::HalfSpace => &["name", "shape", "point", "normal", "margin"],
         }
     }
@@ -213,6 +221,11 @@ impl ObstacleKeys {
                 center: need(self.center, "center")?,
                 half_extents: need(self.half_extents, "half_extents")?,
                 orientation_wxyz: self.orientation_wxyz,
+            },
+            ShapeKind::Cylinder => ShapeEntry::Cylinder {
+                from: need(self.from, "from")?,
+                to: need(self.to, "to")?,
+                radius: need(self.radius, "radius")?,
             },
             ShapeKind::HalfSpace => ShapeEntry::HalfSpace {
                 point: need(self.point, "point")?,
@@ -493,6 +506,11 @@ mod tests {
                 "{table}"
             );
         }
+        let post = obstacle("shape = \"cylinder\"\nfrom = [0, 0, 0]\nto = [0, 0, 1]\nradius = 0.1");
+        assert!(matches!(
+            post.map(|o| o.shape),
+            Ok(ShapeEntry::Cylinder { radius, .. }) if radius == 0.1
+        ));
         let plane = obstacle("shape = \"half_space\"\npoint = [0, 0, 0]\nnormal = [0, 0, 1]");
         assert!(matches!(
             plane.map(|o| o.shape),
@@ -510,8 +528,14 @@ mod tests {
         );
         let e = obstacle("shape = \"box\"\ncenter = [0, 0, 0]").expect_err("refused");
         assert!(e.contains("missing field `half_extents`"), "{e}");
-        let e = obstacle("shape = \"cylinder\"").expect_err("refused");
-        assert!(e.contains("unknown variant `cylinder`"), "{e}");
+        let e = obstacle("shape = \"cone\"").expect_err("refused");
+        assert!(e.contains("unknown variant `cone`"), "{e}");
+        let e = obstacle("shape = \"cylinder\"\nfrom = [0, 0, 0]\nto = [0, 0, 1]\nradius = 0.1\ncenter = [0, 0, 0]")
+            .expect_err("refused");
+        assert!(
+            e.contains("unknown field `center`, expected one of `name`, `shape`, `from`, `to`, `radius`, `margin`"),
+            "{e}"
+        );
         let e = obstacle("center = [0, 0, 0]\nradius = \"big\"").expect_err("refused");
         assert!(e.contains("invalid type: string \"big\""), "{e}");
     }

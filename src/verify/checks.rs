@@ -7,7 +7,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::rollout::{JointFlow, Propagation};
 use crate::geometry::Shape;
-use crate::geometry::{Capsule, Cuboid, HalfSpace, Sphere};
+use crate::geometry::{Capsule, Cuboid, Cylinder, HalfSpace, Sphere};
 use crate::kinematics::{Chain, se3};
 use crate::problem::{Keypoint, Obstacle, Problem};
 
@@ -202,7 +202,24 @@ fn point_shape_distance(x: &Vector3<f64>, shape: &Shape) -> f64 {
             let outside = q.map(|v| v.max(0.0)).norm();
             outside + q.max().min(0.0)
         }
+        Shape::Cylinder(Cylinder { a, b, radius }) => cylinder_distance(x, a, b, *radius),
     }
+}
+
+/// Signed distance from `x` to the solid cylinder of `radius` around [a, b], as the distance to
+/// its nearest point (axial coordinate clamped to the axis, radial offset to the radius)
+/// outside, and minus the depth below the nearest of the side and the two caps inside.
+fn cylinder_distance(x: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, radius: f64) -> f64 {
+    let length = (b - a).norm();
+    let u = (b - a) / length;
+    let t = (x - a).dot(&u);
+    let radial = x - a - u * t;
+    let r = radial.norm();
+    if (0.0..=length).contains(&t) && r <= radius {
+        return -(radius - r).min(t).min(length - t);
+    }
+    let scale = if r > radius { radius / r } else { 1.0 };
+    (x - (a + u * t.clamp(0.0, length) + radial * scale)).norm()
 }
 
 /// A certified lower bound on the distance between the segments [p0, p1] and [q0, q1] (either
@@ -271,8 +288,9 @@ fn closest_pair_candidate(r: &Vector3<f64>, u: &Vector3<f64>, v: &Vector3<f64>) 
 /// A certified lower bound (rounding aside) on the minimum of [`Search::shape`] minus `radius`
 /// and the obstacle's margin, NaN for non-finite input:
 /// exact for a sphere, capsule or half-space; for a box, the clearance from its circumscribed
-/// ball, which contains the box and so is nearer everywhere (a signed distance to a convex set
-/// is at least the one to any convex superset).
+/// ball, and for a cylinder from the capsule of its axis and radius: each contains the shape and
+/// so is nearer everywhere (a signed distance to a convex set is at least the one to any convex
+/// superset).
 pub(crate) fn clearance_lower_bound(
     [a, b]: &[Vector3<f64>; 2],
     radius: f64,
@@ -299,6 +317,12 @@ pub(crate) fn clearance_lower_bound(
             half_extents,
             ..
         }) => segment_distance_lower_bound(a, b, center, center) - half_extents.norm(),
+        // The capsule of the same axis and radius contains the cylinder.
+        Shape::Cylinder(Cylinder {
+            a: c0,
+            b: c1,
+            radius,
+        }) => segment_distance_lower_bound(a, b, c0, c1) - radius,
     };
     d - radius - obstacle.margin
 }
@@ -617,6 +641,11 @@ mod tests {
                 point: Vector3::new(0.0, 0.0, -0.4),
                 normal: Vector3::new(0.2, 0.3, 0.9).normalize(),
             }),
+            Shape::Cylinder(Cylinder {
+                a: Vector3::new(-0.2, 0.1, -0.3),
+                b: Vector3::new(0.1, 0.0, 0.4),
+                radius: 0.15,
+            }),
         ]
         .into_iter()
         .map(|shape| Obstacle {
@@ -636,10 +665,31 @@ mod tests {
                 let value = search - 0.05 - obstacle.margin;
                 let bound = clearance_lower_bound(&segment, 0.05, &obstacle);
                 assert!(bound <= value + 1e-12, "{obstacle:?}: {bound} > {value}");
-                if !matches!(obstacle.shape, Shape::Box(Cuboid { .. })) {
+                if !matches!(obstacle.shape, Shape::Box(_) | Shape::Cylinder(_)) {
                     assert!(value - bound < 1e-9, "{obstacle:?}: {bound} vs {value}");
                 }
             }
+        }
+    }
+
+    /// The verifier's cylinder distance and the solver's (`geometry/shape/cylinder.rs`), two
+    /// formulations, agree at points around, inside and on the axis of a tilted cylinder.
+    #[test]
+    fn the_cylinder_distance_agrees_with_the_solvers() {
+        let (a, b) = (Vector3::new(-0.2, 0.1, -0.3), Vector3::new(0.1, 0.0, 0.4));
+        let solver = Cylinder { a, b, radius: 0.15 };
+        let mut state = 7u64;
+        for i in 0..500 {
+            let x = if i % 10 == 0 {
+                a + (b - a) * (i as f64 / 500.0)
+            } else {
+                Vector3::from_fn(|_, _| rng(&mut state) * 0.6)
+            };
+            let d = cylinder_distance(&x, &a, &b, 0.15);
+            assert!(
+                (d - solver.point_distance(&x).0).abs() < 1e-12,
+                "{x:?}: {d}"
+            );
         }
     }
 
@@ -661,7 +711,10 @@ mod tests {
             .map(|[p0, p1, q0, q1]| Search::segments(&[*p0, *p1], &[*q0, *q1]))
             .collect();
         for (i, [p0, p1, ..]) in pairs.iter().enumerate() {
-            searches.push(Search::shape(&[*p0, *p1], &obstacles[i % 4].shape));
+            searches.push(Search::shape(
+                &[*p0, *p1],
+                &obstacles[i % obstacles.len()].shape,
+            ));
         }
         for chunk in searches.chunks_exact(LANES) {
             let together = minima::<LANES>(chunk.try_into().unwrap());

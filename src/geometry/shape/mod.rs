@@ -13,6 +13,7 @@
 //! | sphere | `sphere.rs` | closest point to the centre | from the centre |
 //! | capsule | `capsule.rs` | closest points of the two segments | from the axis |
 //! | box | `box.rs` | golden-section search (sd is convex along the segment) | the face/edge/corner normal |
+//! | cylinder | `cylinder.rs` | golden-section search (likewise) | the side/cap/rim normal |
 //! | half-space | `half_space.rs` | the deeper end | the normal |
 //!
 //! [`Shape`] is the enum the problem holds; it dispatches to the kinds through [`Solid`], so a
@@ -20,6 +21,7 @@
 
 mod r#box;
 mod capsule;
+mod cylinder;
 mod half_space;
 mod sphere;
 
@@ -30,6 +32,7 @@ use super::Aabb;
 pub use r#box::Cuboid;
 pub use capsule::Capsule;
 pub(crate) use capsule::capsule_volume;
+pub use cylinder::Cylinder;
 pub use half_space::HalfSpace;
 pub use sphere::Sphere;
 
@@ -81,6 +84,7 @@ pub enum Shape {
     Sphere(Sphere),
     Capsule(Capsule),
     Box(Cuboid),
+    Cylinder(Cylinder),
     HalfSpace(HalfSpace),
 }
 
@@ -91,6 +95,7 @@ impl Shape {
             Shape::Sphere(s) => s.nearest(a, b),
             Shape::Capsule(c) => c.nearest(a, b),
             Shape::Box(c) => c.nearest(a, b),
+            Shape::Cylinder(c) => c.nearest(a, b),
             Shape::HalfSpace(h) => h.nearest(a, b),
         }
     }
@@ -101,6 +106,7 @@ impl Shape {
             Shape::Sphere(s) => s.bounds(),
             Shape::Capsule(c) => c.bounds(),
             Shape::Box(c) => c.bounds(),
+            Shape::Cylinder(c) => c.bounds(),
             Shape::HalfSpace(h) => h.bounds(),
         }
     }

@@ -65,6 +65,7 @@ pub fn draw(shape: &Shape, extent: &Extent) -> (&'static str, Vec<Primitive>) {
         Shape::Sphere(s) => ("sphere", vec![ball(&s.center, s.radius)]),
         Shape::Capsule(c) => ("capsule", capsule(&c.a, &c.b, c.radius)),
         Shape::Box(b) => ("box", vec![cuboid(&b.center, &b.half_extents, &b.rotation)]),
+        Shape::Cylinder(c) => ("cylinder", vec![cylinder(&c.a, &c.b, c.radius)]),
         Shape::HalfSpace(h) => ("half_space", vec![half_space(&h.point, &h.normal, extent)]),
     }
 }
@@ -88,19 +89,20 @@ fn ball(center: &Vector3<f64>, radius: f64) -> Primitive {
     }
 }
 
+/// The cylinder of `radius` along the segment [a, b], flat at both ends.
+fn cylinder(a: &Vector3<f64>, b: &Vector3<f64>, radius: f64) -> Primitive {
+    let d = b - a;
+    Primitive {
+        solid: Solid::Cylinder,
+        position: (a + b) / 2.0,
+        rotation: z_onto(&d),
+        scale: Vector3::new(radius, radius, d.norm()),
+    }
+}
+
 /// A cylinder along the segment [a, b] and a sphere at each end.
 fn capsule(a: &Vector3<f64>, b: &Vector3<f64>, radius: f64) -> Vec<Primitive> {
-    let d = b - a;
-    vec![
-        Primitive {
-            solid: Solid::Cylinder,
-            position: (a + b) / 2.0,
-            rotation: z_onto(&d),
-            scale: Vector3::new(radius, radius, d.norm()),
-        },
-        ball(a, radius),
-        ball(b, radius),
-    ]
+    vec![cylinder(a, b, radius), ball(a, radius), ball(b, radius)]
 }
 
 fn cuboid(

@@ -8,7 +8,7 @@ use foxglove::messages::{
 use nalgebra::UnitQuaternion;
 
 use super::convert::{at, capsule, color, entity, pose, sphere, vector, z_onto};
-use crate::geometry::{Capsule, Cuboid, HalfSpace, Shape, Sphere};
+use crate::geometry::{Capsule, Cuboid, Cylinder, HalfSpace, Shape, Sphere};
 use crate::kinematics::Frames;
 use crate::output::html::MAX_FILE_BYTES;
 use crate::output::{Meshes, Report};
@@ -19,8 +19,8 @@ use std::path::Path;
 const HALF_SPACE_SIZE: f64 = 2.0;
 const SLAB_THICKNESS: f64 = 0.01;
 
-/// An obstacle in `world`: sphere, capsule (cylinder + spheres), box (cube), or half-space (a
-/// thin square slab whose free-side face lies on the boundary plane).
+/// An obstacle in `world`: sphere, capsule (cylinder + spheres), box (cube), cylinder, or
+/// half-space (a thin square slab whose free-side face lies on the boundary plane).
 fn obstacle_entity(o: &Obstacle, ns: u64) -> SceneEntity {
     let red = color(0.9, 0.2, 0.2, 0.5);
     let base = entity(ns, format!("obstacle:{}", o.name));
@@ -50,6 +50,10 @@ fn obstacle_entity(o: &Obstacle, ns: u64) -> SceneEntity {
                 size: Some(vector(&(2.0 * half_extents))),
                 color: Some(red),
             }],
+            ..base
+        },
+        Shape::Cylinder(Cylinder { a, b, radius }) => SceneEntity {
+            cylinders: vec![capsule(a, b, *radius, red).0],
             ..base
         },
         Shape::HalfSpace(HalfSpace { point, normal }) => SceneEntity {

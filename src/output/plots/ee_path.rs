@@ -14,7 +14,7 @@ use plotters::prelude::*;
 
 use super::clip::{Rect, clip_polygon, clip_polyline};
 use super::{DrawResult, bounds, cap, padded, series_color, short, svg};
-use crate::geometry::{Capsule, Cuboid, HalfSpace, Shape, Sphere};
+use crate::geometry::{Capsule, Cuboid, Cylinder, HalfSpace, Shape, Sphere};
 use crate::problem::Problem;
 use crate::verify::DenseTrajectory;
 
@@ -113,6 +113,28 @@ fn outline(shape: &Shape, a: usize, b: usize) -> Option<Vec<(f64, f64)>> {
                 })
                 .collect();
             Some(convex_hull(corners))
+        }
+        Shape::Cylinder(Cylinder { a: p, b: q, radius }) => {
+            // The hull of the two cap circles, each sampled in 3-D and projected.
+            let (p, q, radius) = (p.map(cap), q.map(cap), cap(*radius));
+            let axis = q - p;
+            let helper = if axis.x.abs() < 0.9 * axis.norm() {
+                nalgebra::Vector3::x()
+            } else {
+                nalgebra::Vector3::y()
+            };
+            let e1 = axis.cross(&helper).try_normalize(0.0)?;
+            let e2 = axis.normalize().cross(&e1);
+            let points = [p, q]
+                .iter()
+                .flat_map(|c| {
+                    circle(0.0, 0.0, radius)
+                        .into_iter()
+                        .map(move |(x, y)| c + e1 * x + e2 * y)
+                })
+                .map(|w| (w[a], w[b]))
+                .collect();
+            Some(convex_hull(points))
         }
         Shape::HalfSpace(HalfSpace { .. }) => None,
     }

@@ -8,7 +8,7 @@ use super::super::file::{ObstacleEntry, ShapeEntry};
 use super::super::{Keypoint, LinkCapsule, Obstacle};
 use super::Resolver;
 use crate::geometry::Shape;
-use crate::geometry::{Capsule, Cuboid, HalfSpace, Sphere, segment_distance};
+use crate::geometry::{Capsule, Cuboid, Cylinder, HalfSpace, Sphere, segment_distance};
 use crate::kinematics::{Frames, Skip, links_adjacent, self_collision_pairs};
 
 /// Checked capsule pairs, and skipped ones with the reason.
@@ -44,6 +44,26 @@ impl Resolver<'_> {
         default_margin: f64,
     ) -> Result<Obstacle, ProblemError> {
         let key = |k: &str| format!("obstacles[{i}].{k}");
+        let shape = self.shape(&key, &o.shape)?;
+        let margin = o.margin.unwrap_or(default_margin);
+        if margin.is_nan() || margin < 0.0 {
+            return Err(self
+                .error(&key("margin"), format!("must be ≥ 0 (got {margin})"))
+                .with_hint("the safety distance in metres"));
+        }
+        Ok(Obstacle {
+            name: o.name.clone().unwrap_or_else(|| format!("obstacle{i}")),
+            shape,
+            margin,
+        })
+    }
+
+    /// An obstacle's shape, its values checked; `key` names a key of the obstacle's table.
+    fn shape(
+        &self,
+        key: &dyn Fn(&str) -> String,
+        entry: &ShapeEntry,
+    ) -> Result<Shape, ProblemError> {
         let radius = |r: f64| {
             if r > 0.0 {
                 Ok(r)
@@ -53,7 +73,7 @@ impl Resolver<'_> {
                     .with_hint("a length in metres"))
             }
         };
-        let shape = match &o.shape {
+        Ok(match entry {
             ShapeEntry::Sphere { center, radius: r } => Shape::Sphere(Sphere {
                 center: Vector3::from(*center),
                 radius: radius(*r)?,
@@ -71,22 +91,26 @@ impl Resolver<'_> {
                 center,
                 half_extents,
                 orientation_wxyz,
+            } => self.cuboid(key, center, half_extents, orientation_wxyz.as_ref())?,
+            ShapeEntry::Cylinder {
+                from,
+                to,
+                radius: r,
             } => {
-                if half_extents.iter().any(|h| h.is_nan() || *h <= 0.0) {
+                let (a, b) = (Vector3::from(*from), Vector3::from(*to));
+                // Finite ends apart by more than rounding: the axis has a direction.
+                if (b - a).norm().partial_cmp(&1e-9) != Some(std::cmp::Ordering::Greater) {
                     return Err(self
-                        .error(&key("half_extents"), "every half-extent must be > 0")
-                        .with_hint("half the box's size along each of its axes, in metres"));
+                        .error(
+                            &key("to"),
+                            "the cylinder's axis has zero length (`from` = `to`)",
+                        )
+                        .with_hint("`from` and `to` are the centres of its two flat ends"));
                 }
-                let rotation = match orientation_wxyz {
-                    None => Rotation3::identity(),
-                    Some(q) => self
-                        .unit_quaternion(&key("orientation_wxyz"), *q)?
-                        .to_rotation_matrix(),
-                };
-                Shape::Box(Cuboid {
-                    center: Vector3::from(*center),
-                    half_extents: Vector3::from(*half_extents),
-                    rotation,
+                Shape::Cylinder(Cylinder {
+                    a,
+                    b,
+                    radius: radius(*r)?,
                 })
             }
             ShapeEntry::HalfSpace { point, normal } => {
@@ -99,18 +123,33 @@ impl Resolver<'_> {
                     normal: normal.normalize(),
                 })
             }
-        };
-        let margin = o.margin.unwrap_or(default_margin);
-        if margin.is_nan() || margin < 0.0 {
-            return Err(self
-                .error(&key("margin"), format!("must be ≥ 0 (got {margin})"))
-                .with_hint("the safety distance in metres"));
-        }
-        Ok(Obstacle {
-            name: o.name.clone().unwrap_or_else(|| format!("obstacle{i}")),
-            shape,
-            margin,
         })
+    }
+
+    /// A box obstacle: positive half-extents and a unit quaternion.
+    fn cuboid(
+        &self,
+        key: &dyn Fn(&str) -> String,
+        center: &[f64; 3],
+        half_extents: &[f64; 3],
+        orientation_wxyz: Option<&[f64; 4]>,
+    ) -> Result<Shape, ProblemError> {
+        if half_extents.iter().any(|h| h.is_nan() || *h <= 0.0) {
+            return Err(self
+                .error(&key("half_extents"), "every half-extent must be > 0")
+                .with_hint("half the box's size along each of its axes, in metres"));
+        }
+        let rotation = match orientation_wxyz {
+            None => Rotation3::identity(),
+            Some(q) => self
+                .unit_quaternion(&key("orientation_wxyz"), *q)?
+                .to_rotation_matrix(),
+        };
+        Ok(Shape::Box(Cuboid {
+            center: Vector3::from(*center),
+            half_extents: Vector3::from(*half_extents),
+            rotation,
+        }))
     }
 
     /// The link capsules: `[[capsules]]` between keypoints, or the model's collision geoms

@@ -310,7 +310,7 @@ mod tests {
     }
 
     /// An obstacle of every shape.
-    fn obstacles() -> [Obstacle; 4] {
+    fn obstacles() -> [Obstacle; 5] {
         [
             Obstacle::sphere("o", Vector3::new(0.1, 0.2, 0.5), 0.05),
             Obstacle {
@@ -330,6 +330,15 @@ mod tests {
                     rotation: nalgebra::Rotation3::from_euler_angles(0.2, 0.1, -0.4),
                 }),
                 margin: 0.0,
+            },
+            Obstacle {
+                name: "post".into(),
+                shape: Shape::Cylinder(crate::geometry::Cylinder {
+                    a: Vector3::new(0.2, 0.1, 0.0),
+                    b: Vector3::new(0.25, 0.1, 0.6),
+                    radius: 0.04,
+                }),
+                margin: 0.01,
             },
             Obstacle {
                 name: "table".into(),
