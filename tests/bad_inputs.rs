@@ -151,6 +151,19 @@ cases! {
     window_angle_of_zero: problem(0, "max_angle_deg = 60.0", "max_angle_deg = 0.0");
 }
 
+/// The reference problem with a `[workspace]` table of `keys` before its floor.
+fn workspace(keys: &str) -> BadInput {
+    problem(0, "[floor]", &format!("[workspace]\n{keys}\n\n[floor]"))
+}
+
+// ---- the workspace box ----
+cases! {
+    workspace_min_not_below_max: workspace("min = [0.2, -0.5, 0.0]\nmax = [0.8, 0.5, 0.0]");
+    workspace_with_an_infinite_corner: workspace("min = [0.2, -0.5, 0.0]\nmax = [inf, 0.5, 1.0]");
+    workspace_without_max: workspace("min = [0.2, -0.5, 0.0]");
+    workspace_corner_of_two_values: workspace("min = [0.2, -0.5]\nmax = [0.8, 0.5, 1.0]");
+}
+
 // ---- obstacles, capsules, self-collision ----
 cases! {
     zero_obstacle_radius: problem(0, "radius = 0.055", "radius = 0.0");

@@ -24,6 +24,7 @@ pub struct ProblemFile {
     #[serde(default)]
     pub orientation_windows: Vec<OrientationWindowEntry>,
     pub floor: Option<FloorSection>,
+    pub workspace: Option<WorkspaceSection>,
     #[serde(default)]
     pub obstacles: Vec<ObstacleEntry>,
     #[serde(default)]
@@ -102,6 +103,14 @@ pub struct OrientationWindowEntry {
 #[serde(deny_unknown_fields)]
 pub struct FloorSection {
     pub z: f64,
+}
+
+/// `[workspace]`: the box the end-effector stays in, its lower and upper corners (m).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorkspaceSection {
+    pub min: [f64; 3],
+    pub max: [f64; 3],
 }
 
 /// `[[obstacles]]`: one solid, `shape = "…"` (default `"sphere"`) with exactly the keys of that

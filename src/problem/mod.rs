@@ -63,9 +63,11 @@ pub struct Problem {
     pub orientation_windows: Vec<OrientationWindow>,
     /// End-effector height bound: EE z ≥ floor (metres); `None` ⇒ no floor.
     pub floor: Option<f64>,
+    /// The box the end-effector stays in; `None` ⇒ no workspace bound.
+    pub workspace: Option<WorkspaceBox>,
     /// Link capsules used for obstacle clearance.
     pub capsules: Vec<LinkCapsule>,
-    /// Obstacles (sphere, capsule, box, half-space).
+    /// Obstacles (sphere, capsule, box, cylinder, half-space).
     pub obstacles: Vec<Obstacle>,
     /// Capsule pairs (indices into `capsules`) kept apart: self-collision avoidance.
     pub self_collision: Vec<[usize; 2]>,
@@ -180,6 +182,13 @@ pub struct LinkCapsule {
     pub from: Keypoint,
     pub to: Keypoint,
     pub radius: f64,
+}
+
+/// The axis-aligned box the end-effector stays in: `min ≤ p_ee ≤ max` componentwise (m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorkspaceBox {
+    pub min: Vector3<f64>,
+    pub max: Vector3<f64>,
 }
 
 /// An obstacle every capsule must stay clear of, by at least `margin`.

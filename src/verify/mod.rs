@@ -18,6 +18,7 @@
 //! | `torque` | max \|τ\| − tau_max (N·m or N) | 1e-3 |
 //! | `time_bounds` | worst excess of an interval outside [`Problem::interval_bounds`] or of t_f over `max_duration` (s) | 1e-6 |
 //! | `floor` | max floor − EE z (m) | 0 |
+//! | `workspace` | max over time and axes of min − EE, EE − max: how far the EE is outside the box (m) | 0 |
 //! | `orientation:<window>` | max angle(R_targetᵀ R_ee) − max_angle over the window (degrees) | 1e-3 rad in degrees |
 //! | `obstacle:<name>` | −(min clearance) = −min(dist(centre, capsule segment) − r_capsule − r_sphere) (m) | 0 |
 //! | `self_collision` | −(min gap) over the checked capsule pairs = −min(segment distance − r_a − r_b) (m) | 0 |
@@ -25,9 +26,9 @@
 //! | `end_at_rest` | max \|q̇(t_f)\| of the rollout | 1e-6 |
 //! | `dynamics_consistency` | max over nodes of \|node q − rollout q\|, \|node q̇ − rollout q̇\|, \|node time − rollout time\| | 1e-6 |
 //!
-//! Checks of absent constraints (no floor, no windows, no obstacles) are not listed. Joint,
+//! Checks of absent constraints (no floor, no workspace, no windows, no obstacles) are not listed. Joint,
 //! velocity and torque extremes are exact (the cubic/quadratic/linear per-interval flow is
-//! maximised analytically); the path checks (floor, orientation, obstacles) are sampled on the
+//! maximised analytically); the path checks (floor, workspace, orientation, obstacles) are sampled on the
 //! union of the output samples, the node times and a grid of at most [`PATH_GRID`] spacing in
 //! every interval.
 
@@ -240,6 +241,9 @@ pub fn verify(problem: &Problem, nodes: &NodeTrajectory, dense: &DenseTrajectory
     let path = path::path_worst(problem, &prop, &path_times(&prop, dense));
     if problem.floor.is_some() {
         checks.push(Check::new("floor", path.floor, 0.0));
+    }
+    if problem.workspace.is_some() {
+        checks.push(Check::new("workspace", path.workspace, 0.0));
     }
     for (w, worst) in problem.orientation_windows.iter().zip(&path.windows) {
         checks.push(Check::new(
@@ -564,6 +568,31 @@ mod tests {
         let v = run(&problem, &nodes);
         let c = check(&v, "orientation:level");
         assert!(c.value.abs() < 1e-9 && c.passed, "{c:?}");
+    }
+
+    #[test]
+    fn the_workspace_box_fails_when_the_ee_leaves_it() {
+        let (mut problem, nodes) = test_problem::passing_case();
+        let inside = crate::problem::WorkspaceBox {
+            min: Vector3::new(-2.0, -2.0, 0.0),
+            max: Vector3::new(2.0, 2.0, 2.0),
+        };
+        problem.workspace = Some(inside);
+        let v = run(&problem, &nodes);
+        let w = check(&v, "workspace");
+        assert!(w.passed && w.value < -0.2, "{w:?}");
+        // The EE starts at z = 0.3 (q = 0): a lower face at z = 0.31 is 0.01 above it.
+        problem.workspace = Some(crate::problem::WorkspaceBox {
+            min: Vector3::new(-2.0, -2.0, 0.31),
+            ..inside
+        });
+        let v = run(&problem, &nodes);
+        let w = check(&v, "workspace");
+        assert!(!w.passed && (w.value - 0.01).abs() < 1e-12, "{w:?}");
+        // And absent without a box.
+        problem.workspace = None;
+        let v = run(&problem, &nodes);
+        assert!(v.checks.iter().all(|c| c.name != "workspace"));
     }
 
     #[test]

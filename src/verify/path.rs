@@ -35,6 +35,8 @@ const SLACK: f64 = 1e-9;
 pub(crate) struct PathWorst {
     /// Max of floor − EE z.
     pub floor: f64,
+    /// Max distance of the EE outside the workspace box along an axis: of min − p and p − max.
+    pub workspace: f64,
     /// Max angle from the target per orientation window (rad); NaN for an unknown span.
     pub windows: Vec<f64>,
     /// Min clearance per obstacle.
@@ -103,7 +105,7 @@ impl Samples {
     }
 }
 
-/// The floor and the orientation windows at every sample, and the world capsule segments
+/// The floor, the workspace box and the orientation windows at every sample, and the world capsule segments
 /// [from, to] of every sample (sample after sample, capsule order).
 fn sweep(problem: &Problem, prop: &Propagation, times: &[f64]) -> (PathWorst, Samples) {
     let chain = &problem.chain;
@@ -116,6 +118,7 @@ fn sweep(problem: &Problem, prop: &Propagation, times: &[f64]) -> (PathWorst, Sa
         .collect();
     let mut worst = PathWorst {
         floor: f64::NEG_INFINITY,
+        workspace: f64::NEG_INFINITY,
         windows: vec![f64::NEG_INFINITY; windows.len()],
         clearance: vec![f64::INFINITY; problem.obstacles.len()],
         self_gap: f64::INFINITY,
@@ -133,6 +136,12 @@ fn sweep(problem: &Problem, prop: &Propagation, times: &[f64]) -> (PathWorst, Sa
         poses.update(chain, &q);
         if let Some(floor) = problem.floor {
             worst.floor = worse(worst.floor, floor - poses.ee.translation.vector.z);
+        }
+        if let Some(w) = &problem.workspace {
+            let p = poses.ee.translation.vector;
+            for i in 0..3 {
+                worst.workspace = worse(worst.workspace, worse(w.min[i] - p[i], p[i] - w.max[i]));
+            }
         }
         if !windows.is_empty() {
             let r_ee = rotation_matrix(&poses.ee.rotation);

@@ -72,6 +72,7 @@ pub fn problem() -> Problem {
         ik_seed: vec![0.0; 3],
         orientation_windows: vec![],
         floor: None,
+        workspace: None,
         capsules: vec![],
         obstacles: vec![],
         self_collision: vec![],

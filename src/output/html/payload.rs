@@ -10,7 +10,8 @@
 //!   "capsules": [ { name, from, to, radius } ],              // keypoint names
 //!   "obstacles": [ { name, shape, margin, primitives: [see shapes.rs] } ],
 //!   "windows": [ { name, start_time, end_time, max_angle_deg, target: [x, y, z, w] } ],
-//!   "floor": z | null, "self_collision": { pairs, margin } | null,
+//!   "floor": z | null, "workspace": { min, max } | null,
+//!   "self_collision": { pairs, margin } | null,
 //!   "extent": { center, radius },                             // what the camera frames
 //!   "nodes": { time: f64 array, ee: f32 array },              // the solver's grid on the path
 //!   "mesh_links": [ link names ], "meshes": [see meshes.rs],
@@ -112,6 +113,7 @@ pub fn payload(report: &Report, meshes: &MeshSet) -> Value {
         "obstacles": obstacles,
         "windows": windows,
         "floor": problem.floor,
+        "workspace": problem.workspace.map(|w| json!({ "min": xyz(&w.min), "max": xyz(&w.max) })),
         "self_collision": (!problem.self_collision.is_empty()).then(|| json!({
             "pairs": problem.self_collision.len(),
             "margin": problem.self_collision_margin,
@@ -170,7 +172,7 @@ fn checks(report: &Report) -> Vec<Value> {
                 "velocity" | "start_at_rest" | "end_at_rest" => format!("{}/s", joint.0),
                 "torque" => joint.1.to_string(),
                 "time_bounds" => "s".into(),
-                "floor" | "obstacle" | "self_collision" => "m".into(),
+                "floor" | "workspace" | "obstacle" | "self_collision" => "m".into(),
                 "orientation" => "°".into(),
                 _ => String::new(),
             };

@@ -13,6 +13,7 @@ const COLORS = {
   waypoint: [0.08, 0.5, 0.22, 1],
   tolerance: [0.12, 0.7, 0.32, 0.3],
   floor: [0.42, 0.45, 0.5, 0.16],
+  workspace: [0.2, 0.6, 0.9, 0.8],
   grid: [0.3, 0.33, 0.38, 0.3],
   node: [0.16, 0.18, 0.22, 1],
   marker: [0.1, 0.1, 0.12, 1],
@@ -157,6 +158,16 @@ class Scene {
       const t = 0.004 * R;
       const model = m4Compose([(x0 + x1) / 2, (y0 + y1) / 2, z - t / 2], IDENTITY_Q, [x1 - x0, y1 - y0, t]);
       items.push(this.solid('cube', model, COLORS.floor, { tag: 'floor' }));
+    }
+    // The workspace box the end-effector stays in: its twelve edges.
+    if (d.workspace) {
+      const [lo, hi] = [d.workspace.min, d.workspace.max];
+      const corner = (i) => [0, 1, 2].map((a) => ((i >> a) & 1 ? hi[a] : lo[a]));
+      const edges = [];
+      for (let i = 0; i < 8; i++) {
+        for (let a = 0; a < 3; a++) if (!((i >> a) & 1)) edges.push(...corner(i), ...corner(i + (1 << a)));
+      }
+      items.push({ mesh: this.renderer.lines(edges), lines: true, color: COLORS.workspace, tag: 'workspace' });
     }
     // The world frame at the base.
     for (let k = 0; k < 3; k++) {

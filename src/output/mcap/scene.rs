@@ -1,4 +1,4 @@
-//! The scene entities: `/world` (obstacles, waypoints, the EE path, the floor) and `/robot`
+//! The scene entities: `/world` (obstacles, waypoints, the EE path, the workspace box, the floor) and `/robot`
 //! (the capsules at every sample, the link meshes once).
 
 use foxglove::messages::{
@@ -12,7 +12,7 @@ use crate::geometry::{Capsule, Cuboid, Cylinder, HalfSpace, Shape, Sphere};
 use crate::kinematics::Frames;
 use crate::output::html::MAX_FILE_BYTES;
 use crate::output::{Meshes, Report};
-use crate::problem::Obstacle;
+use crate::problem::{Obstacle, WorkspaceBox};
 use std::path::Path;
 
 /// Side of the square slab that shows a half-space (m) and its thickness.
@@ -149,6 +149,7 @@ pub(super) fn world_scene(report: &Report, ns: u64) -> SceneUpdate {
         }],
         ..entity(ns, "ee_path".into())
     });
+    entities.extend(problem.workspace.as_ref().map(|w| workspace_entity(w, ns)));
     if let Some(z) = problem.floor {
         entities.push(SceneEntity {
             cubes: vec![CubePrimitive {
@@ -170,6 +171,43 @@ pub(super) fn world_scene(report: &Report, ns: u64) -> SceneUpdate {
     SceneUpdate {
         deletions: vec![],
         entities,
+    }
+}
+
+/// The workspace box the end-effector stays in: its twelve edges as lines.
+fn workspace_entity(w: &WorkspaceBox, ns: u64) -> SceneEntity {
+    let corner = |i: usize| {
+        let pick = |axis: usize| {
+            if i >> axis & 1 == 1 {
+                w.max[axis]
+            } else {
+                w.min[axis]
+            }
+        };
+        Point3 {
+            x: pick(0),
+            y: pick(1),
+            z: pick(2),
+        }
+    };
+    // Corners i and i + 2ᵃ differ along axis a only: an edge when bit a of i is 0.
+    let points = (0..8)
+        .flat_map(|i| (0..3).map(move |a| (i, a)))
+        .filter(|&(i, a)| i >> a & 1 == 0)
+        .flat_map(|(i, a)| [corner(i), corner(i + (1 << a))])
+        .collect();
+    SceneEntity {
+        lines: vec![LinePrimitive {
+            r#type: line_primitive::Type::LineList as i32,
+            pose: Some(at(&nalgebra::Vector3::zeros())),
+            thickness: 1.5,
+            scale_invariant: true,
+            points,
+            color: Some(color(0.2, 0.6, 0.9, 0.8)),
+            colors: vec![],
+            indices: vec![],
+        }],
+        ..entity(ns, "workspace".into())
     }
 }
 

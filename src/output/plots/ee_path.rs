@@ -1,5 +1,6 @@
 //! `plots/ee_path.svg`: the end-effector path from the top (x–y) and the side (x–z), with the
-//! waypoints, their tolerance circles, the obstacles and the floor (see [`super`]).
+//! waypoints, their tolerance circles, the obstacles, the workspace box and the floor (see
+//! [`super`]).
 //!
 //! Each view is square (equal scales) around what matters: the path and the waypoints. Tolerance
 //! circles, obstacle outlines and the floor widen it when they lie within [`REACH`] of that;
@@ -348,6 +349,7 @@ fn path_view(
             .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.mix(0.6)));
     }
     draw_obstacles(&mut chart, problem, plan, (a, b))?;
+    draw_workspace(&mut chart, problem, plan, (a, b))?;
     draw_waypoints(&mut chart, problem, plan, (a, b))?;
     let blue = series_color(0);
     chart
@@ -394,6 +396,32 @@ fn draw_obstacles(
             if let Some(ends) = boundary_in_rect(p, n, normal.norm(), (r.x0, r.x1, r.y0, r.y1)) {
                 chart.draw_series(LineSeries::new(ends, red.stroke_width(3)))?;
             }
+        }
+    }
+    Ok(())
+}
+
+/// The workspace box's outline in the view (its rectangle on the two axes), dashed and clipped.
+fn draw_workspace(
+    chart: &mut PathChart,
+    problem: &Problem,
+    plan: &ViewPlan,
+    (a, b): (usize, usize),
+) -> DrawResult {
+    let Some(w) = &problem.workspace else {
+        return Ok(());
+    };
+    let (x0, x1, y0, y1) = (cap(w.min[a]), cap(w.max[a]), cap(w.min[b]), cap(w.max[b]));
+    let rectangle = [(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)];
+    let blue = RGBColor(31, 119, 180);
+    for (k, part) in clip_polyline(&rectangle, &plan.rect)
+        .into_iter()
+        .enumerate()
+    {
+        let s = chart.draw_series(DashedLineSeries::new(part, 6, 4, blue.stroke_width(1)))?;
+        if k == 0 {
+            s.label("workspace")
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], blue));
         }
     }
     Ok(())

@@ -3,7 +3,7 @@
 //!
 //! One [`Resolver`] walks the file's sections in order — the robot's chain, limits, waypoints
 //! and the grid, orientation windows, obstacles and capsules, start and IK seed, time, output,
-//! solver settings — and owns the error reporting: every error names its key path
+//! the workspace box, solver settings — and owns the error reporting: every error names its key path
 //! (`waypoints[2].tolerance`) and is positioned at that key's value in the file (see
 //! [`ParsedProblem::error`]).
 
@@ -16,7 +16,9 @@ mod waypoints;
 use super::error::ProblemError;
 use super::file::ProblemFile;
 use super::read::ParsedProblem;
-use super::{Problem, ScpSettings};
+use super::{Problem, ScpSettings, WorkspaceBox};
+use nalgebra::Vector3;
+
 use crate::kinematics::Chain;
 use crate::model::RobotModel;
 
@@ -40,6 +42,7 @@ pub fn resolve(
     let time = r.time(n_nodes)?;
     let output_period = r.output_period()?;
     let scp = r.scp_settings()?;
+    let workspace = r.workspace()?;
     let problem = Problem {
         name,
         chain: r.chain,
@@ -51,6 +54,7 @@ pub fn resolve(
         ik_seed,
         orientation_windows,
         floor: parsed.file.floor.as_ref().map(|floor| floor.z),
+        workspace,
         capsules,
         obstacles,
         self_collision,
@@ -132,6 +136,38 @@ impl<'a> Resolver<'a> {
             .with_hint(format!(
                 "give one value per joint, in chain order ({nq} values)"
             )))
+    }
+
+    /// The `[workspace]` box, checked: finite corners, `min` below `max` on every axis.
+    fn workspace(&self) -> Result<Option<WorkspaceBox>, ProblemError> {
+        let Some(w) = &self.file.workspace else {
+            return Ok(None);
+        };
+        for (key, corner) in [("workspace.min", &w.min), ("workspace.max", &w.max)] {
+            if corner.iter().any(|v| !v.is_finite()) {
+                return Err(self
+                    .error(key, "every coordinate must be a finite number")
+                    .with_hint(
+                        "a corner of the box the end-effector stays in, [x, y, z] in metres",
+                    ));
+            }
+        }
+        if let Some(axis) = (0..3).find(|&i| w.min[i] >= w.max[i]) {
+            let name = ["x", "y", "z"][axis];
+            return Err(self
+                .error(
+                    "workspace.max",
+                    format!(
+                        "{name} = {} is not above workspace.min's {name} = {}",
+                        w.max[axis], w.min[axis]
+                    ),
+                )
+                .with_hint("`min` is the box's lower corner and `max` its upper one"));
+        }
+        Ok(Some(WorkspaceBox {
+            min: Vector3::from(w.min),
+            max: Vector3::from(w.max),
+        }))
     }
 
     /// The `[scp]` table, checked.

@@ -17,6 +17,7 @@ mod obstacle;
 mod orientation;
 mod point;
 mod self_collision;
+mod workspace;
 
 use nalgebra::Vector3;
 
@@ -103,6 +104,7 @@ pub enum Constraint {
     Joint(limits::JointLimit),
     Velocity(limits::VelocityLimit),
     Floor(floor::Floor),
+    Workspace(workspace::WorkspaceFace),
     Orientation(orientation::OrientationWindow),
     Obstacle(obstacle::CapsuleClearance),
     SelfCollision(self_collision::CapsulePair),
@@ -116,6 +118,7 @@ macro_rules! each_kind {
             Constraint::Joint($c) => $body,
             Constraint::Velocity($c) => $body,
             Constraint::Floor($c) => $body,
+            Constraint::Workspace($c) => $body,
             Constraint::Orientation($c) => $body,
             Constraint::Obstacle($c) => $body,
             Constraint::SelfCollision($c) => $body,
@@ -213,6 +216,20 @@ impl Constraint {
             out.push(Constraint::Floor(floor::Floor {
                 z: z + settings.margin_distance,
             }));
+        }
+        if let Some(w) = &problem.workspace {
+            for axis in 0..3 {
+                for (bound, side) in [
+                    (w.max[axis] - settings.margin_distance, Side::Upper),
+                    (w.min[axis] + settings.margin_distance, Side::Lower),
+                ] {
+                    out.push(Constraint::Workspace(workspace::WorkspaceFace {
+                        axis,
+                        bound,
+                        side,
+                    }));
+                }
+            }
         }
         for (w, window) in problem.orientation_windows.iter().enumerate() {
             out.push(Constraint::Orientation(
@@ -402,6 +419,16 @@ mod tests {
                 side: Side::Lower,
             }),
             Constraint::Floor(floor::Floor { z: 0.1 }),
+            Constraint::Workspace(workspace::WorkspaceFace {
+                axis: 0,
+                bound: 0.2,
+                side: Side::Upper,
+            }),
+            Constraint::Workspace(workspace::WorkspaceFace {
+                axis: 2,
+                bound: 0.1,
+                side: Side::Lower,
+            }),
             Constraint::Orientation(orientation::OrientationWindow::new(0, &window, 0.0)),
         ];
         for (o, obstacle) in obstacles.iter().enumerate() {

@@ -388,6 +388,7 @@ mod tests {
             Constraint::Joint(_) => "joint",
             Constraint::Velocity(_) => "velocity",
             Constraint::Floor(_) => "floor",
+            Constraint::Workspace(_) => "workspace",
             Constraint::Orientation(_) => "orientation",
             Constraint::Obstacle(_) => "obstacle",
             Constraint::SelfCollision(_) => "self-collision",
@@ -563,7 +564,14 @@ mod tests {
                 }
                 *covered.entry(kind(constraint)).or_insert(0) += 1;
             }
-            for k in ["joint", "velocity", "floor", "orientation", "obstacle"] {
+            for k in [
+                "joint",
+                "velocity",
+                "floor",
+                "workspace",
+                "orientation",
+                "obstacle",
+            ] {
                 assert!(covered.get(k).copied().unwrap_or(0) > 0, "no {k} rows");
             }
             assert!(
@@ -671,7 +679,12 @@ mod tests {
 
     #[test]
     fn linearization_matches_finite_differences() {
-        let (problem, settings) = super::super::reference_problem();
+        let (mut problem, settings) = super::super::reference_problem();
+        // A workspace box around the task, so that its faces have rows too.
+        problem.workspace = Some(crate::problem::WorkspaceBox {
+            min: Vector3::new(-0.2, -0.8, 0.05),
+            max: Vector3::new(0.8, 0.8, 0.9),
+        });
         let disc = Discretizer::new(&problem, &settings);
         let sweep = Sweep::new(&disc, perturbed_guess(&problem, &disc));
         sweep.check_defects();
