@@ -510,6 +510,37 @@ fn table_box_problem_solves_with_self_collision_and_margins() {
     }
 }
 
+/// The cylinder obstacle and the workspace box together: FR3 v2 carries a part round a post
+/// inside a box; the solve converges, verifies, and both constraints are active (within 2 mm of
+/// their bound, which the solver's 1 mm margin keeps it short of).
+#[test]
+fn post_workspace_problem_solves_round_the_cylinder_inside_the_box() {
+    let run = solve(
+        &repo("problems/fr3v2_post_workspace.toml"),
+        &["--quiet", "--no-mcap", "--no-plots", "--no-html"],
+    );
+    assert_exit(&run.output, 0);
+    let s = run.summary();
+    assert_eq!(s["verified"], true, "{}", s["status_message"]);
+    for check in ["obstacle:post", "workspace", "self_collision"] {
+        assert_eq!(s["checks"][check]["passed"], true, "{check}");
+    }
+    for check in ["obstacle:post", "workspace"] {
+        let value = s["checks"][check]["value"].as_f64().unwrap();
+        assert!((-2e-3..=0.0).contains(&value), "{check}: {value}");
+    }
+    // The end-effector stays inside the box on every output sample too.
+    let csv = Csv::parse(&run.read("trajectory.csv"));
+    let ee = ["ee_x", "ee_y", "ee_z"].map(|c| csv.column(c));
+    let (lo, hi) = ([0.2, -0.45, 0.02], [0.75, 0.45, 0.6]);
+    for (i, row) in csv.rows.iter().enumerate() {
+        for k in 0..3 {
+            let p = row[ee[k]];
+            assert!((lo[k]..=hi[k]).contains(&p), "row {i}: ee[{k}] = {p}");
+        }
+    }
+}
+
 #[test]
 fn reference_problem_checks_self_collision() {
     let s = reference_run().summary();
