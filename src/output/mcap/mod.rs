@@ -28,8 +28,9 @@
 //! File metadata record `trajopt`: `trajopt_version`, `problem`, `problem_file`,
 //! `problem_file_fnv1a64` (16 hex digits of [`super::fnv1a64`] of the file's bytes), `overrides`
 //! (the `--set` overrides, space-separated),
-//! `robot_model`, `status`, `final_time`, `scp_settings` (the settings' `Debug` form) and one
-//! `scp.<field>` entry per setting.
+//! `robot_model`, `status`, `final_time`, `scp_settings` (the `[scp]` settings of the run as one
+//! JSON object, every key given) and one `scp.<key>` entry per setting, its value as JSON (which
+//! is also how TOML writes it: `scp.rho` is `[0.0,0.1,0.9]`).
 
 mod convert;
 mod metadata;
@@ -48,12 +49,6 @@ use super::tf::frame_tree;
 use super::{Meshes, Report};
 use crate::kinematics::Frames;
 use crate::scp::IterationRecord;
-
-/// The frames' former home, kept so older paths compile.
-pub use super::tf::{EE_FRAME, WORLD_FRAME};
-
-/// The link meshes' former home, kept so older paths compile.
-pub use crate::kinematics::{LinkMesh, link_meshes};
 
 /// Log time of trajectory time 0: 2026-01-01T00:00:00Z in nanoseconds since the Unix epoch.
 pub const BASE_TIME_NS: u64 = 1_767_225_600 * 1_000_000_000;

@@ -17,10 +17,11 @@ mod obstacle;
 mod orientation;
 mod point;
 mod self_collision;
+mod workspace;
 
 use nalgebra::Vector3;
 
-use crate::kinematics::geometry::Aabb;
+use crate::geometry::Aabb;
 use crate::problem::Problem;
 
 use super::ScpSettings;
@@ -103,6 +104,7 @@ pub enum Constraint {
     Joint(limits::JointLimit),
     Velocity(limits::VelocityLimit),
     Floor(floor::Floor),
+    Workspace(workspace::WorkspaceFace),
     Orientation(orientation::OrientationWindow),
     Obstacle(obstacle::CapsuleClearance),
     SelfCollision(self_collision::CapsulePair),
@@ -116,6 +118,7 @@ macro_rules! each_kind {
             Constraint::Joint($c) => $body,
             Constraint::Velocity($c) => $body,
             Constraint::Floor($c) => $body,
+            Constraint::Workspace($c) => $body,
             Constraint::Orientation($c) => $body,
             Constraint::Obstacle($c) => $body,
             Constraint::SelfCollision($c) => $body,
@@ -214,6 +217,20 @@ impl Constraint {
                 z: z + settings.margin_distance,
             }));
         }
+        if let Some(w) = &problem.workspace {
+            for axis in 0..3 {
+                for (bound, side) in [
+                    (w.max[axis] - settings.margin_distance, Side::Upper),
+                    (w.min[axis] + settings.margin_distance, Side::Lower),
+                ] {
+                    out.push(Constraint::Workspace(workspace::WorkspaceFace {
+                        axis,
+                        bound,
+                        side,
+                    }));
+                }
+            }
+        }
         for (w, window) in problem.orientation_windows.iter().enumerate() {
             out.push(Constraint::Orientation(
                 orientation::OrientationWindow::new(w, window, settings.margin_angle),
@@ -271,7 +288,7 @@ impl Constraint {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kinematics::geometry::Shape;
+    use crate::geometry::Shape;
     use crate::kinematics::{Chain, test_chain};
     use crate::problem::{Keypoint, LinkCapsule, Obstacle, OrientationWindow as Window};
     use crate::testing;
@@ -310,7 +327,7 @@ mod tests {
     }
 
     /// An obstacle of every shape.
-    fn obstacles() -> [Obstacle; 4] {
+    fn obstacles() -> [Obstacle; 5] {
         [
             Obstacle::sphere("o", Vector3::new(0.1, 0.2, 0.5), 0.05),
             Obstacle {
@@ -330,6 +347,15 @@ mod tests {
                     rotation: nalgebra::Rotation3::from_euler_angles(0.2, 0.1, -0.4),
                 }),
                 margin: 0.0,
+            },
+            Obstacle {
+                name: "post".into(),
+                shape: Shape::Cylinder(crate::geometry::Cylinder {
+                    a: Vector3::new(0.2, 0.1, 0.0),
+                    b: Vector3::new(0.25, 0.1, 0.6),
+                    radius: 0.04,
+                }),
+                margin: 0.01,
             },
             Obstacle {
                 name: "table".into(),
@@ -393,6 +419,16 @@ mod tests {
                 side: Side::Lower,
             }),
             Constraint::Floor(floor::Floor { z: 0.1 }),
+            Constraint::Workspace(workspace::WorkspaceFace {
+                axis: 0,
+                bound: 0.2,
+                side: Side::Upper,
+            }),
+            Constraint::Workspace(workspace::WorkspaceFace {
+                axis: 2,
+                bound: 0.1,
+                side: Side::Lower,
+            }),
             Constraint::Orientation(orientation::OrientationWindow::new(0, &window, 0.0)),
         ];
         for (o, obstacle) in obstacles.iter().enumerate() {
