@@ -230,13 +230,15 @@ impl Constraint {
                 )));
             }
         }
+        // Obstacles arrive inflated by `collision_margin`; pairs keep it apart here, as the
+        // verifier does, on top of the solver's own safety margin.
         for &pair in &problem.self_collision {
             let [a, b] = pair.map(|c| &problem.capsules[c]);
             out.push(Constraint::SelfCollision(self_collision::CapsulePair::new(
                 pair,
                 a,
                 b,
-                settings.margin_distance,
+                settings.margin_distance + problem.self_collision_margin,
             )));
         }
         out
