@@ -288,6 +288,9 @@ pub struct SelfCollisionSection {
     /// Capsule name pairs never checked.
     #[serde(default)]
     pub exclude: Vec<[String; 2]>,
+    /// The configuration at which touching pairs are excluded (joint values or a keyframe);
+    /// default the model's `home` keyframe, else q = 0.
+    pub touching_at: Option<JointValues>,
 }
 
 /// `[time]`

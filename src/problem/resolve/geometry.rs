@@ -229,11 +229,12 @@ impl Resolver<'_> {
 
     /// The capsule pairs `[self_collision]` keeps apart: every pair except those sharing a
     /// keypoint (adjacent links), those the file excludes by name, and those already touching at
-    /// the IK seed (the home pose), which are reported instead of enforced.
+    /// the named configuration `at` (`self_collision.touching_at`, not the IK seed: the pairs
+    /// enforced must not change with the guess), which are reported instead of enforced.
     pub(super) fn self_collision(
         &self,
         capsules: &[LinkCapsule],
-        seed: &[f64],
+        (seed, at_name): &(Vec<f64>, String),
     ) -> Result<SelfCollisionPairs, ProblemError> {
         let Some(section) = &self.file.self_collision else {
             return Ok((Vec::new(), Vec::new()));
@@ -288,7 +289,7 @@ impl Resolver<'_> {
                 let reason = match why {
                     Skip::Adjacent => "adjacent (a shared keypoint)".to_string(),
                     Skip::Excluded => "excluded by self_collision.exclude".to_string(),
-                    Skip::Touching(gap) => format!("touching at the IK seed (gap {gap:.4} m)"),
+                    Skip::Touching(gap) => format!("touching at {at_name} (gap {gap:.4} m)"),
                 };
                 (pair, reason)
             })

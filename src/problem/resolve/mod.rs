@@ -36,7 +36,8 @@ pub fn resolve(
     let capsules = r.capsules()?;
     let start = r.start(&limits, &waypoints)?;
     let ik_seed = r.ik_seed(&limits)?;
-    let (self_collision, self_collision_skipped) = r.self_collision(&capsules, &ik_seed)?;
+    let touching_at = r.touching_at(&limits)?;
+    let (self_collision, self_collision_skipped) = r.self_collision(&capsules, &touching_at)?;
     let time = r.time(n_nodes)?;
     let output_period = r.output_period()?;
     let scp = r.scp_settings()?;

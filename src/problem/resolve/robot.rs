@@ -84,42 +84,71 @@ impl Resolver<'_> {
                 self.per_joint("robot.ik_seed", v)?;
                 v.clone()
             }
-            Some(JointValues::Keyframe(k)) => self.keyframe(k)?,
+            Some(JointValues::Keyframe(k)) => self.keyframe("robot.ik_seed", k)?,
         };
-        Ok((0..self.nq())
-            .map(|i| seed[i].clamp(limits.q_min[i], limits.q_max[i]))
-            .collect())
+        Ok(clip(seed, limits))
     }
 
-    /// The chain's joint values in the model's keyframe `name`.
-    fn keyframe(&self, name: &str) -> Result<Vec<f64>, ProblemError> {
+    /// `self_collision.touching_at`: where the pairs that touch are excluded (joint values or a
+    /// keyframe; default the model's `home` keyframe when it has one, else q = 0), clipped into
+    /// the position limits, and how it is named in the reasons.
+    pub(super) fn touching_at(
+        &self,
+        limits: &JointLimits,
+    ) -> Result<(Vec<f64>, String), ProblemError> {
+        const KEY: &str = "self_collision.touching_at";
+        let given = self
+            .file
+            .self_collision
+            .as_ref()
+            .and_then(|s| s.touching_at.as_ref());
+        let (q, name) = match given {
+            Some(JointValues::Values(v)) => {
+                self.per_joint(KEY, v)?;
+                (
+                    v.clone(),
+                    "the configuration self_collision.touching_at".into(),
+                )
+            }
+            Some(JointValues::Keyframe(k)) => (self.keyframe(KEY, k)?, format!("keyframe '{k}'")),
+            None if self.model.keyframes.iter().any(|k| k.name == "home") => {
+                (self.keyframe(KEY, "home")?, "keyframe 'home'".into())
+            }
+            None => (vec![0.0; self.nq()], "q = 0".into()),
+        };
+        Ok((clip(q, limits), name))
+    }
+
+    /// The chain's joint values in the model's keyframe `name`, for the file's key `key`.
+    fn keyframe(&self, key: &str, name: &str) -> Result<Vec<f64>, ProblemError> {
         let keyframes = &self.model.keyframes;
-        let Some(key) = keyframes.iter().find(|k| k.name == name) else {
+        let Some(frame) = keyframes.iter().find(|k| k.name == name) else {
             let hint = if keyframes.is_empty() {
-                "the model has no keyframes: give ik_seed as joint values".to_string()
+                format!("the model has no keyframes: give {key} as joint values")
             } else {
                 let names: Vec<&str> = keyframes.iter().map(|k| k.name.as_str()).collect();
                 format!("the model's keyframes: {}", names.join(", "))
             };
             return Err(self
-                .error(
-                    "robot.ik_seed",
-                    format!("no keyframe named '{name}' in the model"),
-                )
+                .error(key, format!("no keyframe named '{name}' in the model"))
                 .with_hint(hint));
         };
         self.joint_names()
             .iter()
             .map(|j| {
-                let value = key.qpos.iter().find(|(n, _)| n == j).map(|(_, v)| *v);
+                let value = frame.qpos.iter().find(|(n, _)| n == j).map(|(_, v)| *v);
                 value.ok_or_else(|| {
-                    self.error(
-                        "robot.ik_seed",
-                        format!("keyframe '{name}' has no value for joint {j}"),
-                    )
-                    .with_hint("give ik_seed as joint values instead")
+                    self.error(key, format!("keyframe '{name}' has no value for joint {j}"))
+                        .with_hint(format!("give {key} as joint values instead"))
                 })
             })
             .collect()
     }
+}
+
+/// `q` clipped into the position limits.
+fn clip(q: Vec<f64>, limits: &JointLimits) -> Vec<f64> {
+    (q.into_iter().enumerate())
+        .map(|(i, v)| v.clamp(limits.q_min[i], limits.q_max[i]))
+        .collect()
 }
