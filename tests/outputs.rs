@@ -48,7 +48,9 @@ fn quick_problem(dir: &Path) -> PathBuf {
             "\"../robots/fr3v2.xml\"",
             &format!("{:?}", model.display().to_string()),
         )
-        .replace("max_iterations = 200", "max_iterations = 3");
+        // Two iterations per start: no start passes the dense checks yet (with three, or one,
+        // a planned start already does, and the solve succeeds).
+        .replace("max_iterations = 200", "max_iterations = 2");
     let path = dir.join("quick.toml");
     std::fs::write(&path, text).unwrap();
     path

@@ -550,3 +550,23 @@ fn capsules_derived_from_the_model_solve_the_reference_problem() {
     assert_eq!(s["checks"]["obstacle:ball"]["passed"], true);
     assert_eq!(s["checks"]["self_collision"]["passed"], true);
 }
+
+/// A task whose `ik_seed` guess does not solve: the further starts do, the summary lists every
+/// start, the chosen one passes, and a second solve writes byte-identical results (the choice
+/// does not depend on which thread finished first).
+#[test]
+fn multi_start_solves_and_is_deterministic() {
+    let problem = repo("tests/problems/fr3v2_multistart.toml");
+    let a = solve(&problem, &["--quiet"]);
+    assert_exit(&a.output, 0);
+    let s = a.summary();
+    assert_eq!(s["status"], "converged", "{}", s["status_message"]);
+    let starts = s["starts"].as_array().unwrap();
+    assert!(starts.len() >= 2, "{starts:?}");
+    assert!(starts.iter().any(|x| x["verified"] == true));
+    let b = solve(&problem, &["--quiet"]);
+    for file in ["trajectory.csv", "nodes.csv"] {
+        assert_eq!(a.read(file), b.read(file), "{file}");
+    }
+    assert_eq!(s["starts"], b.summary()["starts"]);
+}

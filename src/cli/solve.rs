@@ -182,7 +182,12 @@ pub fn solve_one(
 
     progress.start(settings.max_iterations);
     let solve_clock = Instant::now();
-    let solution = scp::solve(&problem, &settings, &mut |record| {
+    // Each start is verified on the dense rollout; the solver keeps the best.
+    let dense_check = |nodes: &scp::NodeTrajectory| {
+        let dense = verify::rollout(&problem, nodes);
+        verify::verify(&problem, nodes, &dense).failures()
+    };
+    let solution = scp::solve_verified(&problem, &settings, &dense_check, &mut |record| {
         progress.iteration(record)
     });
     let ms_solve = ms(solve_clock);
@@ -216,14 +221,25 @@ pub fn solve_one(
     output::write_run(out, &report, extras)
         .map_err(|e| CliError::io(format!("cannot write the results to {}", out.display()), e))?;
 
-    let verified = solution.converged() && verification.passed;
+    // The exit code follows the dense verification (`converged` says the same).
+    let verified = verification.passed;
     let checks = if verification.passed {
         "all dense checks pass".to_string()
     } else {
         format!("FAILED checks: {}", verification.failures().join("; "))
     };
+    let active = scp::active_constraints(&problem, &solution.nodes);
+    let active = if active.is_empty() {
+        "no bound active".to_string()
+    } else {
+        format!("active: {}", active.join(", "))
+    };
+    let starts = match solution.starts.len() {
+        0 | 1 => String::new(),
+        n => format!(" ({n} starts)"),
+    };
     let message = format!(
-        "{}: {} after {} iterations, final time {:.4} s, {checks} ({:.0} ms); results in {}",
+        "{}: {}{starts} after {} iterations, final time {:.4} s ({active}), {checks} ({:.0} ms); results in {}",
         problem.name,
         solution.status.message(),
         solution.iterations.len(),

@@ -3,7 +3,7 @@
 //! Step `Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e` with `e = [p* − p; log(R* Rᵀ)]` (space-frame errors) and J the
 //! matching position/angular Jacobian, clamped to the joint limits after every step.
 
-use nalgebra::{Isometry3, Matrix6, Matrix6xX, Vector6};
+use nalgebra::{Isometry3, Matrix3, Matrix6, Matrix6xX, Vector3, Vector6};
 
 use super::{Chain, Frames, angular_jacobian, point_jacobian, so3};
 
@@ -101,4 +101,48 @@ pub fn solve(
             q[j] = (q[j] + shrink * dq[j]).clamp(q_min[j], q_max[j]);
         }
     }
+}
+
+/// Moves `seed` towards end-effector position `target` alone (orientation free), within
+/// `[q_min, q_max]`: the same damped step on the three position rows. Returns the configuration
+/// and its remaining distance (m).
+pub fn solve_position(
+    chain: &Chain,
+    target: &Vector3<f64>,
+    seed: &[f64],
+    q_min: &[f64],
+    q_max: &[f64],
+    settings: &IkSettings,
+) -> (Vec<f64>, f64) {
+    let n = chain.dof();
+    let mut q: Vec<f64> = seed
+        .iter()
+        .zip(q_min.iter().zip(q_max))
+        .map(|(&v, (&lo, &hi))| v.clamp(lo, hi))
+        .collect();
+    for _ in 0..settings.max_iterations {
+        let frames = Frames::new(chain, &q);
+        let p = frames.ee.translation.vector;
+        let e = target - p;
+        if e.norm() < settings.tolerance {
+            break;
+        }
+        let jac = point_jacobian(&frames, n, &p);
+        let damped = &jac * jac.transpose() + Matrix3::identity() * settings.damping;
+        let Some(solve) = damped.cholesky() else {
+            break;
+        };
+        let dq = jac.transpose() * solve.solve(&e);
+        let largest = dq.amax();
+        let shrink = if largest > settings.max_step {
+            settings.max_step / largest
+        } else {
+            1.0
+        };
+        for j in 0..n {
+            q[j] = (q[j] + shrink * dq[j]).clamp(q_min[j], q_max[j]);
+        }
+    }
+    let error = (target - Frames::new(chain, &q).ee.translation.vector).norm();
+    (q, error)
 }

@@ -15,8 +15,12 @@
 //!   "waypoints": [ { "name", "node", "time", "position_error", "tolerance",
 //!                    "orientation_error_deg", "passed" } ],
 //!   "checks": { name: { "value", "limit", "passed" } },   // object keyed by check name
-//!   "violations": { name: worst violation ≥ 0 }          // checks, then "waypoint:<name>"
+//!   "violations": { name: worst violation ≥ 0 },         // checks, then "waypoint:<name>"
 //!                                                        // ("waypoint:<name>#<k>" when shared)
+//!   "self_collision": { "checked": [[a, b]], "skipped": [ { "pair", "reason" } ] },
+//!   "active_constraints": [ "velocity limit joint 4 (…) on 6 of 31 nodes", … ],
+//!   "starts": [ { "index", "guess", "seed", "status", "verified", "iterations",
+//!                 "final_time" } ]                       // the multi-start solve's starts
 //! }
 //! ```
 //!
@@ -144,6 +148,21 @@ struct Summary {
     /// Capsule pairs kept apart, and those skipped with the reason (like an SRDF's disabled
     /// collisions).
     self_collision: SelfCollisionJson,
+    /// The bounds active at the returned trajectory (what set its final time).
+    active_constraints: Vec<String>,
+    /// What each start of the multi-start solve did, in start order.
+    starts: Vec<StartJson>,
+}
+
+#[derive(Serialize)]
+struct StartJson {
+    index: usize,
+    guess: String,
+    seed: u64,
+    status: &'static str,
+    verified: bool,
+    iterations: usize,
+    final_time: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -240,6 +259,18 @@ fn summary(report: &Report) -> Summary {
                 .map(|(k, x)| (k, finite(x)))
                 .collect(),
         ),
+        active_constraints: crate::scp::active_constraints(report.problem, &report.solution.nodes),
+        starts: (report.solution.starts.iter())
+            .map(|s| StartJson {
+                index: s.index,
+                guess: s.guess.clone(),
+                seed: s.seed,
+                status: s.status,
+                verified: s.verified,
+                iterations: s.iterations,
+                final_time: finite(s.final_time),
+            })
+            .collect(),
     }
 }
 

@@ -31,6 +31,7 @@ impl Run {
                 nodes,
                 iterations: vec![IterationRecord::default(); iterations],
                 ms_initial_guess: 0.0,
+                starts: Vec::new(),
             },
             dense,
             verification,

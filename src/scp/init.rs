@@ -9,6 +9,9 @@ use super::layout::Layout;
 use crate::kinematics::ik::{self, IkSettings};
 use crate::problem::Problem;
 
+/// How [`initial_guess`]'s guess is named in a start's report.
+pub const IK_SEED_GUESS: &str = "ik_seed";
+
 /// The initial trajectory vector and the starting configuration it fixes.
 pub struct InitialGuess {
     pub z: Vec<f64>,
@@ -17,7 +20,12 @@ pub struct InitialGuess {
 
 /// Builds the guess; the start is `problem.start` or the IK solution at the first waypoint.
 pub fn initial_guess(problem: &Problem, layout: &Layout) -> InitialGuess {
-    let n = problem.nq();
+    guess_from_nodes(problem, layout, ik_nodes(problem))
+}
+
+/// One configuration per node by IK, each seeded with the previous node's solution (the first
+/// with `problem.ik_seed`), towards the interpolated waypoint poses.
+pub fn ik_nodes(problem: &Problem) -> Vec<Vec<f64>> {
     let limits = &problem.limits;
     let settings = IkSettings::default();
     let mut seed = problem.ik_seed.clone();
@@ -35,6 +43,18 @@ pub fn initial_guess(problem: &Problem, layout: &Layout) -> InitialGuess {
         seed = solution.q.clone();
         nodes_q.push(solution.q);
     }
+    nodes_q
+}
+
+/// The guess through the given node configurations (`problem.start`, when fixed, replaces the
+/// first), timed within the limits, with velocities and torques that follow the dynamics.
+pub fn guess_from_nodes(
+    problem: &Problem,
+    layout: &Layout,
+    mut nodes_q: Vec<Vec<f64>>,
+) -> InitialGuess {
+    let n = problem.nq();
+    let limits = &problem.limits;
     let start = match &problem.start {
         Some(q) => q.clone(),
         None => nodes_q[0].clone(),

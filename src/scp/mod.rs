@@ -10,6 +10,7 @@
 //! 3. stops when z is stationary and feasible; stationary but infeasible, it weighs the
 //!    violations ten times more, up to a limit.
 
+mod active;
 mod candidate;
 mod conic;
 mod constraints;
@@ -20,8 +21,10 @@ mod interval;
 mod joint_vec;
 mod layout;
 mod merit;
+mod multistart;
 mod quadrature;
 mod sparse;
+mod starts;
 mod status;
 mod subproblem;
 mod trust_region;
@@ -29,8 +32,10 @@ mod trust_region;
 use std::time::Instant;
 
 pub use crate::problem::ScpSettings;
+pub use active::active_constraints;
 pub use conic::ConicStatus;
-pub use status::{IterationRecord, NodeTrajectory, ScpStatus, Solution};
+pub use multistart::{DenseCheck, solve_verified};
+pub use status::{IterationRecord, NodeTrajectory, ScpStatus, Solution, StartReport};
 
 use candidate::Judge;
 use discretize::{Discretizer, Linearization, Workspace};
@@ -44,8 +49,9 @@ use crate::problem::Problem;
 /// Largest factor the penalty weights may grow to, relative to their initial values.
 const PENALTY_GROWTH_LIMIT: f64 = 1e4;
 
-/// Solves `problem`, calling `observe` after every iteration. Never fails: how it ended is the
-/// solution's [`ScpStatus`].
+/// Solves `problem` from the initial guess of `problem.ik_seed`, calling `observe` after every
+/// iteration. Never fails: how it ended is the solution's [`ScpStatus`]. One start, no dense
+/// verification: [`solve_verified`] is the multi-start solve the command line runs.
 pub fn solve(
     problem: &Problem,
     settings: &ScpSettings,
@@ -55,7 +61,28 @@ pub fn solve(
     let disc = Discretizer::new(problem, settings);
     let guess = init::initial_guess(problem, &disc.layout);
     let ms_initial_guess = ms(clock);
-    let mut ptr = Ptr::new(&disc, settings, guess);
+    let mut solution = run(&disc, settings, guess, observe);
+    solution.ms_initial_guess = ms_initial_guess;
+    solution.starts = vec![StartReport {
+        index: 0,
+        guess: init::IK_SEED_GUESS.into(),
+        seed: 0,
+        status: solution.status.code(),
+        verified: false,
+        iterations: solution.iterations.len(),
+        final_time: solution.nodes.time.last().copied().unwrap_or(0.0),
+    }];
+    solution
+}
+
+/// The PTR loop from `guess` to its end.
+fn run(
+    disc: &Discretizer,
+    settings: &ScpSettings,
+    guess: InitialGuess,
+    observe: &mut dyn FnMut(&IterationRecord),
+) -> Solution {
+    let mut ptr = Ptr::new(disc, settings, guess);
     let mut records = Vec::new();
     let mut status = None;
     for iteration in 1..=settings.max_iterations {
@@ -74,7 +101,8 @@ pub fn solve(
         status,
         nodes: node_trajectory(&disc.layout, &ptr.z),
         iterations: records,
-        ms_initial_guess,
+        ms_initial_guess: 0.0,
+        starts: Vec::new(),
     }
 }
 
@@ -240,7 +268,7 @@ impl<'a> Ptr<'a> {
                     self.weights.buffer *= 10.0;
                     None
                 }
-                Some(violated) => Some(ScpStatus::Infeasible { violated }),
+                Some(violated) => Some(ScpStatus::Stalled { violated }),
             }
         } else if verdict == Verdict::Reject
             && self.weights.trust >= settings.trust_weight_bounds[1]

@@ -11,25 +11,33 @@ pub enum ScpStatus {
     Converged,
     /// The iteration limit was reached first; the message says what was still violated.
     IterationLimit { violated: String },
-    /// Stationary but infeasible even with the penalty weights at their limit: a constraint that
-    /// cannot be met (locally), named in `violated`.
-    Infeasible { violated: String },
+    /// Stationary but still violating a constraint (named in `violated`) with the penalty
+    /// weights at their limit: a local failure, not a proof that the constraint cannot be met.
+    Stalled { violated: String },
     /// The trust region shrank to its limit without an acceptable step.
     TrustRegionCollapsed { violated: String },
     /// The conic solver could not solve a subproblem.
     SubproblemFailed { subproblem_status: ConicStatus },
+    /// The verdict over every start ([`crate::scp::solve_verified`]): no start passed the dense
+    /// checks; `ended` is how the returned (best) start's loop ended, `failed` what it fails.
+    NotConverged { ended: &'static str, failed: String },
+    /// No start passed, and there is evidence naming a constraint that cannot be met.
+    Infeasible { evidence: String },
 }
 
 impl ScpStatus {
-    /// Short machine-readable name: `converged`, `iteration_limit`, `infeasible`,
-    /// `trust_region_collapsed`, `subproblem_failed`.
+    /// Short machine-readable name: `converged`, `iteration_limit`, `stalled`,
+    /// `trust_region_collapsed`, `subproblem_failed` (how one loop ended), `not_converged`,
+    /// `infeasible` (the verdict over the starts).
     pub fn code(&self) -> &'static str {
         match self {
             ScpStatus::Converged => "converged",
             ScpStatus::IterationLimit { .. } => "iteration_limit",
-            ScpStatus::Infeasible { .. } => "infeasible",
+            ScpStatus::Stalled { .. } => "stalled",
             ScpStatus::TrustRegionCollapsed { .. } => "trust_region_collapsed",
             ScpStatus::SubproblemFailed { .. } => "subproblem_failed",
+            ScpStatus::NotConverged { .. } => "not_converged",
+            ScpStatus::Infeasible { .. } => "infeasible",
         }
     }
 
@@ -40,9 +48,9 @@ impl ScpStatus {
             ScpStatus::IterationLimit { violated } => {
                 format!("iteration limit reached; still violated: {violated}")
             }
-            ScpStatus::Infeasible { violated } => {
+            ScpStatus::Stalled { violated } => {
                 format!(
-                    "no feasible trajectory found (penalty weights at their limit); cannot meet: {violated}"
+                    "stationary but infeasible with the penalty weights at their limit; still violated: {violated}"
                 )
             }
             ScpStatus::TrustRegionCollapsed { violated } => {
@@ -53,6 +61,12 @@ impl ScpStatus {
             ScpStatus::SubproblemFailed { subproblem_status } => {
                 format!("the convex subproblem could not be solved ({subproblem_status})")
             }
+            ScpStatus::NotConverged { ended, failed } => {
+                format!(
+                    "not converged: no start passed every dense check (best start: {ended}); failed: {failed}"
+                )
+            }
+            ScpStatus::Infeasible { evidence } => format!("infeasible: {evidence}"),
         }
     }
 }
@@ -98,6 +112,23 @@ pub struct Solution {
     pub iterations: Vec<IterationRecord>,
     /// Milliseconds spent building the initial guess by IK.
     pub ms_initial_guess: f64,
+    /// What each start did, in start order (one entry for a plain [`crate::scp::solve`]).
+    pub starts: Vec<StartReport>,
+}
+
+/// One start of [`crate::scp::solve_verified`], for summary.json.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StartReport {
+    pub index: usize,
+    /// Where its initial guess came from (`ik_seed`, `branches`, …).
+    pub guess: String,
+    /// Seed of the planner that built the guess's joint paths (0 when none did).
+    pub seed: u64,
+    /// How its loop ended ([`ScpStatus::code`]).
+    pub status: &'static str,
+    pub verified: bool,
+    pub iterations: usize,
+    pub final_time: f64,
 }
 
 impl Solution {

@@ -30,6 +30,7 @@ fn page_of(
         nodes,
         iterations: vec![IterationRecord::default(); 4],
         ms_initial_guess: 0.0,
+        starts: Vec::new(),
     };
     let settings = ScpSettings::default();
     let report = Report {
