@@ -188,7 +188,8 @@ fn defaults_apply() {
     let (p, scp) = resolve(text);
     assert_eq!(p.name, "edited");
     assert_eq!(p.time.horizon_guess, 5.0);
-    assert_eq!(p.time.dilation, [1.5, 15.0]);
+    // [0.02, 3] · guess: a lower bound that does not pin the final time (issue 11).
+    assert_eq!(p.time.dilation, [0.1, 15.0]);
     assert_eq!(p.limits.tau_max, [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0]);
     assert_eq!(p.output_period, 0.01);
     assert_eq!(scp, ScpSettings::default());

@@ -7,8 +7,11 @@ use super::{Resolver, not_positive};
 
 /// Default output sample period (s).
 pub const DEFAULT_SAMPLE_PERIOD: f64 = 0.01;
-/// Default time-dilation bounds, as fractions of `time.guess`.
-pub const DEFAULT_DILATION: [f64; 2] = [0.3, 3.0];
+/// Default time-dilation bounds, as fractions of `time.guess`. The lower one is far below
+/// any duration the limits allow on a motion worth optimising, so that the robot's limits, not
+/// the bound, set the final time (0.3 pinned most solutions to 0.3 · guess: issue 11); it
+/// still keeps every node interval positive and bounded away from zero.
+pub const DEFAULT_DILATION: [f64; 2] = [0.02, 3.0];
 
 impl Resolver<'_> {
     /// The time bounds of a grid of `n_nodes` nodes.
