@@ -9,6 +9,12 @@
 //!    or rejects it (`trust_region.rs`), and an accepted, well-predicted step is extended;
 //! 3. stops when z is stationary and feasible; stationary but infeasible, it weighs the
 //!    violations ten times more, up to a limit.
+//!
+//! [`solve`] runs that loop once, from the `ik_seed` guess. [`solve_verified`] (what `trajopt
+//! solve` runs) is the multi-start solve (`multistart.rs`): further starts from task-aware
+//! guesses (`starts/`) until one passes the caller's dense verification, and the verdict
+//! (`converged` ⇔ it passes) as the status; [`active_constraints`] (`active.rs`) says what set
+//! the final time.
 
 mod active;
 mod candidate;
