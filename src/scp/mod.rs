@@ -9,7 +9,14 @@
 //!    or rejects it (`trust_region.rs`), and an accepted, well-predicted step is extended;
 //! 3. stops when z is stationary and feasible; stationary but infeasible, it weighs the
 //!    violations ten times more, up to a limit.
+//!
+//! [`solve`] runs that loop once, from the `ik_seed` guess. [`solve_verified`] (what `trajopt
+//! solve` runs) is the multi-start solve (`multistart.rs`): further starts from task-aware
+//! guesses (`starts/`) until one passes the caller's dense verification, and the verdict
+//! (`converged` ⇔ it passes) as the status; [`active_constraints`] (`active.rs`) says what set
+//! the final time.
 
+mod active;
 mod candidate;
 mod conic;
 mod constraints;
@@ -20,16 +27,20 @@ mod interval;
 mod joint_vec;
 mod layout;
 mod merit;
+mod multistart;
 mod quadrature;
 mod sparse;
+mod starts;
 mod status;
 mod subproblem;
 mod trust_region;
 
 use std::time::Instant;
 
+pub use active::active_constraints;
 pub use conic::ConicStatus;
-pub use status::{IterationRecord, ScpStatus, Solution};
+pub use multistart::{DenseCheck, solve_verified};
+pub use status::{IterationRecord, ScpStatus, Solution, StartReport};
 
 use candidate::Judge;
 use discretize::{Discretizer, Linearization, Workspace};
@@ -43,8 +54,9 @@ use crate::problem::{NodeTrajectory, Problem, ScpSettings};
 /// Largest factor the penalty weights may grow to, relative to their initial values.
 const PENALTY_GROWTH_LIMIT: f64 = 1e4;
 
-/// Solves `problem`, calling `observe` after every iteration. Never fails: how it ended is the
-/// solution's [`ScpStatus`].
+/// Solves `problem` from the initial guess of `problem.ik_seed`, calling `observe` after every
+/// iteration. Never fails: how it ended is the solution's [`ScpStatus`]. One start, no dense
+/// verification: [`solve_verified`] is the multi-start solve the command line runs.
 pub fn solve(
     problem: &Problem,
     settings: &ScpSettings,
@@ -54,7 +66,28 @@ pub fn solve(
     let disc = Discretizer::new(problem, settings);
     let guess = init::initial_guess(problem, &disc.layout);
     let ms_initial_guess = ms(clock);
-    let mut ptr = Ptr::new(&disc, settings, guess);
+    let mut solution = run(&disc, settings, guess, observe);
+    solution.ms_initial_guess = ms_initial_guess;
+    solution.starts = vec![StartReport {
+        index: 0,
+        guess: init::IK_SEED_GUESS.into(),
+        seed: 0,
+        status: solution.status.code(),
+        verified: false,
+        iterations: solution.iterations.len(),
+        final_time: solution.nodes.time.last().copied().unwrap_or(0.0),
+    }];
+    solution
+}
+
+/// The PTR loop from `guess` to its end.
+fn run(
+    disc: &Discretizer,
+    settings: &ScpSettings,
+    guess: InitialGuess,
+    observe: &mut dyn FnMut(&IterationRecord),
+) -> Solution {
+    let mut ptr = Ptr::new(disc, settings, guess);
     let mut records = Vec::new();
     let mut status = None;
     for iteration in 1..=settings.max_iterations {
@@ -73,7 +106,8 @@ pub fn solve(
         status,
         nodes: node_trajectory(&disc.layout, &ptr.z),
         iterations: records,
-        ms_initial_guess,
+        ms_initial_guess: 0.0,
+        starts: Vec::new(),
     }
 }
 
@@ -239,7 +273,7 @@ impl<'a> Ptr<'a> {
                     self.weights.buffer *= 10.0;
                     None
                 }
-                Some(violated) => Some(ScpStatus::Infeasible { violated }),
+                Some(violated) => Some(ScpStatus::Stalled { violated }),
             }
         } else if verdict == Verdict::Reject
             && self.weights.trust >= settings.trust_weight_bounds[1]
