@@ -14,6 +14,10 @@
 //! | [`rnea_derivatives`] | τ, M = ∂τ/∂q̈, g, ∂τ/∂q, ∂τ/∂q̇ | `data.tau`, `…` |
 //! | [`aba`] | q̈(q, q̇, τ) | `data.qdd` |
 //!
+//! Above them, [`models`] are what the solver and the verifier use: one trait,
+//! [`DynamicsModel`], with the rigid-body model ([`RigidBody`], these algorithms) and the
+//! diagonal stand-in ([`Diagonal`], τ = inertia ∘ q̈) behind it.
+//!
 //! Conventions: values in chain order (root to end-effector), radians and metres; q is
 //! MuJoCo's `qpos` (see [`crate::kinematics`]). Every quantity is in the world frame at the
 //! world origin, built on the chain's PoE form: joint i's motion subspace is its world twist
@@ -27,6 +31,7 @@ mod crba;
 mod data;
 mod derivatives;
 mod model;
+pub mod models;
 mod rnea;
 pub mod spatial;
 
@@ -35,6 +40,9 @@ pub use crba::crba;
 pub use data::Data;
 pub use derivatives::rnea_derivatives;
 pub use model::{BodyInertia, Model};
+pub use models::{
+    Diagonal, Dynamics, DynamicsData, DynamicsModel, RigidBody, TimeScaling, TorqueDerivatives,
+};
 pub use rnea::{gravity, rnea};
 
 #[cfg(test)]

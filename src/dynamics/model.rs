@@ -115,6 +115,24 @@ impl Model {
         self
     }
 
+    /// The same model carrying a point mass of `mass` kg fixed to the end-effector at `com`
+    /// (metres, in the end-effector's frame): lumped into the last joint's body like the bodies
+    /// past the chain.
+    pub fn with_payload(mut self, mass: f64, com: Vector3<f64>) -> Model {
+        let n = self.dof();
+        if n == 0 || mass <= 0.0 {
+            return self;
+        }
+        let payload = BodyInertia {
+            mass,
+            com: (self.chain.home() * nalgebra::Point3::from(com)).coords,
+            inertia: Matrix3::zeros(),
+        };
+        let last = &mut self.bodies[n - 1];
+        *last = BodyInertia::combined(&[last.clone(), payload]);
+        self
+    }
+
     /// Number of joints.
     pub fn dof(&self) -> usize {
         self.chain.dof()
