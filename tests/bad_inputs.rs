@@ -127,6 +127,35 @@ cases! {
     zero_tau_max: problem(0, "tau_max = \"model\"", "tau_max = 0");
 }
 
+/// The reference problem with `[dynamics]` keys `keys` after `[limits]`, and its
+/// `limits.inertia` line kept (`keep_inertia`) or removed.
+fn dynamics(keys: &str, keep_inertia: bool) -> BadInput {
+    let inertia = "inertia = [0.10, 0.08, 0.07, 0.06, 0.03, 0.02, 0.01]";
+    let text = reference_text();
+    let at = text.find(inertia).expect("limits.inertia");
+    let end = at + text[at..].find('\n').expect("its line") + 1;
+    let kept = if keep_inertia { &text[at..end] } else { "" };
+    BadInput::problem(&format!(
+        "{}{kept}\n[dynamics]\n{keys}\n{}",
+        &text[..at],
+        &text[end..]
+    ))
+}
+
+// ---- dynamics ----
+cases! {
+    unknown_dynamics_model: dynamics("model = \"rigid\"", false);
+    diagonal_without_inertia: problem(0, "inertia = [0.10, 0.08, 0.07, 0.06, 0.03, 0.02, 0.01]", "");
+    rigid_body_with_inertia: dynamics("model = \"rigid_body\"", true);
+    gravity_of_the_diagonal_model: dynamics("gravity = [0.0, 0.0, -9.81]", true);
+    non_finite_gravity: dynamics("model = \"rigid_body\"\ngravity = [0.0, nan, -9.81]", false);
+    negative_payload_mass: dynamics(
+        "model = \"rigid_body\"\npayload = { mass = -1.0, com = [0.0, 0.0, 0.05] }",
+        false,
+    );
+    unknown_payload_key: dynamics("model = \"rigid_body\"\npayload = { mass = 1.0, cog = [0.0, 0.0, 0.05] }", false);
+}
+
 // ---- grid, waypoints and orientation windows ----
 cases! {
     too_few_waypoints: one_waypoint();

@@ -12,6 +12,7 @@
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use trajopt::dynamics::DynamicsModel;
 use trajopt::problem::{self, Keypoint, Problem, load};
 use trajopt::scp::ScpSettings;
 
@@ -91,7 +92,10 @@ fn reference_problem_resolves_to_the_example() {
     );
     assert_eq!(l.qd_max, [2.5; 7]);
     assert_eq!(l.tau_max, [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0]);
-    assert_eq!(p.inertia, [0.10, 0.08, 0.07, 0.06, 0.03, 0.02, 0.01]);
+    assert_eq!(
+        p.dynamics.diagonal(),
+        Some(&[0.10, 0.08, 0.07, 0.06, 0.03, 0.02, 0.01][..])
+    );
     assert!(p.start.is_none());
     let home = [0.0, 0.0, 0.0, -FRAC_PI_2, 0.0, FRAC_PI_2, -FRAC_PI_4];
     for (s, h) in p.ik_seed.iter().zip(home) {

@@ -19,6 +19,8 @@ pub struct ProblemFile {
     pub name: Option<String>,
     pub robot: RobotSection,
     pub limits: LimitsSection,
+    /// The dynamics model; default `model = "diagonal"` with `limits.inertia`.
+    pub dynamics: Option<DynamicsSection>,
     pub grid: GridSection,
     pub waypoints: Vec<WaypointEntry>,
     #[serde(default)]
@@ -64,7 +66,30 @@ pub struct LimitsSection {
     pub q_max: Option<Vec<f64>>,
     pub qd_max: Option<PerJoint>,
     pub tau_max: Option<FromModel>,
-    pub inertia: Vec<f64>,
+    /// The diagonal model's inertia; required by it, refused by the rigid body.
+    pub inertia: Option<Vec<f64>>,
+}
+
+/// `[dynamics]`
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DynamicsSection {
+    /// `"diagonal"` (default) or `"rigid_body"`.
+    pub model: Option<String>,
+    /// World gravity (m/s²), overriding the robot file's; rigid body only.
+    pub gravity: Option<[f64; 3]>,
+    /// A point mass fixed to the end-effector; rigid body only.
+    pub payload: Option<PayloadEntry>,
+}
+
+/// `dynamics.payload`
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PayloadEntry {
+    /// kg, ≥ 0.
+    pub mass: f64,
+    /// Its centre of mass in the end-effector's frame (m); default the origin.
+    pub com: Option<[f64; 3]>,
 }
 
 /// `[grid]`

@@ -21,6 +21,7 @@ use std::path::Path;
 
 use nalgebra::{UnitQuaternion, Vector3};
 
+pub use crate::dynamics::Dynamics;
 pub use crate::geometry::Shape;
 use crate::kinematics::Chain;
 
@@ -49,8 +50,9 @@ pub struct Problem {
     pub chain: Chain,
     /// Per-joint limits, chain order.
     pub limits: JointLimits,
-    /// Diagonal joint-space inertia (kg·m² or kg): the dynamics are `inertia ∘ q̈ = τ`.
-    pub inertia: Vec<f64>,
+    /// The joint-space dynamics: the torque τ = ID(q, q̇, q̈) each motion needs (the diagonal
+    /// stand-in `inertia ∘ q̈` or the robot's rigid-body dynamics).
+    pub dynamics: Dynamics,
     /// Number of nodes N of the time grid (node 0 … N − 1).
     pub n_nodes: usize,
     /// Waypoints in order; the first is at node 0 and the last at node N − 1.

@@ -7,6 +7,7 @@ use super::correction;
 use super::discretize::{Discretizer, Linearization, Workspace};
 use super::merit;
 use super::subproblem::{Scales, Subproblem, Weights};
+use crate::dynamics::DynamicsModel;
 
 /// A judged candidate: corrected, linearised, with its merit.
 pub(super) struct Candidate {
@@ -29,12 +30,8 @@ impl Judge<'_> {
     fn candidate(&self, disc: &Discretizer, ws: &mut Workspace, mut z: Vec<f64>) -> Candidate {
         let problem = disc.problem;
         if self.settings.second_order_correction {
-            correction::make_consistent(
-                &disc.layout,
-                &mut z,
-                self.inv_inertia,
-                &problem.limits.tau_max,
-            );
+            let torque_boxes = (problem.dynamics.diagonal()).map(|_| &problem.limits.tau_max[..]);
+            correction::make_consistent(&disc.layout, &mut z, self.inv_inertia, torque_boxes);
             let layout = &disc.layout;
             let [h_min, h_max] = problem.interval_bounds();
             let longest = (0..layout.n_intervals())

@@ -10,14 +10,20 @@ use nalgebra::{DMatrix, DVector};
 use super::layout::Layout;
 
 /// Replaces w and a of z by the consistent motion through z's node configurations for z's time
-/// fractions, with the torques clipped to the node boxes |a| ≤ T² τ_max. The velocities are not
-/// clipped: a velocity slightly over its limit is a path-constraint violation the merit weighs
-/// (the velocity rows cover the nodes), whereas clipping it would break the dynamics at two
-/// intervals and charge the small overshoot as virtual control, a hundred times dearer — it
-/// held the time-optimal descent, which rides the velocity limits, to half its steps. Torques
-/// have no path rows (they are linear between nodes), so their boxes stay exact. A joint whose
-/// system is singular keeps its values.
-pub fn make_consistent(layout: &Layout, z: &mut [f64], inv_inertia: &[f64], tau_max: &[f64]) {
+/// fractions. With `torque_boxes` (the diagonal model, whose torque a/T² is the control) the
+/// accelerations are clipped to the node boxes |a| ≤ T² τ_max: torques then have no path rows
+/// (they are linear between nodes), so their boxes stay exact. The velocities are not clipped,
+/// nor are the rigid body's accelerations: a velocity or torque slightly over its limit is a
+/// path-constraint violation the merit weighs, whereas clipping it would break the dynamics at
+/// two intervals and charge the small overshoot as virtual control, a hundred times dearer — it
+/// held the time-optimal descent, which rides the velocity limits, to half its steps. A joint
+/// whose system is singular keeps its values.
+pub fn make_consistent(
+    layout: &Layout,
+    z: &mut [f64],
+    inv_inertia: &[f64],
+    torque_boxes: Option<&[f64]>,
+) {
     let t_final = z[layout.t_final()];
     let fractions: Vec<f64> = (0..layout.n_intervals()).map(|k| z[layout.r(k)]).collect();
     for j in 0..layout.nq {
@@ -25,7 +31,7 @@ pub fn make_consistent(layout: &Layout, z: &mut [f64], inv_inertia: &[f64], tau_
         let Some((w, a)) = consistent_motion(&q, &fractions, inv_inertia[j]) else {
             continue;
         };
-        let a_max = tau_max[j] * t_final * t_final;
+        let a_max = torque_boxes.map_or(f64::INFINITY, |tau_max| tau_max[j] * t_final * t_final);
         for k in 0..layout.n_nodes {
             z[layout.w(k, j)] = w[k];
             z[layout.a(k, j)] = a[k].clamp(-a_max, a_max);
@@ -78,8 +84,9 @@ pub fn slow_down_to_limits(
     }
 }
 
-/// For one joint with node values q, interval durations h and inverse inertia m: the node
-/// velocities (zero at both ends) and first-order-hold torques that pass exactly through q.
+/// For one joint with node values q, interval durations h and inverse nominal inertia m: the node
+/// velocities (zero at both ends) and first-order-hold controls u = q̈/m (torques, for the
+/// diagonal model) that pass exactly through q.
 /// There are 2(N − 1) unknowns (v₁…v_{N−2}, τ₀…τ_{N−1}) and 2(N − 1) interval equations:
 /// `q_{k+1} − q_k = h_k v_k + h_k² m (τ_k/3 + τ_{k+1}/6)`, `v_{k+1} − v_k = h_k m (τ_k + τ_{k+1})/2`.
 /// `None` if the system is singular.

@@ -1,16 +1,23 @@
 //! Where each quantity lives in the solver's vectors, and the time-scaled variables.
 //!
-//! The solver does not work in physical velocities, torques and interval durations. With T the
-//! final time and r_k = h_k / T the fraction of it spent on interval k, it uses
+//! The solver plans the joint acceleration (the control, on a first-order hold between nodes,
+//! see [`super::interval`]) and reads the torque off the dynamics model. It does not work in
+//! physical velocities, accelerations and interval durations: with T the final time, r_k = h_k / T
+//! the fraction of it spent on interval k and s the model's nominal inertia (per joint, see
+//! [`crate::dynamics::DynamicsModel::nominal_inertia`]), it uses
 //!
 //! ```text
-//! w = T q̇,   a = T² τ,   r_k = h_k / T      (so s_k = (N − 1) T r_k is the time dilation)
+//! w = T q̇,   a = T² s ∘ q̈,   r_k = h_k / T      (so s_k = (N − 1) T r_k is the time dilation)
 //! ```
 //!
-//! in which the dynamics `q_{k+1} = q_k + r_k w_k + r_k² I⁻¹ (a_k/3 + a_{k+1}/6)`,
-//! `w_{k+1} = w_k + r_k I⁻¹ (a_k + a_{k+1})/2` do not involve T at all: scaling the whole
-//! trajectory in time is exact and linear (only the bounds |w| ≤ T q̇_max, |a| ≤ T² τ_max see T),
+//! in which the motion `q_{k+1} = q_k + r_k w_k + r_k² s⁻¹ (a_k/3 + a_{k+1}/6)`,
+//! `w_{k+1} = w_k + r_k s⁻¹ (a_k + a_{k+1})/2` does not involve T at all: scaling the whole
+//! trajectory in time is exact and linear (only the bounds |w| ≤ T q̇_max and the torques see T),
 //! so the time-optimal descent is not throttled by the linearisation error of h·q̇ products.
+//! s only scales a into torque units: for the diagonal model τ = s ∘ q̈, so a = T² τ exactly and
+//! its torque bound |a| ≤ T² τ_max is a box; for the rigid body,
+//! T² τ = M(q) s⁻¹a + C(q, w) w + T d ∘ w + T² g(q) is a path constraint
+//! (`constraints/torque.rs`).
 //!
 //! z holds, node by node, `[q; w; a]` (3·nq values), then the N − 1 fractions r, then T. The
 //! CTCS integrator states are not in z: each interval's increment is an exact integral of z's
@@ -45,7 +52,7 @@ impl Layout {
         k * 3 * self.nq + self.nq + j
     }
 
-    /// Scaled torque a = T² τ.
+    /// Scaled acceleration a = T² s ∘ q̈ (T² τ for the diagonal model).
     pub fn a(&self, k: usize, j: usize) -> usize {
         k * 3 * self.nq + 2 * self.nq + j
     }

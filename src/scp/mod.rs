@@ -39,6 +39,7 @@ use layout::Layout;
 use subproblem::{Scales, Step, Subproblem, Weights};
 use trust_region::Verdict;
 
+use crate::dynamics::DynamicsModel;
 use crate::problem::Problem;
 
 /// Largest factor the penalty weights may grow to, relative to their initial values.
@@ -55,6 +56,14 @@ pub fn solve(
     let disc = Discretizer::new(problem, settings);
     let guess = init::initial_guess(problem, &disc.layout);
     let ms_initial_guess = ms(clock);
+    if let Some(evidence) = guess.infeasible {
+        return Solution {
+            status: ScpStatus::ProvablyInfeasible { evidence },
+            nodes: node_trajectory(problem, &disc.layout, &guess.z),
+            iterations: Vec::new(),
+            ms_initial_guess,
+        };
+    }
     let mut ptr = Ptr::new(&disc, settings, guess);
     let mut records = Vec::new();
     let mut status = None;
@@ -72,7 +81,7 @@ pub fn solve(
     });
     Solution {
         status,
-        nodes: node_trajectory(&disc.layout, &ptr.z),
+        nodes: node_trajectory(problem, &disc.layout, &ptr.z),
         iterations: records,
         ms_initial_guess,
     }
@@ -98,7 +107,6 @@ struct Ptr<'a> {
 
 impl<'a> Ptr<'a> {
     fn new(disc: &'a Discretizer<'a>, settings: &'a ScpSettings, guess: InitialGuess) -> Self {
-        let problem = disc.problem;
         let mut ws = disc.workspace();
         let spare = (settings.step_doublings > 0 && crate::parallel::threads() > 1)
             .then(|| disc.workspace());
@@ -113,7 +121,7 @@ impl<'a> Ptr<'a> {
             ws,
             spare,
             trend: None,
-            inv_inertia: problem.inertia.iter().map(|i| 1.0 / i).collect(),
+            inv_inertia: disc.inv_inertia.clone(),
         }
     }
 
@@ -275,8 +283,9 @@ fn total_time(layout: &Layout, z: &[f64]) -> f64 {
     z[layout.t_final()]
 }
 
-/// The physical node trajectory: q̇ = w / T, τ = a / T², h = T r.
-fn node_trajectory(layout: &Layout, z: &[f64]) -> NodeTrajectory {
+/// The physical node trajectory: h = T r, q̇ = w / T, q̈ = a / (T² s), and the model's torques:
+/// a / T² for the diagonal model (its torque is the control), ID(q, q̇, q̈) otherwise.
+fn node_trajectory(problem: &Problem, layout: &Layout, z: &[f64]) -> NodeTrajectory {
     let n = layout.nq;
     let t_final = z[layout.t_final()];
     let durations: Vec<f64> = (0..layout.n_intervals())
@@ -296,12 +305,35 @@ fn node_trajectory(layout: &Layout, z: &[f64]) -> NodeTrajectory {
             })
             .collect()
     };
+    let (q, qd, scaled) = (
+        column(0, 1.0),
+        column(n, t_final),
+        column(2 * n, t_final * t_final),
+    );
+    let dynamics = &problem.dynamics;
+    let s = dynamics.nominal_inertia();
+    let qdd: Vec<Vec<f64>> = (scaled.iter())
+        .map(|u| u.iter().zip(s).map(|(u, s)| u / s).collect())
+        .collect();
+    let tau = if dynamics.diagonal().is_some() {
+        scaled
+    } else {
+        let mut data = dynamics.data();
+        (0..layout.n_nodes)
+            .map(|k| {
+                let mut tau = vec![0.0; n];
+                dynamics.torque(&mut data, &q[k], &qd[k], &qdd[k], &mut tau);
+                tau
+            })
+            .collect()
+    };
     NodeTrajectory {
         time,
         durations,
-        q: column(0, 1.0),
-        qd: column(n, t_final),
-        tau: column(2 * n, t_final * t_final),
+        q,
+        qd,
+        qdd,
+        tau,
     }
 }
 

@@ -14,6 +14,9 @@ pub enum ScpStatus {
     /// Stationary but infeasible even with the penalty weights at their limit: a constraint that
     /// cannot be met (locally), named in `violated`.
     Infeasible { violated: String },
+    /// No trajectory can exist, found before iterating (gravity alone exceeds a torque limit at a
+    /// waypoint): the evidence in `evidence`. Its code is `infeasible` too.
+    ProvablyInfeasible { evidence: String },
     /// The trust region shrank to its limit without an acceptable step.
     TrustRegionCollapsed { violated: String },
     /// The conic solver could not solve a subproblem.
@@ -27,7 +30,7 @@ impl ScpStatus {
         match self {
             ScpStatus::Converged => "converged",
             ScpStatus::IterationLimit { .. } => "iteration_limit",
-            ScpStatus::Infeasible { .. } => "infeasible",
+            ScpStatus::Infeasible { .. } | ScpStatus::ProvablyInfeasible { .. } => "infeasible",
             ScpStatus::TrustRegionCollapsed { .. } => "trust_region_collapsed",
             ScpStatus::SubproblemFailed { .. } => "subproblem_failed",
         }
@@ -44,6 +47,9 @@ impl ScpStatus {
                 format!(
                     "no feasible trajectory found (penalty weights at their limit); cannot meet: {violated}"
                 )
+            }
+            ScpStatus::ProvablyInfeasible { evidence } => {
+                format!("no feasible trajectory exists: {evidence}")
             }
             ScpStatus::TrustRegionCollapsed { violated } => {
                 format!(

@@ -401,11 +401,20 @@ pub(crate) fn velocity_excess(problem: &Problem, prop: &Propagation) -> f64 {
     worst
 }
 
-/// Worst |τ| − tau_max: the torque is linear between nodes, so the node torques are its extremes.
-pub(crate) fn torque_excess(problem: &Problem, tau: &[Vec<f64>]) -> f64 {
+/// Worst |τ| − tau_max over `times`, τ the dynamics model's torque of the rolled-out motion
+/// there (the diagonal model's is linear between nodes, so with the node times among `times` it
+/// is exact; the rigid body's is sampled).
+pub(crate) fn torque_excess(problem: &Problem, prop: &Propagation, times: &[f64]) -> f64 {
+    let nq = problem.nq();
+    let dynamics = &problem.dynamics;
+    let mut data = dynamics.data();
+    let mut state = [Vec::new(), Vec::new(), Vec::new()];
+    let mut tau = vec![0.0; nq];
     let mut worst = f64::NEG_INFINITY;
-    for row in tau {
-        for (j, t) in row.iter().enumerate().take(problem.nq()) {
+    for &t in times {
+        prop.state_into(t, &mut state);
+        prop.torque_into(dynamics, &mut data, t, &state, &mut tau);
+        for (j, t) in tau.iter().enumerate() {
             worst = worse(worst, t.abs() - problem.limits.tau_max[j]);
         }
     }

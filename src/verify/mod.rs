@@ -1,9 +1,11 @@
 //! Dense rollout of a solution and its independent checks.
 //!
-//! [`rollout`] integrates the node torques through the planning dynamics from the node-0 state
-//! (single shooting, closed form) and samples the result at the output period; [`verify`]
-//! measures every constraint of the [`Problem`] on that rollout. Nothing here uses solver code:
-//! it is the independent re-check of the solver's answer.
+//! [`rollout`] integrates the node accelerations (a first-order hold) from the node-0 state
+//! (single shooting, closed form), reads the dynamics model's torques off that motion and samples
+//! it at the output period; [`verify`] measures every constraint of the [`Problem`] on that
+//! rollout, and replays its torques through the model's forward dynamics with an integrator of
+//! its own (`replay.rs`). Nothing here uses solver code: it is the independent re-check of the
+//! solver's answer.
 //!
 //! # Check convention
 //!
@@ -15,7 +17,7 @@
 //! |---|---|---|
 //! | `joint_limit` | max over joints/time of q_min − q, q − q_max (rad or m) | 1e-3 |
 //! | `velocity` | max \|q̇\| − qd_max (rad/s or m/s) | 1e-3 |
-//! | `torque` | max \|τ\| − tau_max (N·m or N) | 1e-3 |
+//! | `torque` | max \|τ\| − tau_max, τ the model's torque of the motion (N·m or N) | 1e-3 |
 //! | `time_bounds` | worst excess of an interval outside [`Problem::interval_bounds`] or of t_f over `max_duration` (s) | 1e-6 |
 //! | `floor` | max floor − EE z (m) | 0 |
 //! | `orientation:<window>` | max angle(R_targetᵀ R_ee) − max_angle over the window (degrees) | 1e-3 rad in degrees |
@@ -24,15 +26,17 @@
 //! | `start_at_rest` | max \|q̇(0)\| | 1e-6 |
 //! | `end_at_rest` | max \|q̇(t_f)\| of the rollout | 1e-6 |
 //! | `dynamics_consistency` | max over nodes of \|node q − rollout q\|, \|node q̇ − rollout q̇\|, \|node time − rollout time\| | 1e-6 |
+//! | `replay_drift` | max \|q − q_plan\|, \|q̇ − q̇_plan\| when the torques drive the model's forward dynamics from the start state (RK4) | 1e-6 |
 //!
-//! Checks of absent constraints (no floor, no windows, no obstacles) are not listed. Joint,
-//! velocity and torque extremes are exact (the cubic/quadratic/linear per-interval flow is
-//! maximised analytically); the path checks (floor, orientation, obstacles) are sampled on the
-//! union of the output samples, the node times and a grid of at most [`PATH_GRID`] spacing in
-//! every interval.
+//! Checks of absent constraints (no floor, no windows, no obstacles) are not listed. Joint and
+//! velocity extremes are exact (the cubic/quadratic per-interval flow is maximised
+//! analytically); the torques and the path checks (floor, orientation, obstacles) are sampled on
+//! the union of the output samples, the node times and a grid of at most [`PATH_GRID`] spacing in
+//! every interval (exact for the diagonal model's torques, linear between nodes).
 
 mod checks;
 mod path;
+mod replay;
 mod rollout;
 #[cfg(test)]
 pub(crate) mod test_problem;
@@ -54,6 +58,8 @@ pub const ANGLE_TOL: f64 = 1e-3;
 pub const REST_TOL: f64 = 1e-6;
 /// Largest node-versus-rollout difference of a dynamically consistent answer.
 pub const DYNAMICS_TOL: f64 = 1e-6;
+/// Largest drift of the forward-dynamics replay from the plan (rad, m, rad/s, m/s).
+pub const REPLAY_TOL: f64 = 1e-6;
 /// Allowed excess of the interval durations and final time over their bounds (s).
 pub const TIME_TOL: f64 = 1e-6;
 /// Numerical slack on waypoint tolerances (m): position error ≤ tolerance + this passes.
@@ -188,6 +194,7 @@ pub fn verify(problem: &Problem, nodes: &NodeTrajectory, dense: &DenseTrajectory
     let prop = Propagation::new(problem, nodes);
     let chain = &problem.chain;
     let nq = problem.nq();
+    let times = path_times(&prop, dense);
 
     // Waypoints, on the rollout at the node times.
     let waypoints: Vec<WaypointCheck> = problem
@@ -230,14 +237,14 @@ pub fn verify(problem: &Problem, nodes: &NodeTrajectory, dense: &DenseTrajectory
         ),
         Check::new(
             "torque",
-            checks::torque_excess(problem, &nodes.tau),
+            checks::torque_excess(problem, &prop, &times),
             LIMIT_TOL,
         ),
         Check::new("time_bounds", time_bounds_excess(problem, nodes), TIME_TOL),
     ];
 
     // Path constraints, sampled.
-    let path = path::path_worst(problem, &prop, &path_times(&prop, dense));
+    let path = path::path_worst(problem, &prop, &times);
     if problem.floor.is_some() {
         checks.push(Check::new("floor", path.floor, 0.0));
     }
@@ -266,6 +273,11 @@ pub fn verify(problem: &Problem, nodes: &NodeTrajectory, dense: &DenseTrajectory
         "dynamics_consistency",
         dynamics_mismatch(problem, nodes, &prop),
         DYNAMICS_TOL,
+    ));
+    checks.push(Check::new(
+        "replay_drift",
+        replay::replay_drift(problem, &prop),
+        REPLAY_TOL,
     ));
 
     let passed = waypoints.iter().all(|w| w.passed) && checks.iter().all(|c| c.passed);
@@ -301,12 +313,13 @@ fn dynamics_mismatch(problem: &Problem, nodes: &NodeTrajectory, prop: &Propagati
     let nq = problem.nq();
     let well_formed = n > 0
         && nodes.qd.len() == n
+        && nodes.qdd.len() == n
         && nodes.tau.len() == n
         && nodes.time.len() == n
         && nodes.durations.len() == n - 1
         && (n == problem.n_nodes || problem.n_nodes == 0)
         && prop.node_q.len() == n
-        && [&nodes.q, &nodes.qd, &nodes.tau]
+        && [&nodes.q, &nodes.qd, &nodes.qdd, &nodes.tau]
             .iter()
             .all(|rows| rows.iter().all(|r| r.len() == nq));
     if !well_formed {
@@ -320,8 +333,11 @@ fn dynamics_mismatch(problem: &Problem, nodes: &NodeTrajectory, prop: &Propagati
             worst = worse(worst, (nodes.qd[k][j] - prop.node_qd[k][j]).abs());
         }
     }
-    // Torques must be finite for the rollout to mean anything.
-    if nodes.tau.iter().flatten().any(|t| !t.is_finite()) {
+    // Accelerations and torques must be finite for the rollout to mean anything.
+    if (nodes.qdd.iter().chain(&nodes.tau))
+        .flatten()
+        .any(|t| !t.is_finite())
+    {
         return f64::NAN;
     }
     worst
@@ -363,7 +379,8 @@ mod tests {
                 "obstacle:far",
                 "start_at_rest",
                 "end_at_rest",
-                "dynamics_consistency"
+                "dynamics_consistency",
+                "replay_drift"
             ]
         );
         assert_eq!(v.waypoints.len(), 2);
@@ -371,6 +388,8 @@ mod tests {
         assert!(v.waypoints[1].orientation_error_deg < 1e-6);
         assert!((v.waypoints[1].time - 1.2).abs() < 1e-12);
         assert!(check(&v, "dynamics_consistency").value < 1e-12);
+        // RK4 integrates the cubic motion exactly: rounding only.
+        assert!(check(&v, "replay_drift").value < 1e-12);
         // Peak speed of j1 is 2·1.2/(4·0.8) = 0.75 rad/s, exact.
         assert!((check(&v, "velocity").value - (0.75 - 10.0)).abs() < 1e-12);
         // Torque peak 2 vs 50.
@@ -379,8 +398,13 @@ mod tests {
         assert!((check(&v, "joint_limit").value - (0.06 - 0.5)).abs() < 1e-12);
         // EE never goes below its start height 0.3.
         assert!((check(&v, "floor").value + 0.3).abs() < 1e-12);
-        assert!(v.violations().iter().all(|(_, x)| *x == 0.0));
-        assert_eq!(v.violations().len(), v.checks.len() + v.waypoints.len());
+        // The replay's drift is a rounding-sized distance, the others are exact.
+        let violations = v.violations();
+        assert!(
+            (violations.iter())
+                .all(|(name, x)| *x == 0.0 || (name == "replay_drift" && *x < 1e-12))
+        );
+        assert_eq!(violations.len(), v.checks.len() + v.waypoints.len());
     }
 
     #[test]
@@ -530,7 +554,8 @@ mod tests {
 
     #[test]
     fn a_waypoint_missed_by_the_rollout_but_not_by_the_nodes_fails() {
-        // Nodes that claim to be at the goal but whose torques do not take them there.
+        // Nodes that claim to be at the goal but whose torques do not take them there (the
+        // diagonal model's motion is held on its torques).
         let (problem, mut nodes) = test_problem::passing_case();
         for tau in &mut nodes.tau {
             tau[0] *= 0.9;
@@ -597,6 +622,7 @@ mod tests {
         let v = run(&problem, &nodes);
         assert!(!v.passed);
         assert!(!check(&v, "torque").passed);
+        assert!(check(&v, "replay_drift").value.is_nan());
 
         let (problem, mut nodes) = test_problem::passing_case();
         nodes.tau[3].pop();

@@ -310,7 +310,7 @@ mod tests {
         let mut clearance = vec![f64::INFINITY; problem.obstacles.len()];
         let mut self_gap = f64::INFINITY;
         for &t in times {
-            let frames = Frames::new(chain, &prop.state_at(t).0);
+            let frames = Frames::new(chain, &prop.state_at(t)[0]);
             let ends: Vec<[Vector3<f64>; 2]> = problem
                 .capsules
                 .iter()

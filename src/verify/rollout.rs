@@ -1,13 +1,16 @@
-//! Single-shooting rollout of a node trajectory through the planning dynamics
-//! `inertia[j] · q̈_j = τ_j`, τ a first-order hold between nodes, integrated in closed form.
+//! Single-shooting rollout of a node trajectory: the planned motion, q̈ a first-order hold
+//! between the node accelerations, integrated in closed form (q a cubic per interval), with the
+//! dynamics model's torque τ = ID(q, q̇, q̈) at every sample.
 //!
 //! The rollout starts from the node-0 state and propagates each interval from the *previous
-//! interval's end state*, using only the node torques and interval durations: node states other
-//! than node 0 are never used, so a solver answer whose node states do not follow its torques
-//! shows up as a difference between the nodes and the rollout.
+//! interval's end state*, using only the node accelerations and interval durations: node states
+//! other than node 0 are never used, so a solver answer whose node states do not follow its
+//! accelerations shows up as a difference between the nodes and the rollout. Whether the
+//! torques make that motion is the replay's question (`replay.rs`).
 
 use nalgebra::Isometry3;
 
+use crate::dynamics::{Dynamics, DynamicsData, DynamicsModel};
 use crate::kinematics::Frames;
 use crate::problem::{NodeTrajectory, Problem};
 
@@ -25,7 +28,9 @@ pub struct DenseTrajectory {
     pub q: Vec<Vec<f64>>,
     /// Joint velocities per sample.
     pub qd: Vec<Vec<f64>>,
-    /// Joint torques per sample (the first-order hold of the node torques).
+    /// Joint accelerations per sample (the first-order hold of the node accelerations).
+    pub qdd: Vec<Vec<f64>>,
+    /// Joint torques per sample: the dynamics model's τ = ID(q, q̇, q̈).
     pub tau: Vec<Vec<f64>>,
     /// End-effector pose per sample.
     pub ee: Vec<Isometry3<f64>>,
@@ -46,11 +51,17 @@ impl DenseTrajectory {
 }
 
 /// The propagated trajectory between nodes: start states of every interval (the rollout, not
-/// the solver's nodes), torques and durations. Evaluates the state at any time in closed form.
+/// the solver's nodes), accelerations and durations. Evaluates the state at any time in closed
+/// form.
 #[derive(Clone, Debug)]
 pub(crate) struct Propagation<'a> {
-    pub inertia: &'a [f64],
-    pub tau: &'a [Vec<f64>],
+    /// The node values of the first-order hold: q̈ = hold / scale between nodes (see
+    /// [`Propagation::new`]).
+    pub hold: &'a [Vec<f64>],
+    /// Per joint, the scale of `hold`.
+    pub scale: Vec<f64>,
+    /// Whether `hold` is the torque (so the torque between nodes is its interpolation).
+    pub holds_torque: bool,
     pub durations: &'a [f64],
     /// Rollout node times, N of them.
     pub node_time: Vec<f64>,
@@ -64,32 +75,38 @@ pub(crate) struct Propagation<'a> {
 pub(crate) struct JointFlow {
     pub q: f64,
     pub qd: f64,
-    /// τ_k / I.
+    /// q̈ at the interval start, u₀ / s.
     pub a: f64,
-    /// (τ_{k+1} − τ_k) / (I h); 0 for a zero-length interval.
+    /// (u₁ − u₀) / (s h), the jerk; 0 for a zero-length interval.
     pub b: f64,
-    /// τ_k and τ_{k+1}.
-    pub tau0: f64,
-    pub tau1: f64,
+    /// The held values u₀, u₁ at the interval ends.
+    pub u0: f64,
+    pub u1: f64,
     /// Interval duration h.
     pub h: f64,
 }
 
 impl JointFlow {
-    pub fn new(q: f64, qd: f64, tau0: f64, tau1: f64, inertia: f64, h: f64) -> JointFlow {
-        let b = if h > 0.0 {
-            (tau1 - tau0) / (inertia * h)
-        } else {
-            0.0
-        };
+    /// The flow from (q, q̇) with q̈ = u / s, u linear from u₀ to u₁ over h.
+    pub fn new(q: f64, qd: f64, u0: f64, u1: f64, s: f64, h: f64) -> JointFlow {
+        let b = if h > 0.0 { (u1 - u0) / (s * h) } else { 0.0 };
         JointFlow {
             q,
             qd,
-            a: tau0 / inertia,
+            a: u0 / s,
             b,
-            tau0,
-            tau1,
+            u0,
+            u1,
             h,
+        }
+    }
+
+    /// The held value u at `s` seconds into the interval.
+    pub fn u_at(&self, s: f64) -> f64 {
+        if self.h > 0.0 {
+            self.u0 + (self.u1 - self.u0) * (s / self.h)
+        } else {
+            self.u0
         }
     }
 
@@ -103,21 +120,24 @@ impl JointFlow {
         self.qd + s * (self.a + s * self.b / 2.0)
     }
 
-    /// Torque at `s` seconds into the interval.
-    pub fn tau_at(&self, s: f64) -> f64 {
-        if self.h > 0.0 {
-            self.tau0 + (self.tau1 - self.tau0) * (s / self.h)
-        } else {
-            self.tau0
-        }
+    /// Joint acceleration at `s` seconds into the interval.
+    pub fn qdd_at(&self, s: f64) -> f64 {
+        self.a + s * self.b
     }
 }
 
 impl<'a> Propagation<'a> {
-    /// Propagates from the node-0 state interval by interval.
+    /// Propagates from the node-0 state interval by interval. The first-order hold is on the
+    /// node accelerations, except for a model whose torque is `inertia ∘ q̈` (the diagonal one):
+    /// there the node torques over the inertia are the same motion, and holding the torques makes
+    /// the torque between nodes their interpolation, exactly, as the model has it.
     pub fn new(problem: &'a Problem, nodes: &'a NodeTrajectory) -> Propagation<'a> {
         let nq = problem.nq();
-        let n = nodes.q.len().min(nodes.qd.len()).min(nodes.tau.len());
+        let (hold, scale, holds_torque) = match problem.dynamics.diagonal() {
+            Some(inertia) => (&nodes.tau, inertia.to_vec(), true),
+            None => (&nodes.qdd, vec![1.0; nq], false),
+        };
+        let n = nodes.q.len().min(nodes.qd.len()).min(hold.len());
         let intervals = nodes.durations.len().min(n.saturating_sub(1));
         let mut node_time = Vec::with_capacity(intervals + 1);
         let mut node_q = Vec::with_capacity(intervals + 1);
@@ -138,8 +158,9 @@ impl<'a> Propagation<'a> {
         node_q.push(q0);
         node_qd.push(qd0);
         let mut prop = Propagation {
-            inertia: &problem.inertia,
-            tau: &nodes.tau,
+            hold,
+            scale,
+            holds_torque,
             durations: &nodes.durations[..intervals],
             node_time,
             node_q,
@@ -173,13 +194,13 @@ impl<'a> Propagation<'a> {
 
     /// Flow of joint `j` on interval `k`, from the rollout's state at node k.
     pub fn flow(&self, k: usize, j: usize) -> JointFlow {
-        let tau = |i: usize| self.tau[i].get(j).copied().unwrap_or(f64::NAN);
+        let u = |i: usize| self.hold[i].get(j).copied().unwrap_or(f64::NAN);
         JointFlow::new(
             self.node_q[k][j],
             self.node_qd[k][j],
-            tau(k),
-            tau(k + 1),
-            self.inertia.get(j).copied().unwrap_or(f64::NAN),
+            u(k),
+            u(k + 1),
+            self.scale.get(j).copied().unwrap_or(f64::NAN),
             self.durations[k],
         )
     }
@@ -209,28 +230,70 @@ impl<'a> Propagation<'a> {
         q.extend((0..self.node_q[0].len()).map(|j| self.flow(k, j).q_at(s)));
     }
 
-    /// (q, q̇, τ) at time `t`.
-    pub fn state_at(&self, t: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    /// (q, q̇, q̈) at time `t` into `state`, without allocating.
+    pub fn state_into(&self, t: f64, [q, qd, qdd]: &mut [Vec<f64>; 3]) {
         let nq = self.node_q[0].len();
+        for v in [&mut *q, &mut *qd, &mut *qdd] {
+            v.clear();
+        }
         if self.intervals() == 0 {
-            let tau = self
-                .tau
-                .first()
-                .cloned()
-                .unwrap_or_else(|| vec![f64::NAN; nq]);
-            return (self.node_q[0].clone(), self.node_qd[0].clone(), tau);
+            q.extend_from_slice(&self.node_q[0]);
+            qd.extend_from_slice(&self.node_qd[0]);
+            let first = self.hold.first();
+            qdd.extend((0..nq).map(|j| {
+                let u = first.and_then(|r| r.get(j)).copied().unwrap_or(f64::NAN);
+                u / self.scale.get(j).copied().unwrap_or(f64::NAN)
+            }));
+            return;
         }
         let (k, s) = self.locate(t);
-        let mut q = Vec::with_capacity(nq);
-        let mut qd = Vec::with_capacity(nq);
-        let mut tau = Vec::with_capacity(nq);
         for j in 0..nq {
             let f = self.flow(k, j);
             q.push(f.q_at(s));
             qd.push(f.qd_at(s));
-            tau.push(f.tau_at(s));
+            qdd.push(f.qdd_at(s));
         }
-        (q, qd, tau)
+    }
+
+    /// The model's torque τ = ID(q, q̇, q̈) at time `t`, given the state there, into `tau`: the
+    /// held torque's interpolation when the hold is on the torque, else the model's.
+    pub fn torque_into(
+        &self,
+        dynamics: &Dynamics,
+        data: &mut DynamicsData,
+        t: f64,
+        [q, qd, qdd]: &[Vec<f64>; 3],
+        tau: &mut [f64],
+    ) {
+        let nq = tau.len();
+        if [q, qd, qdd].iter().any(|v| v.len() != nq) {
+            tau.fill(f64::NAN);
+        } else if self.holds_torque {
+            if self.intervals() == 0 {
+                for (j, t) in tau.iter_mut().enumerate() {
+                    *t = self
+                        .hold
+                        .first()
+                        .and_then(|r| r.get(j))
+                        .copied()
+                        .unwrap_or(f64::NAN);
+                }
+                return;
+            }
+            let (k, s) = self.locate(t);
+            for (j, t) in tau.iter_mut().enumerate() {
+                *t = self.flow(k, j).u_at(s);
+            }
+        } else {
+            dynamics.torque(data, q, qd, qdd, tau);
+        }
+    }
+
+    /// (q, q̇, q̈) at time `t`.
+    pub fn state_at(&self, t: f64) -> [Vec<f64>; 3] {
+        let mut state = [Vec::new(), Vec::new(), Vec::new()];
+        self.state_into(t, &mut state);
+        state
     }
 }
 
@@ -260,25 +323,36 @@ pub fn sample_times(t_final: f64, dt: f64) -> Vec<f64> {
 }
 
 /// Rolls the node trajectory out by single shooting from its node-0 state and samples it at
-/// `problem.output_period`, plus the final instant.
+/// `problem.output_period`, plus the final instant, with the model's torques.
 pub fn rollout(problem: &Problem, nodes: &NodeTrajectory) -> DenseTrajectory {
     let prop = Propagation::new(problem, nodes);
     let times = sample_times(prop.final_time(), problem.output_period);
-    let mut q = Vec::with_capacity(times.len());
-    let mut qd = Vec::with_capacity(times.len());
-    let mut tau = Vec::with_capacity(times.len());
-    let mut ee = Vec::with_capacity(times.len());
+    let samples = times.len();
+    let (mut q, mut qd, mut qdd) = (
+        Vec::with_capacity(samples),
+        Vec::with_capacity(samples),
+        Vec::with_capacity(samples),
+    );
+    let mut tau = Vec::with_capacity(samples);
+    let mut ee = Vec::with_capacity(samples);
+    let dynamics = &problem.dynamics;
+    let mut data = dynamics.data();
     for &t in &times {
-        let (qi, qdi, taui) = prop.state_at(t);
+        let state = prop.state_at(t);
+        let mut taui = vec![f64::NAN; problem.nq()];
+        prop.torque_into(dynamics, &mut data, t, &state, &mut taui);
+        let [qi, qdi, qddi] = state;
         ee.push(Frames::new(&problem.chain, &qi).ee);
         q.push(qi);
         qd.push(qdi);
+        qdd.push(qddi);
         tau.push(taui);
     }
     DenseTrajectory {
         time: times,
         q,
         qd,
+        qdd,
         tau,
         ee,
         node_time: prop.node_time,
@@ -316,7 +390,7 @@ mod tests {
             for step in 0..steps_per_interval {
                 let t = t0 + step as f64 * dt;
                 for j in 0..nq {
-                    let acc = |tt: f64| torque(tt, j) / problem.inertia[j];
+                    let acc = |tt: f64| torque(tt, j) / problem.dynamics.nominal_inertia()[j];
                     let (x, v) = (q[j], qd[j]);
                     let k1 = (v, acc(t));
                     let k2 = (v + 0.5 * dt * k1.1, acc(t + 0.5 * dt));
@@ -396,7 +470,7 @@ mod tests {
         assert!((tf - 1.2).abs() < 1e-12);
         for j in 0..3 {
             let t = [2.0, -1.0, 0.5][j];
-            let i = problem.inertia[j];
+            let i = problem.dynamics.nominal_inertia()[j];
             let last = dense.q.len() - 1;
             let expected = nodes.q[0][j] + t * tf * tf / (6.0 * i);
             assert!((dense.q[last][j] - expected).abs() < 1e-12);

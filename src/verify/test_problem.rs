@@ -6,6 +6,7 @@
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::rollout::Propagation;
+use crate::dynamics::{Diagonal, Dynamics, DynamicsModel};
 use crate::kinematics::Chain;
 use crate::model::JointKind;
 use crate::model::testing::{ModelBuilder, joint, translation};
@@ -65,7 +66,7 @@ pub fn problem() -> Problem {
             qd_max: vec![10.0, 10.0, 10.0],
             tau_max: vec![50.0, 50.0, 50.0],
         },
-        inertia: vec![0.8, 0.5, 2.0],
+        dynamics: Dynamics::Diagonal(Diagonal::new(vec![0.8, 0.5, 2.0])),
         n_nodes: 9,
         waypoints: vec![],
         start: None,
@@ -87,7 +88,8 @@ pub fn problem() -> Problem {
 }
 
 /// Node trajectory from an initial configuration at rest, node torques and durations, with the
-/// node states filled in by the closed-form flow (so it is dynamically consistent).
+/// node accelerations those torques give (q̈ = τ / inertia) and the node states filled in by
+/// the closed-form flow (so it is dynamically consistent).
 pub fn nodes_from(
     problem: &Problem,
     q0: Vec<f64>,
@@ -96,11 +98,16 @@ pub fn nodes_from(
 ) -> NodeTrajectory {
     let n = tau.len();
     let nq = problem.nq();
+    let inertia = problem.dynamics.nominal_inertia();
+    let qdd = (tau.iter())
+        .map(|t| t.iter().zip(inertia).map(|(t, i)| t / i).collect())
+        .collect();
     let mut nodes = NodeTrajectory {
         time: vec![0.0; n],
         durations,
         q: vec![q0; n],
         qd: vec![vec![0.0; nq]; n],
+        qdd,
         tau,
     };
     make_consistent(problem, &mut nodes);

@@ -274,6 +274,7 @@ fn link_meshes_are_embedded_with_their_links() {
         time: vec![0.0, 0.5],
         q: vec![vec![0.0; 3], vec![0.3, -0.2, 0.1]],
         qd: vec![vec![0.0; 3]; 2],
+        qdd: vec![vec![0.0; 3]; 2],
         tau: vec![vec![0.0; 3]; 2],
         ee: vec![
             crate::kinematics::fk(&problem.chain, &[0.0; 3]),

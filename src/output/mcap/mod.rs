@@ -17,7 +17,7 @@
 //! | `/log` | `foxglove.Log` | t0 | the final status (info when converged and verified, warning otherwise), then one error per failed check |
 //! | `/tf` | `foxglove.FrameTransforms` | every dense sample | `world` → every chain link (named as in the model) and `world` → `ee` |
 //! | `/robot` | `foxglove.SceneUpdate` | every dense sample | per problem capsule one entity `capsule:<name>` (a cylinder and two end spheres) in frame `world`, not frame-locked; and once at t0, when the model's mesh files exist, one frame-locked `mesh:<i>` model primitive per link mesh (`file://` URL) |
-//! | `/joint_states` | `foxglove.JointStates` | every dense sample | per joint: name, position, velocity, acceleration (τ / inertia), effort (τ) |
+//! | `/joint_states` | `foxglove.JointStates` | every dense sample | per joint: name, position, velocity, acceleration (q̈), effort (τ, the dynamics model's) |
 //! | `/scp/iterations` | `scpiteration.ScpIteration` | per SCP iteration | the iterations.csv fields but the wall-clock `ms_*` timings (not reproducible) |
 //!
 //! Capsules are published in `world` at every sample rather than frame-locked to a link: a
@@ -212,15 +212,12 @@ fn messages(report: &Report) -> Vec<(u64, Message)> {
             .joints()
             .iter()
             .enumerate()
-            .map(|(j, joint)| {
-                let tau = dense.tau[i][j];
-                JointState {
-                    name: joint.name.clone(),
-                    position: Some(q[j]),
-                    velocity: Some(dense.qd[i][j]),
-                    acceleration: Some(tau / problem.inertia[j]),
-                    effort: Some(tau),
-                }
+            .map(|(j, joint)| JointState {
+                name: joint.name.clone(),
+                position: Some(q[j]),
+                velocity: Some(dense.qd[i][j]),
+                acceleration: Some(dense.qdd[i][j]),
+                effort: Some(dense.tau[i][j]),
             })
             .collect();
         out.push((

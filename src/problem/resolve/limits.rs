@@ -1,5 +1,5 @@
 //! `[limits]`: position bounds (the model's ranges, or tighter), velocity and torque bounds (a
-//! number, one per joint, or the model's), and the diagonal inertia.
+//! number, one per joint, or the model's).
 
 use super::super::JointLimits;
 use super::super::error::ProblemError;
@@ -46,10 +46,13 @@ impl Resolver<'_> {
         })
     }
 
-    /// `limits.inertia`: one positive value per joint.
-    pub(super) fn inertia(&self) -> Result<Vec<f64>, ProblemError> {
-        let inertia = PerJoint::Each(self.file.limits.inertia.clone());
-        self.per_joint_positive("limits.inertia", &inertia)
+    /// One positive value per joint at `key` (`limits.inertia`).
+    pub(super) fn per_joint_positive_values(
+        &self,
+        key: &str,
+        values: &[f64],
+    ) -> Result<Vec<f64>, ProblemError> {
+        self.per_joint_positive(key, &PerJoint::Each(values.to_vec()))
     }
 
     /// `limits.q_min` or `limits.q_max`: the file's values, checked against the model's ranges,

@@ -7,6 +7,7 @@
 //! (`waypoints[2].tolerance`) and is positioned at that key's value in the file (see
 //! [`ParsedProblem::error`]).
 
+mod dynamics;
 mod geometry;
 mod limits;
 mod robot;
@@ -28,7 +29,6 @@ pub fn resolve(
     let name = problem_name(parsed)?;
     let r = Resolver::new(parsed, model)?;
     let limits = r.limits()?;
-    let inertia = r.inertia()?;
     let (n_nodes, waypoints) = r.waypoints()?;
     let orientation_windows = r.orientation_windows(&waypoints)?;
     let collision_margin = r.collision_margin()?;
@@ -36,6 +36,7 @@ pub fn resolve(
     let capsules = r.capsules()?;
     let start = r.start(&limits, &waypoints)?;
     let ik_seed = r.ik_seed(&limits)?;
+    let dynamics = r.dynamics(&ik_seed)?;
     let (self_collision, self_collision_skipped) = r.self_collision(&capsules, &ik_seed)?;
     let time = r.time(n_nodes)?;
     let output_period = r.output_period()?;
@@ -44,7 +45,7 @@ pub fn resolve(
         name,
         chain: r.chain,
         limits,
-        inertia,
+        dynamics,
         n_nodes,
         waypoints,
         start,

@@ -1,9 +1,9 @@
 //! Joint-position and joint-velocity limits, one side of one joint each:
 //! `g = q_j − q_max` / `g = q_min − q_j`, and `g = q̇_j − q̇_max` / `g = −q̇_max − q̇_j`.
 //!
-//! They read one coordinate of the point and need no kinematics. Torque limits are no path
-//! constraint: torque is linear between nodes (first-order hold), so the subproblem's node boxes
-//! hold it everywhere.
+//! They read one coordinate of the point and need no kinematics. The diagonal model's torque
+//! limits are no path constraint: its torque is the control, linear between nodes (first-order
+//! hold), so the subproblem's node boxes hold it everywhere; other models' are (`torque.rs`).
 
 use crate::problem::Problem;
 

@@ -2,8 +2,9 @@
 //! [`PathConstraint`], all of them dispatched through the enum [`Constraint`] (as Clarabel's
 //! cones are through `SupportedCone`).
 //!
-//! Each kind gives its value and its gradient with respect to the configuration q and velocity
-//! q̇ at one point of the trajectory ([`PointKinematics`]). Values are in the constraint's own
+//! Each kind gives its value and its gradient with respect to the configuration q, velocity q̇
+//! and acceleration q̈ at one point of the trajectory ([`PointKinematics`]; only torque limits
+//! read q̈). Values are in the constraint's own
 //! unit (m, rad, rad/s), already shifted by the solver's safety margin: ≤ 0 means satisfied.
 //! The other methods say how the solver treats a kind, with defaults for the common case (a
 //! kinematic constraint over the whole horizon, kept as a row on g's linearisation).
@@ -17,9 +18,11 @@ mod obstacle;
 mod orientation;
 mod point;
 mod self_collision;
+mod torque;
 
 use nalgebra::Vector3;
 
+use crate::dynamics::DynamicsModel;
 use crate::kinematics::geometry::Aabb;
 use crate::problem::Problem;
 
@@ -106,6 +109,7 @@ pub enum Constraint {
     Orientation(orientation::OrientationWindow),
     Obstacle(obstacle::CapsuleClearance),
     SelfCollision(self_collision::CapsulePair),
+    Torque(torque::TorqueLimit),
 }
 
 /// `$body` with `$c` bound to the kind inside a [`Constraint`]: the one exhaustive `match` of
@@ -119,6 +123,7 @@ macro_rules! each_kind {
             Constraint::Orientation($c) => $body,
             Constraint::Obstacle($c) => $body,
             Constraint::SelfCollision($c) => $body,
+            Constraint::Torque($c) => $body,
         }
     };
 }
@@ -133,6 +138,8 @@ impl PathConstraint for Constraint {
     }
 
     fn gradient(&self, at: &PointKinematics, grad: &mut Gradient) {
+        // Only torque limits read q̈: the other kinds leave its entries alone.
+        grad.qdd.fill(0.0);
         each_kind!(self, c => c.gradient(at, grad))
     }
 
@@ -141,6 +148,7 @@ impl PathConstraint for Constraint {
     }
 
     fn value_and_gradient(&self, at: &PointKinematics, grad: &mut Gradient) -> f64 {
+        grad.qdd.fill(0.0);
         each_kind!(self, c => c.value_and_gradient(at, grad))
     }
 
@@ -173,11 +181,13 @@ impl PathConstraint for Constraint {
     }
 }
 
-/// Gradient of a constraint at a point: `∂g/∂q` and `∂g/∂q̇` (dense, one entry per joint).
+/// Gradient of a constraint at a point: `∂g/∂q`, `∂g/∂q̇` and `∂g/∂q̈` (dense, one entry per
+/// joint; `qdd` is zero but for torque limits).
 #[derive(Clone, Debug, Default)]
 pub struct Gradient {
     pub q: Vec<f64>,
     pub qd: Vec<f64>,
+    pub qdd: Vec<f64>,
 }
 
 impl Gradient {
@@ -185,6 +195,7 @@ impl Gradient {
         Gradient {
             q: vec![0.0; n],
             qd: vec![0.0; n],
+            qdd: vec![0.0; n],
         }
     }
 }
@@ -207,6 +218,18 @@ impl Constraint {
                     max: limits.qd_max[joint],
                     side,
                 }));
+            }
+        }
+        // The diagonal model's torque is the control: its node boxes hold it exactly.
+        if problem.dynamics.diagonal().is_none() {
+            for joint in 0..problem.nq() {
+                for side in [Side::Upper, Side::Lower] {
+                    out.push(Constraint::Torque(torque::TorqueLimit {
+                        joint,
+                        max: limits.tau_max[joint],
+                        side,
+                    }));
+                }
             }
         }
         if let Some(z) = problem.floor {
@@ -429,6 +452,44 @@ mod tests {
             0.0,
         )));
         (chain, q, qd, all)
+    }
+
+    /// The torque limits of the FR3 v2's rigid body: ∂g/∂(q, q̇, q̈) against central differences
+    /// of g through the point's own inverse dynamics.
+    #[test]
+    fn torque_limit_gradients_match_finite_differences() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/fr3v2.xml");
+        let (robot, physics) = crate::model::load_with_physics(&path).expect("FR3 v2");
+        let chain = Chain::from_model(&robot, Some("fr3v2_link8")).expect("chain");
+        let model = crate::dynamics::Model::new(&robot, &physics, &chain).expect("inertials");
+        let home = [0.0, 0.0, 0.0, -1.57, 0.0, 1.57, -0.78];
+        let dynamics = crate::dynamics::Dynamics::RigidBody(Box::new(
+            crate::dynamics::RigidBody::new(model, &home),
+        ));
+        let n = chain.dof();
+        let wave = |k: f64, a: f64| -> Vec<f64> {
+            (0..n).map(|i| a * (k * (i + 1) as f64).sin()).collect()
+        };
+        let (q, qd, qdd) = (wave(1.3, 1.1), wave(2.1, 1.4), wave(0.7, 5.0));
+        for (joint, side) in [(1, Side::Upper), (4, Side::Lower), (6, Side::Upper)] {
+            let c = Constraint::Torque(torque::TorqueLimit {
+                joint,
+                max: [87.0, 12.0][usize::from(joint >= 4)],
+                side,
+            });
+            let at = PointKinematics::with_torque(&chain, &dynamics, [&q, &qd, &qdd]);
+            let mut grad = Gradient::zeros(n);
+            let v = c.value_and_gradient(&at, &mut grad);
+            assert!(v.is_finite());
+            let value = |x: &[f64]| {
+                let parts = [&x[..n], &x[n..2 * n], &x[2 * n..]];
+                vec![c.value(&PointKinematics::with_torque(&chain, &dynamics, parts))]
+            };
+            let fd = testing::jacobian(value, &[&q[..], &qd, &qdd].concat(), 1e-6);
+            let analytic =
+                DMatrix::from_row_slice(1, 3 * n, &[&grad.q[..], &grad.qd, &grad.qdd].concat());
+            testing::assert_matrix_close(&analytic, &fd, 1e-6, 1e-8, &format!("{c:?}"));
+        }
     }
 
     #[test]

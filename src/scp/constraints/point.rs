@@ -1,7 +1,10 @@
-//! The kinematics of one trajectory point, evaluated once and read by every constraint there.
+//! The kinematics of one trajectory point, evaluated once and read by every constraint there;
+//! and, when the problem's torque is a path constraint, the dynamics model's torque there with
+//! its derivatives (one inverse dynamics per point for every joint's two torque limits).
 
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
 
+use crate::dynamics::{Dynamics, DynamicsData, DynamicsModel, TorqueDerivatives};
 use crate::kinematics::geometry::Aabb;
 use crate::kinematics::{Chain, Frames, point_jacobian_column};
 use crate::problem::{Keypoint, LinkCapsule};
@@ -11,7 +14,11 @@ use crate::problem::{Keypoint, LinkCapsule};
 pub struct PointKinematics {
     pub q: Vec<f64>,
     pub qd: Vec<f64>,
+    /// The physical joint acceleration, set by [`Self::set_acceleration`] (empty before).
+    pub qdd: Vec<f64>,
     pub frames: Frames,
+    /// The model's torque at (q, q̇, q̈), for problems whose torque is a path constraint.
+    torque: Option<Box<PointTorque>>,
     /// How many leading joints `frames` holds (the chain's dof unless evaluated for one
     /// constraint, see [`super::PathConstraint::joints`]).
     joints: usize,
@@ -34,10 +41,60 @@ impl PointKinematics {
         PointKinematics {
             q: Vec::with_capacity(n),
             qd: Vec::with_capacity(n),
+            qdd: Vec::with_capacity(n),
             frames: Frames::unevaluated(chain),
+            torque: None,
             joints: 0,
             twists: false,
         }
+    }
+
+    /// Storage as [`Self::unevaluated`], which also evaluates `dynamics`' torque at every point
+    /// given an acceleration (see [`Self::set_acceleration`]), for a model whose torque is not
+    /// the control itself (the node boxes hold the diagonal model's).
+    pub fn unevaluated_with(chain: &Chain, dynamics: &Dynamics) -> Self {
+        let mut at = PointKinematics::unevaluated(chain);
+        if dynamics.diagonal().is_none() {
+            let n = chain.dof();
+            at.torque = Some(Box::new(PointTorque {
+                dynamics: dynamics.clone(),
+                data: dynamics.data(),
+                derivatives: TorqueDerivatives::zeros(n),
+                evaluated: false,
+                derived: false,
+            }));
+        }
+        at
+    }
+
+    /// As [`Self::new`], with the acceleration and `dynamics`' torque (tests).
+    #[cfg(test)]
+    pub fn with_torque(chain: &Chain, dynamics: &Dynamics, [q, qd, qdd]: [&[f64]; 3]) -> Self {
+        let mut at = PointKinematics::unevaluated_with(chain, dynamics);
+        at.update(chain, q, qd.iter().copied(), chain.dof());
+        at.set_acceleration(qdd.iter().copied());
+        at.update_twists(chain);
+        at
+    }
+
+    /// Sets the point's physical acceleration q̈ (after [`Self::update`]) and evaluates the
+    /// model's torque there, if this point carries one.
+    pub fn set_acceleration(&mut self, qdd: impl IntoIterator<Item = f64>) {
+        self.qdd.clear();
+        self.qdd.extend(qdd);
+        if let Some(torque) = &mut self.torque {
+            let t = &mut **torque;
+            let d = &mut t.derivatives;
+            t.dynamics
+                .torque(&mut t.data, &self.q, &self.qd, &self.qdd, &mut d.tau);
+            t.evaluated = self.qdd.len() == self.q.len();
+            t.derived = false;
+        }
+    }
+
+    /// Whether this point evaluates a torque (see [`Self::unevaluated_with`]).
+    pub fn has_torque(&self) -> bool {
+        self.torque.is_some()
     }
 
     /// Re-evaluates in place at (q, q̇), with the kinematics of the first `joints` joints only:
@@ -58,14 +115,50 @@ impl PointKinematics {
         self.frames.update_poses(chain, q, joints);
         self.joints = joints;
         self.twists = false;
+        self.qdd.clear();
+        if let Some(torque) = &mut self.torque {
+            torque.evaluated = false;
+            torque.derived = false;
+        }
     }
 
-    /// Evaluates the Jacobians' twists of [`Self::update`]'s joints, unless done already.
+    /// Evaluates the Jacobians' twists of [`Self::update`]'s joints, unless done already, and
+    /// the torque's derivatives if the point has a torque.
     pub fn update_twists(&mut self, chain: &Chain) {
         if !self.twists {
             self.frames.update_twists(chain, self.joints);
             self.twists = true;
         }
+        if let Some(torque) = &mut self.torque
+            && torque.evaluated
+            && !torque.derived
+        {
+            let t = &mut **torque;
+            (t.dynamics).torque_derivatives(
+                &mut t.data,
+                &self.q,
+                &self.qd,
+                &self.qdd,
+                &mut t.derivatives,
+            );
+            t.derived = true;
+        }
+    }
+
+    /// The model's torque τ = ID(q, q̇, q̈) at the point: NaN without one (a point evaluated
+    /// without an acceleration, or for a model whose torque is the control).
+    pub(super) fn torque(&self, joint: usize) -> f64 {
+        match &self.torque {
+            Some(t) if t.evaluated => t.derivatives.tau[joint],
+            _ => f64::NAN,
+        }
+    }
+
+    /// ∂τ/∂q, ∂τ/∂q̇, ∂τ/∂q̈ at the point (after [`Self::update_twists`]).
+    pub(super) fn torque_derivatives(&self) -> Option<&TorqueDerivatives> {
+        let t = self.torque.as_ref()?;
+        debug_assert!(t.derived, "torque gradient before update_twists");
+        t.derived.then_some(&t.derivatives)
     }
 
     /// World position of a keypoint.
@@ -109,6 +202,17 @@ impl PointKinematics {
         debug_assert_eq!(self.joints, self.q.len(), "end-effector not evaluated");
         self.frames.ee.rotation
     }
+}
+
+/// The dynamics of a point: the model, its workspace and its last answer.
+#[derive(Clone)]
+struct PointTorque {
+    dynamics: Dynamics,
+    data: DynamicsData,
+    /// τ (valid when `evaluated`) and its derivatives (valid when `derived`).
+    derivatives: TorqueDerivatives,
+    evaluated: bool,
+    derived: bool,
 }
 
 /// The axis-aligned box of each of `capsules`' segments at `at`, into `boxes`: computed once per

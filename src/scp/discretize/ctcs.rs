@@ -57,7 +57,8 @@ impl Discretizer<'_> {
                 coefficients.t += r * weight * g * g;
                 at.update_twists(chain);
                 constraint.gradient(at, grad);
-                coefficients.add_chain(point, grad, t_final * r * weight * 2.0 * g, t_final);
+                let scale = t_final * r * weight * 2.0 * g;
+                coefficients.add_chain(point, grad, scale, t_final, &self.inv_inertia);
             }
         }
     }

@@ -27,6 +27,7 @@ use super::constraints::{Constraint, PathConstraint};
 use super::interval::{IntervalPoint, IntervalRef};
 use super::layout::Layout;
 use super::quadrature::gauss_legendre;
+use crate::dynamics::DynamicsModel;
 use crate::kinematics::{Frames, point_jacobian};
 use crate::problem::Problem;
 
@@ -64,7 +65,8 @@ pub struct Discretizer<'a> {
     pub instances: Vec<(usize, usize, Option<usize>)>,
     /// (node, constraint) pairs that get a node row, in row order (so by node).
     pub node_instances: Vec<(usize, usize)>,
-    inv_inertia: Vec<f64>,
+    /// m = 1/s per joint, s the dynamics model's nominal inertia (see [`super::layout`]).
+    pub inv_inertia: Vec<f64>,
     scan: usize,
     quadrature: Vec<(f64, f64)>,
 }
@@ -110,7 +112,9 @@ impl<'a> Discretizer<'a> {
             constraints,
             instances,
             node_instances,
-            inv_inertia: problem.inertia.iter().map(|i| 1.0 / i).collect(),
+            inv_inertia: (problem.dynamics.nominal_inertia().iter())
+                .map(|i| 1.0 / i)
+                .collect(),
             scan: settings.scan_points,
             quadrature: gauss_legendre(settings.quadrature_points),
         }
@@ -125,8 +129,8 @@ impl<'a> Discretizer<'a> {
         IntervalRef {
             q0: &node(k)[..n],
             qd0: &node(k)[n..2 * n],
-            tau0: &node(k)[2 * n..],
-            tau1: &node(k + 1)[2 * n..],
+            a0: &node(k)[2 * n..],
+            a1: &node(k + 1)[2 * n..],
             h: z[l.r(k)],
             inv_inertia: &self.inv_inertia,
         }
@@ -206,6 +210,9 @@ impl<'a> Discretizer<'a> {
         let chain = &self.problem.chain;
         let x = &z[l.node(l.n_nodes - 1)];
         at.update(chain, &x[..n], x[n..2 * n].iter().map(|w| w / t_final), n);
+        if at.has_torque() {
+            at.set_acceleration(self.acceleration(&x[2 * n..], t_final));
+        }
         at.update_twists(chain);
     }
 
@@ -391,6 +398,7 @@ mod tests {
             Constraint::Orientation(_) => "orientation",
             Constraint::Obstacle(_) => "obstacle",
             Constraint::SelfCollision(_) => "self-collision",
+            Constraint::Torque(_) => "torque",
         }
     }
 
@@ -487,15 +495,15 @@ mod tests {
                         (l.q(k + 1, j), 1.0),
                         (l.q(k, j), -1.0),
                         (l.w(k, j), -f.dq_dqd0),
-                        (l.a(k, j), -f.dq_dtau0[j]),
-                        (l.a(k + 1, j), -f.dq_dtau1[j]),
+                        (l.a(k, j), -f.dq_da0[j]),
+                        (l.a(k + 1, j), -f.dq_da1[j]),
                         (l.r(k), -f.dq_dh[j]),
                     ];
                     let w_entries = [
                         (l.w(k + 1, j), 1.0),
                         (l.w(k, j), -1.0),
-                        (l.a(k, j), -f.dqd_dtau0[j]),
-                        (l.a(k + 1, j), -f.dqd_dtau1[j]),
+                        (l.a(k, j), -f.dqd_da0[j]),
+                        (l.a(k + 1, j), -f.dqd_da1[j]),
                         (l.r(k), -f.dqd_dh[j]),
                     ];
                     for (component, entries) in [(j, &q_entries[..]), (n + j, &w_entries[..])] {
@@ -599,7 +607,13 @@ mod tests {
                     node_cones_checked += 1;
                 }
                 let mut entries: Vec<(usize, f64)> = (0..n)
-                    .flat_map(|j| [(l.q(r.node, j), r.grad_q[j]), (l.w(r.node, j), r.grad_w[j])])
+                    .flat_map(|j| {
+                        [
+                            (l.q(r.node, j), r.grad_q[j]),
+                            (l.w(r.node, j), r.grad_w[j]),
+                            (l.a(r.node, j), r.grad_a[j]),
+                        ]
+                    })
                     .collect();
                 entries.push((l.t_final(), r.grad_t));
                 self.assert_row(

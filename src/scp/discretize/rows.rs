@@ -46,16 +46,25 @@ impl RowCoefficients {
     }
 
     /// Adds `scale · ∂g/∂(interval variables)` by the chain rule through the scaled flow at
-    /// `point` (whose `qd` is w(σ)) and the physical velocity q̇ = w / T.
+    /// `point` (whose `qd` is w(σ) and `a` the control u(σ) = (1 − σ) a₀ + σ a₁), the physical
+    /// velocity q̇ = w / T and the physical acceleration q̈ = m u / T² (m = 1/s per joint).
     pub(super) fn add_chain(
         &mut self,
         point: &IntervalPoint,
         grad: &Gradient,
         scale: f64,
         t_final: f64,
+        inv_inertia: &[f64],
     ) {
         let (q0, w0, a0, a1) = (&mut *self.q0, &mut *self.w0, &mut *self.a0, &mut *self.a1);
         for j in 0..q0.len() {
+            if grad.qdd[j] != 0.0 {
+                let t2 = t_final * t_final;
+                let ga = grad.qdd[j] * scale * inv_inertia[j] / t2;
+                a0[j] += ga * (1.0 - point.sigma);
+                a1[j] += ga * point.sigma;
+                self.t -= 2.0 * ga * point.a[j] / t_final;
+            }
             // Most entries are zero (every joint but one for a limit, the joints after a
             // keypoint's for a clearance) and would add exact zeros.
             if grad.q[j] == 0.0 && grad.qd[j] == 0.0 {
@@ -64,8 +73,8 @@ impl RowCoefficients {
             let (gq, gw) = (grad.q[j] * scale, grad.qd[j] * scale / t_final);
             q0[j] += gq;
             w0[j] += gq * point.dq_dqd0 + gw;
-            a0[j] += gq * point.dq_dtau0[j] + gw * point.dqd_dtau0[j];
-            a1[j] += gq * point.dq_dtau1[j] + gw * point.dqd_dtau1[j];
+            a0[j] += gq * point.dq_da0[j] + gw * point.dqd_da0[j];
+            a1[j] += gq * point.dq_da1[j] + gw * point.dqd_da1[j];
             self.r += gq * point.dq_dh[j] + gw * point.dqd_dh[j];
             self.t -= gw * point.qd[j] / t_final;
         }
@@ -96,7 +105,9 @@ pub struct Cone<C> {
     pub coefficients: [C; 3],
 }
 
-/// One linearised path constraint at a node: `value + ∂g/∂q δq_k + ∂g/∂w δw_k + ∂g/∂T δT ≤ 0`.
+/// One linearised path constraint at a node:
+/// `value + ∂g/∂q δq_k + ∂g/∂w δw_k + ∂g/∂a δa_k + ∂g/∂T δT ≤ 0` (∂g/∂a is zero but for
+/// torque limits).
 #[derive(Clone, Debug)]
 pub struct NodeRow {
     pub node: usize,
@@ -104,6 +115,7 @@ pub struct NodeRow {
     pub value: f64,
     pub grad_q: JointVec,
     pub grad_w: JointVec,
+    pub grad_a: JointVec,
     pub grad_t: f64,
     /// For a bound on a vector's length (a function of q alone), ∂u/∂q at the node.
     pub cone: Option<Box<Cone<JointVec>>>,
@@ -143,15 +155,16 @@ impl Discretizer<'_> {
             };
             let mut coefficients = RowCoefficients::zeros(n);
             constraint.gradient(at, grad);
-            coefficients.add_chain(point, grad, 1.0, t_final);
+            coefficients.add_chain(point, grad, 1.0, t_final, &self.inv_inertia);
             let cone = constraint.cone(at, columns).map(|(u, radius)| {
                 let mut component = |i: usize| {
                     let mut c = RowCoefficients::zeros(n);
                     grad.qd.iter_mut().for_each(|v| *v = 0.0);
+                    grad.qdd.iter_mut().for_each(|v| *v = 0.0);
                     for (g, column) in grad.q.iter_mut().zip(columns.iter()) {
                         *g = column[i];
                     }
-                    c.add_chain(point, grad, 1.0, t_final);
+                    c.add_chain(point, grad, 1.0, t_final, &self.inv_inertia);
                     c
                 };
                 let coefficients = [component(0), component(1), component(2)];
@@ -200,13 +213,24 @@ impl Discretizer<'_> {
             });
             let mut grad_w = JointVec::from_slice(&grad.qd);
             grad_w.iter_mut().for_each(|g| *g /= t_final);
+            let mut grad_t = -grad.qd.iter().zip(&at.qd).map(|(g, v)| g * v).sum::<f64>() / t_final;
+            // q̈ = m a / T²: ∂/∂a = m / T², ∂/∂T = −2 q̈ / T.
+            let mut grad_a = JointVec::zeros(grad.qdd.len());
+            if grad.qdd.iter().any(|g| *g != 0.0) {
+                let t2 = t_final * t_final;
+                for (j, g) in grad.qdd.iter().enumerate() {
+                    grad_a[j] = g * self.inv_inertia[j] / t2;
+                    grad_t -= 2.0 * g * at.qdd[j] / t_final;
+                }
+            }
             rows.push(NodeRow {
                 node: k,
                 constraint: c,
                 value,
                 grad_q: JointVec::from_slice(&grad.q),
                 grad_w,
-                grad_t: -grad.qd.iter().zip(&at.qd).map(|(g, v)| g * v).sum::<f64>() / t_final,
+                grad_a,
+                grad_t,
                 cone,
             });
         }

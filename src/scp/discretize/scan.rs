@@ -52,7 +52,7 @@ impl Discretizer<'_> {
             values: Vec::with_capacity(self.scan + 1),
             gauss_point: self.sample(),
             boxes: Vec::with_capacity(problem.capsules.len()),
-            node: PointKinematics::unevaluated(&problem.chain),
+            node: PointKinematics::unevaluated_with(&problem.chain, &problem.dynamics),
             scratch: Scratch {
                 grad: Gradient::zeros(n),
                 columns: vec![Vector3::zeros(); n],
@@ -64,7 +64,7 @@ impl Discretizer<'_> {
     fn sample(&self) -> Sample {
         Sample {
             point: IntervalPoint::zeros(self.problem.nq()),
-            at: PointKinematics::unevaluated(&self.problem.chain),
+            at: PointKinematics::unevaluated_with(&self.problem.chain, &self.problem.dynamics),
         }
     }
 
@@ -102,6 +102,22 @@ impl Discretizer<'_> {
         iv.point_into(sigma, point);
         let velocity = point.qd.iter().map(|w| w / t_final);
         at.update(&self.problem.chain, &point.q, velocity, joints);
+        if at.has_torque() && joints == self.layout.nq {
+            at.set_acceleration(self.acceleration(&point.a, t_final));
+        }
+    }
+
+    /// The physical acceleration q̈ = a / (T² s) of scaled controls `a` (see
+    /// [`super::super::layout`]).
+    pub(super) fn acceleration<'s>(
+        &'s self,
+        a: &'s [f64],
+        t_final: f64,
+    ) -> impl Iterator<Item = f64> + 's {
+        let t2 = t_final * t_final;
+        a.iter()
+            .zip(&self.inv_inertia)
+            .map(move |(a, m)| a * m / t2)
     }
 
     /// The scan's largest value of `constraint`, refined by the vertex of the parabola through it

@@ -41,6 +41,7 @@ use super::constraints::PathConstraint;
 use super::discretize::{Discretizer, Linearization};
 use super::layout::Layout;
 use super::sparse::{Pattern, Triplets};
+use crate::dynamics::DynamicsModel;
 use screen::{NodeBox, Screen};
 use velocity_cone::VelocityRow;
 
@@ -160,8 +161,8 @@ impl Subproblem {
             sos_base: buffer_base,
             n_vars: buffer_base,
             velocity,
-            boxes: NodeBox::all(&layout),
-            inv_inertia: disc.problem.inertia.iter().map(|i| 1.0 / i).collect(),
+            boxes: NodeBox::all(&layout, disc.problem.dynamics.diagonal().is_some()),
+            inv_inertia: disc.inv_inertia.clone(),
             screen_threshold: settings.screen_threshold,
             screen: Screen::default(),
             ctcs_buffer: Vec::new(),

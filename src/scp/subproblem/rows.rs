@@ -74,8 +74,8 @@ impl Subproblem {
                 let cols = [
                     (l.q(k, j), 1.0),
                     (l.w(k, j), flow.dq_dqd0),
-                    (l.a(k, j), flow.dq_dtau0[j]),
-                    (l.a(k + 1, j), flow.dq_dtau1[j]),
+                    (l.a(k, j), flow.dq_da0[j]),
+                    (l.a(k + 1, j), flow.dq_da1[j]),
                     (l.r(k), flow.dq_dh[j]),
                 ];
                 self.dynamics_row(l.q(k + 1, j), &cols, flow.q[j], z);
@@ -83,8 +83,8 @@ impl Subproblem {
             for j in 0..n {
                 let cols = [
                     (l.w(k, j), 1.0),
-                    (l.a(k, j), flow.dqd_dtau0[j]),
-                    (l.a(k + 1, j), flow.dqd_dtau1[j]),
+                    (l.a(k, j), flow.dqd_da0[j]),
+                    (l.a(k + 1, j), flow.dqd_da1[j]),
                     (l.r(k), flow.dqd_dh[j]),
                 ];
                 self.dynamics_row(l.w(k + 1, j), &cols, flow.qd[j], z);
@@ -282,6 +282,12 @@ pub(super) fn node_row_terms(l: &Layout, row: &NodeRow) -> Vec<(usize, f64)> {
     for j in 0..l.nq {
         cols.push((l.q(row.node, j), row.grad_q[j]));
         cols.push((l.w(row.node, j), row.grad_w[j]));
+    }
+    // Only torque limits read the node's control.
+    for (j, g) in row.grad_a.iter().enumerate() {
+        if *g != 0.0 {
+            cols.push((l.a(row.node, j), *g));
+        }
     }
     cols.push((l.t_final(), row.grad_t));
     cols

@@ -44,16 +44,22 @@ enum BoxedQuantity {
 }
 
 impl NodeBox {
-    /// Every node box, node by node, joint by joint.
-    pub(super) fn all(l: &Layout) -> Vec<NodeBox> {
+    /// Every node box, node by node, joint by joint; torque boxes only when the torque is the
+    /// control (`torques`: the diagonal model), else the torque is a path constraint.
+    pub(super) fn all(l: &Layout, torques: bool) -> Vec<NodeBox> {
         let mut out = Vec::with_capacity(6 * l.n_nodes * l.nq);
+        let quantities: &[BoxedQuantity] = if torques {
+            &[
+                BoxedQuantity::Position,
+                BoxedQuantity::Velocity,
+                BoxedQuantity::Torque,
+            ]
+        } else {
+            &[BoxedQuantity::Position, BoxedQuantity::Velocity]
+        };
         for node in 0..l.n_nodes {
             for joint in 0..l.nq {
-                for quantity in [
-                    BoxedQuantity::Position,
-                    BoxedQuantity::Velocity,
-                    BoxedQuantity::Torque,
-                ] {
+                for &quantity in quantities {
                     for side in [1.0, -1.0] {
                         out.push(NodeBox {
                             node,
