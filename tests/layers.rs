@@ -24,10 +24,14 @@ const LAYERS: &[(&str, u32)] = &[
     ("kinematics", 3),
     ("dynamics", 4),
     ("problem", 5),
-    ("scp", 6),
-    ("verify", 6),
-    ("output", 7),
-    ("cli", 8),
+    // A joint-space planner: seeds for the solver, certificates for the task generator.
+    ("planning", 6),
+    ("scp", 7),
+    ("verify", 7),
+    ("output", 8),
+    // Random benchmark tasks: problems written as files, certified by the planner and verifier.
+    ("tasks", 9),
+    ("cli", 10),
 ];
 
 fn layer(module: &str) -> Option<u32> {

@@ -15,6 +15,7 @@ use std::process::Command;
 
 use foxglove::Decode;
 use foxglove::messages::{FrameTransforms, JointStates, Log, SceneUpdate};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -178,22 +179,32 @@ fn check_mcap(run: &Path, bytes: &[u8]) {
             "/tf" => {
                 let tf = FrameTransforms::decode(&m.data[..]).unwrap();
                 let row = &rows[samples];
-                let ee = tf
+                // The kinematic tree: compose parent → child from world down to ee.
+                let mut world: BTreeMap<String, Isometry3<f64>> =
+                    BTreeMap::from([("world".to_string(), Isometry3::identity())]);
+                for t in &tf.transforms {
+                    let parent = *world
+                        .get(&t.parent_frame_id)
+                        .unwrap_or_else(|| panic!("{} before its parent", t.child_frame_id));
+                    let (p, r) = (t.translation.unwrap(), t.rotation.unwrap());
+                    let pose = Isometry3::from_parts(
+                        Translation3::new(p.x, p.y, p.z),
+                        UnitQuaternion::from_quaternion(Quaternion::new(r.w, r.x, r.y, r.z)),
+                    );
+                    world.insert(t.child_frame_id.clone(), parent * pose);
+                }
+                let parents: BTreeMap<&str, &str> = tf
                     .transforms
                     .iter()
-                    .find(|t| t.child_frame_id == "ee")
-                    .expect("an ee frame");
-                assert_eq!(ee.parent_frame_id, "world");
-                let p = ee.translation.unwrap();
-                for (v, c) in [(p.x, "ee_x"), (p.y, "ee_y"), (p.z, "ee_z")] {
+                    .map(|t| (t.child_frame_id.as_str(), t.parent_frame_id.as_str()))
+                    .collect();
+                assert_eq!(parents["fr3v2_link1"], "fr3v2_link0");
+                assert_eq!(parents["fr3v2_link8"], "fr3v2_link7");
+                assert_eq!(parents["ee"], "fr3v2_link8");
+                let ee = world["ee"].translation.vector;
+                for (v, c) in [(ee.x, "ee_x"), (ee.y, "ee_y"), (ee.z, "ee_z")] {
                     assert!((v - row[col(c)]).abs() < 1e-12, "{c}: {v}");
                 }
-                assert!(
-                    tf.transforms
-                        .iter()
-                        .any(|t| t.child_frame_id == "fr3v2_link8"),
-                    "link frames named as in the model"
-                );
             }
             "/robot" => {
                 let s = SceneUpdate::decode(&m.data[..]).unwrap();
@@ -263,36 +274,35 @@ fn check_plots(run: &Path) {
     let conv = read("convergence.svg");
     for label in [
         "iteration",
-        "final time (s)",
+        "final time t_f (s)",
         "virtual control",
+        "virtual buffers",
         "trust step",
-        "1e0",
+        "scp.tol_constraint",
+        "stationary below scp.tol_reduction",
     ] {
         assert!(conv.contains(label), "convergence.svg: {label}");
     }
-    assert!(polylines(&conv) >= 3, "one line per series");
+    assert!(polylines(&conv) >= 4, "one line per series");
 
     let joints = read("joints.svg");
-    for label in [
-        "time (s)",
-        "joint positions",
-        "joint velocities",
-        "joint torques",
-    ] {
-        assert!(joints.contains(label), "joints.svg: {label}");
-    }
+    assert!(joints.contains("time (s)"), "joints.svg");
+    assert!(
+        joints.contains("torque of the problem dynamics model"),
+        "joints.svg"
+    );
     for j in 1..=7 {
-        assert_eq!(
-            // plotters writes a text element's content on a line of its own.
-            joints
-                .matches(&format!("\nfr3v2_joint{j}\n</text>"))
-                .count(),
-            3,
-            "joint {j} in every panel's legend"
-        );
+        for what in ["position q (rad)", "velocity q̇ (rad/s)", "torque τ (N·m)"] {
+            let caption = format!("fr3v2_joint{j} — {what}");
+            assert!(joints.contains(&caption), "joints.svg: {caption}");
+        }
     }
-    // 7 joints × 3 panels, plus legend samples.
+    // 7 joints × 3 panels.
     assert!(polylines(&joints) >= 21, "{}", polylines(&joints));
+    assert!(
+        !joints.contains("note:"),
+        "nothing left out of the reference plots"
+    );
 
     let ee = read("ee_path.svg");
     for label in [
@@ -360,4 +370,109 @@ fn no_mcap_and_no_plots_leave_them_out() {
         listing(&out.join("plots")),
         ["convergence.svg", "ee_path.svg", "joints.svg"]
     );
+}
+
+/// The link meshes of a model with mesh files: embedded (the file's bytes, its media type, no
+/// URL) by default, `file://` links with `--meshes link`, absent with `--meshes none`.
+#[test]
+fn meshes_are_embedded_linked_or_left_out() {
+    let tmp = tempfile::tempdir().unwrap();
+    let problem = repo().join("tests/problems/mesh_arm_reach.toml");
+    let models = |mode: &str| -> (u64, Vec<foxglove::messages::ModelPrimitive>) {
+        let out = tmp.path().join(mode);
+        assert_eq!(
+            solve(
+                &problem,
+                &out,
+                &["--no-plots", "--no-html", "--meshes", mode]
+            ),
+            0
+        );
+        let bytes = std::fs::read(out.join("trajectory.mcap")).unwrap();
+        let mut models = Vec::new();
+        for m in mcap::MessageStream::new(&bytes).unwrap() {
+            let m = m.unwrap();
+            if m.channel.topic == "/robot" {
+                let s = SceneUpdate::decode(&m.data[..]).unwrap();
+                for e in s.entities.iter().filter(|e| e.id.starts_with("mesh:")) {
+                    assert!(e.frame_locked);
+                    models.extend(e.models.iter().cloned());
+                }
+            }
+        }
+        (bytes.len() as u64, models)
+    };
+    let meshes = repo().join("tests/models/meshes");
+    let files = ["cube.stl", "link.obj", "wedge_binary.stl"];
+    let (embedded_size, embedded) = models("embed");
+    assert_eq!(embedded.len(), 3);
+    for (m, file) in embedded.iter().zip(files) {
+        assert_eq!(m.url, "", "{file}: no file beside the recording is needed");
+        assert_eq!(
+            &m.data[..],
+            &std::fs::read(meshes.join(file)).unwrap()[..],
+            "{file}"
+        );
+        let media = if file.ends_with(".obj") {
+            "model/obj"
+        } else {
+            "model/stl"
+        };
+        assert_eq!(m.media_type, media);
+    }
+    let (linked_size, linked) = models("link");
+    assert_eq!(linked.len(), 3);
+    for (m, file) in linked.iter().zip(files) {
+        assert!(m.data.is_empty());
+        assert!(
+            m.url.starts_with("file:///") && m.url.ends_with(file),
+            "{}",
+            m.url
+        );
+    }
+    let (bare_size, none) = models("none");
+    assert!(none.is_empty());
+    let total: u64 = files
+        .iter()
+        .map(|f| std::fs::metadata(meshes.join(f)).unwrap().len())
+        .sum();
+    assert!(
+        embedded_size + 1000 >= linked_size + total,
+        "{embedded_size} vs {linked_size}"
+    );
+    assert!(bare_size < linked_size);
+}
+
+/// `--ros2` (or `[output] ros2 = true`) adds the ROS 2 bag and trajectory.json, whose points are
+/// trajectory.csv's rows; without either they are not written.
+#[test]
+fn ros2_files_come_with_the_flag_or_the_output_key() {
+    let tmp = tempfile::tempdir().unwrap();
+    let problem = quick_problem(tmp.path());
+    let plain = tmp.path().join("plain");
+    solve(&problem, &plain, &["--no-mcap", "--no-plots", "--no-html"]);
+    assert!(!plain.join("trajectory_ros2.mcap").exists());
+    assert!(!plain.join("trajectory.json").exists());
+    for (name, extra) in [
+        ("flag", &["--ros2"][..]),
+        ("key", &["--set", "output.ros2=true"][..]),
+    ] {
+        let out = tmp.path().join(name);
+        let mut args = vec!["--no-mcap", "--no-plots", "--no-html"];
+        args.extend(extra);
+        solve(&problem, &out, &args);
+        let bag = std::fs::read(out.join("trajectory_ros2.mcap")).unwrap();
+        let summary = mcap::Summary::read(&bag).unwrap().unwrap();
+        assert_eq!(summary.channels.len(), 3, "{name}");
+        let (header, rows) = read_csv(&out.join("trajectory.csv"));
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("trajectory.json")).unwrap())
+                .unwrap();
+        let points = json["points"].as_array().unwrap();
+        assert_eq!(points.len(), rows.len());
+        let q1 = header.iter().position(|h| h == "q_fr3v2_joint1").unwrap();
+        for (p, row) in points.iter().zip(&rows) {
+            assert_eq!(p["positions"][0].as_f64().unwrap(), row[q1]);
+        }
+    }
 }

@@ -215,24 +215,21 @@ fn torque_slowdown(
                 *a = u * m;
             }
             dynamics.time_scaling(&mut data, &point.q, &point.qd, &qdd, &mut split);
-            let node = match sigma {
-                0.0 => Some(k),
-                1.0 => Some(k + 1),
-                _ => None,
-            };
-            for j in 0..n {
-                let limit = problem.limits.tau_max[j];
-                let (a, b, g) = (split.inertial[j], split.viscous[j], split.static_[j]);
-                if g.abs() >= limit {
+            match split.least_slowdown(&problem.limits.tau_max) {
+                Ok(least) => alpha = alpha.max(least),
+                Err(j) => {
+                    let node = match sigma {
+                        0.0 => Some(k),
+                        1.0 => Some(k + 1),
+                        _ => None,
+                    };
                     let waypoint =
                         node.and_then(|k| problem.waypoints.iter().find(|w| w.node == k));
                     if let (Some(w), None) = (waypoint, &unheld) {
-                        unheld = Some(unholdable(problem, j, &w.name, g, limit));
+                        let limit = problem.limits.tau_max[j];
+                        unheld = Some(unholdable(problem, j, &w.name, split.static_[j], limit));
                     }
-                    continue;
                 }
-                let x = first_root(a, b, g - limit).min(first_root(a, b, g + limit));
-                alpha = alpha.max(1.0 / x);
             }
         }
     }
@@ -247,25 +244,6 @@ fn unholdable(problem: &Problem, j: usize, waypoint: &str, g: f64, limit: f64) -
          (its limit is {limit} N·m), and no slower motion lowers it",
         g.abs()
     )
-}
-
-/// The smallest x > 0 with a x² + b x + c = 0 (∞ if there is none), for c ≠ 0.
-fn first_root(a: f64, b: f64, c: f64) -> f64 {
-    let roots = if a == 0.0 {
-        [-c / b, f64::NAN]
-    } else {
-        let disc = b * b - 4.0 * a * c;
-        if disc < 0.0 {
-            return f64::INFINITY;
-        }
-        // The numerically stable pair.
-        let q = -0.5 * (b + b.signum() * disc.sqrt());
-        [q / a, c / q]
-    };
-    roots
-        .into_iter()
-        .filter(|x| *x > 0.0)
-        .fold(f64::INFINITY, f64::min)
 }
 
 /// The end-effector pose wanted at node k: waypoints at their nodes, linear interpolation of
@@ -288,19 +266,4 @@ fn node_target(problem: &Problem, k: usize) -> Isometry3<f64> {
         .try_slerp(&b.orientation, s, 1e-9)
         .unwrap_or(b.orientation);
     Isometry3::from_parts(Translation3::from(position), orientation)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_first_positive_root_is_found() {
-        // (x − 1)(x − 3) = x² − 4x + 3; (x + 1)(x − 2) = x² − x − 2; 2x − 4; no root.
-        assert!((first_root(1.0, -4.0, 3.0) - 1.0).abs() < 1e-15);
-        assert!((first_root(1.0, -1.0, -2.0) - 2.0).abs() < 1e-15);
-        assert!((first_root(0.0, 2.0, -4.0) - 2.0).abs() < 1e-15);
-        assert_eq!(first_root(1.0, 0.0, 1.0), f64::INFINITY);
-        assert_eq!(first_root(1.0, 3.0, 2.0), f64::INFINITY);
-    }
 }

@@ -122,6 +122,42 @@ impl TimeScaling {
             static_: vec![0.0; n],
         }
     }
+
+    /// The least α ≥ 0 such that this motion run α′ times slower keeps every joint within
+    /// ±`tau_max` for every α′ ≥ α: per joint, A x² + B x + G = ±τ_max first crosses at x* > 0
+    /// (x = 1/α), so α ≥ 1/x*. `Err(j)` when gravity alone, |G_j| ≥ τ_max_j, puts joint j out
+    /// of reach however slowly the motion runs.
+    pub fn least_slowdown(&self, tau_max: &[f64]) -> Result<f64, usize> {
+        let mut alpha: f64 = 0.0;
+        for (j, &limit) in tau_max.iter().enumerate() {
+            let (a, b, g) = (self.inertial[j], self.viscous[j], self.static_[j]);
+            if g.abs() >= limit {
+                return Err(j);
+            }
+            let x = first_root(a, b, g - limit).min(first_root(a, b, g + limit));
+            alpha = alpha.max(1.0 / x);
+        }
+        Ok(alpha)
+    }
+}
+
+/// The smallest x > 0 with a x² + b x + c = 0 (∞ if there is none), for c ≠ 0.
+fn first_root(a: f64, b: f64, c: f64) -> f64 {
+    let roots = if a == 0.0 {
+        [-c / b, f64::NAN]
+    } else {
+        let disc = b * b - 4.0 * a * c;
+        if disc < 0.0 {
+            return f64::INFINITY;
+        }
+        // The numerically stable pair.
+        let q = -0.5 * (b + b.signum() * disc.sqrt());
+        [q / a, c / q]
+    };
+    roots
+        .into_iter()
+        .filter(|x| *x > 0.0)
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The workspace a model evaluates in (the rigid body's [`Data`], made on first use; the

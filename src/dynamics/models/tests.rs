@@ -123,6 +123,36 @@ fn the_time_scaling_split_is_the_slowed_motion() {
     }
 }
 
+#[test]
+fn the_first_positive_root_is_found() {
+    // (x − 1)(x − 3) = x² − 4x + 3; (x + 1)(x − 2) = x² − x − 2; 2x − 4; no root.
+    assert!((first_root(1.0, -4.0, 3.0) - 1.0).abs() < 1e-15);
+    assert!((first_root(1.0, -1.0, -2.0) - 2.0).abs() < 1e-15);
+    assert!((first_root(0.0, 2.0, -4.0) - 2.0).abs() < 1e-15);
+    assert_eq!(first_root(1.0, 0.0, 1.0), f64::INFINITY);
+    assert_eq!(first_root(1.0, 3.0, 2.0), f64::INFINITY);
+}
+
+/// The least slowdown puts the slowed torque exactly at the limit, and gravity over a limit is
+/// out of reach.
+#[test]
+fn the_least_slowdown_meets_the_limit() {
+    let split = TimeScaling {
+        inertial: vec![8.0, -2.0],
+        viscous: vec![1.0, 0.5],
+        static_: vec![3.0, -1.0],
+    };
+    let alpha = split.least_slowdown(&[5.0, 5.0]).expect("reachable");
+    let slowed = |j: usize| {
+        split.inertial[j] / (alpha * alpha) + split.viscous[j] / alpha + split.static_[j]
+    };
+    assert_close(slowed(0), 5.0, 1e-12, 1e-12, || {
+        "joint 0 at the limit".into()
+    });
+    assert!(slowed(1).abs() < 5.0);
+    assert_eq!(split.least_slowdown(&[2.5, 5.0]), Err(0));
+}
+
 /// A point mass m at p(q) adds m Jₚᵀ Jₚ to M and Jₚᵀ (−m g) to the torques that hold the arm.
 #[test]
 fn a_payload_is_a_point_mass_at_the_end_effector() {
