@@ -550,3 +550,93 @@ fn capsules_derived_from_the_model_solve_the_reference_problem() {
     assert_eq!(s["checks"]["obstacle:ball"]["passed"], true);
     assert_eq!(s["checks"]["self_collision"]["passed"], true);
 }
+
+/// The reference task with the FR3 v2's rigid-body dynamics converges and verifies (torques
+/// within their limits on every dense sample, the forward-dynamics replay on the plan), and
+/// every torque it writes is the rigid body's inverse dynamics of the written motion, as
+/// `trajopt dynamics` (tested against MuJoCo and Pinocchio) computes it.
+#[test]
+fn rigid_body_problem_solves_with_the_models_torques() {
+    let run = solve(&repo("problems/fr3v2_pick_place_rigid.toml"), &["--ros2"]);
+    assert_exit(&run.output, 0);
+    let s = run.summary();
+    assert_verified(&s);
+    assert!(s["checks"]["replay_drift"]["passed"] == true, "{s:#}");
+    let json: Value = serde_json::from_str(&run.read("trajectory.json")).unwrap();
+    let points = json["points"].as_array().unwrap();
+    let limits = [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0];
+    let list = |p: &Value, key: &str| -> Vec<f64> {
+        p[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    for p in points {
+        for (tau, limit) in list(p, "effort").iter().zip(limits) {
+            assert!(tau.abs() <= limit + 1e-3, "|τ| {tau} over {limit}");
+        }
+    }
+    for p in [
+        &points[0],
+        &points[points.len() / 3],
+        &points[points.len() - 1],
+    ] {
+        let csv = |key: &str| {
+            list(p, key)
+                .iter()
+                .map(|v| format!("{v:e}"))
+                .collect::<Vec<_>>()
+                .join(",")
+        };
+        let (q, qd, qdd) = (csv("positions"), csv("velocities"), csv("accelerations"));
+        let robot = repo("robots/fr3v2.xml");
+        let o = run_ok(&[
+            "dynamics",
+            robot.to_str().unwrap(),
+            "--ee",
+            "fr3v2_link8",
+            "--q",
+            &q,
+            "--qd",
+            &qd,
+            "--qdd",
+            &qdd,
+            "--json",
+        ]);
+        let reference: Value = serde_json::from_str(&stdout(&o)).unwrap();
+        let reference: Vec<f64> = list(&reference, "tau");
+        for (a, b) in list(p, "effort").iter().zip(&reference) {
+            assert!(
+                (a - b).abs() <= 1e-9 * (1.0 + b.abs()),
+                "τ {a} vs trajopt dynamics {b}"
+            );
+        }
+    }
+}
+
+/// A torque limit below what gravity alone needs at a waypoint makes the problem infeasible
+/// before any iteration, with the joint and the waypoint named.
+#[test]
+fn gravity_over_a_torque_limit_is_infeasible_with_evidence() {
+    let run = solve(
+        &repo("problems/fr3v2_pick_place_rigid.toml"),
+        &["--set", "limits.tau_max=[87, 1, 87, 87, 12, 12, 12]"],
+    );
+    assert_exit(&run.output, 1);
+    let s = run.summary();
+    assert_eq!(s["status"], "infeasible", "{s:#}");
+    let message = s["status_message"].as_str().unwrap();
+    assert!(
+        message.contains("gravity alone") && message.contains("fr3v2_joint2"),
+        "{message}"
+    );
+}
+
+/// `trajopt ARGS…`, which must succeed.
+fn run_ok(args: &[&str]) -> Output {
+    let o = run(args);
+    assert_exit(&o, 0);
+    o
+}

@@ -686,8 +686,26 @@ mod tests {
     #[test]
     fn linearization_matches_finite_differences() {
         let (problem, settings) = super::super::reference_problem();
+        sweep_every_row(&problem, &settings);
+    }
+
+    /// The reference task with the FR3 v2's rigid-body dynamics: the torque limits' rows, node
+    /// rows (∂g/∂a) and CTCS terms through q̈ = m a / T² as well.
+    #[test]
+    fn rigid_body_linearization_matches_finite_differences() {
+        let (problem, settings) = crate::problem::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/problems/fr3v2_pick_place_rigid.toml"
+        )))
+        .unwrap_or_else(|e| panic!("{e}"));
         let disc = Discretizer::new(&problem, &settings);
-        let sweep = Sweep::new(&disc, perturbed_guess(&problem, &disc));
+        assert!(disc.constraints.iter().any(|c| kind(c) == "torque"));
+        sweep_every_row(&problem, &settings);
+    }
+
+    fn sweep_every_row(problem: &Problem, settings: &ScpSettings) {
+        let disc = Discretizer::new(problem, settings);
+        let sweep = Sweep::new(&disc, perturbed_guess(problem, &disc));
         sweep.check_defects();
         sweep.check_path_rows();
         sweep.check_node_rows();
