@@ -36,12 +36,16 @@ pub(crate) fn replay_drift(problem: &Problem, prop: &Propagation) -> f64 {
     } else {
         REPLAY_STEP
     };
+    let zeros = || vec![0.0; n];
     let mut replay = Replay {
         problem,
         prop,
         data: problem.dynamics.data(),
-        plan: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
-        tau: vec![0.0; n],
+        plan: [zeros(), zeros(), zeros()],
+        tau: [zeros(), zeros(), zeros()],
+        stage_q: zeros(),
+        v: [zeros(), zeros(), zeros()],
+        a: [zeros(), zeros(), zeros(), zeros()],
     };
     let (mut q, mut qd) = (x0.0.clone(), x0.1.clone());
     let mut worst: f64 = 0.0;
@@ -52,6 +56,7 @@ pub(crate) fn replay_drift(problem: &Problem, prop: &Propagation) -> f64 {
         }
         let steps = ((h / step).ceil() as usize).clamp(1, MAX_STEPS);
         let dt = h / steps as f64;
+        replay.torque_at(k, 0.0, 2);
         for i in 0..steps {
             let s = i as f64 * dt;
             if replay.step(k, s, dt, &mut q, &mut qd).is_none() {
@@ -67,14 +72,22 @@ pub(crate) fn replay_drift(problem: &Problem, prop: &Propagation) -> f64 {
     worst
 }
 
-/// What one replay reuses from step to step.
+/// What one replay reuses from step to step, so that its steps allocate nothing.
 struct Replay<'a> {
     problem: &'a Problem,
     prop: &'a Propagation<'a>,
     data: DynamicsData,
     /// The planned (q, q̇, q̈) at the time at hand.
     plan: [Vec<f64>; 3],
-    tau: Vec<f64>,
+    /// The planned torque at a step's start, middle and end (the middle serves two stages; the
+    /// end, computed last, is the next step's start).
+    tau: [Vec<f64>; 3],
+    /// A stage's configuration.
+    stage_q: Vec<f64>,
+    /// The velocities of stages 2, 3, 4.
+    v: [Vec<f64>; 3],
+    /// The accelerations of stages 1…4.
+    a: [Vec<f64>; 4],
 }
 
 impl Replay<'_> {
@@ -88,35 +101,54 @@ impl Replay<'_> {
         }
     }
 
-    /// The replay's acceleration at state (q, q̇), `s` seconds into interval k: the forward
-    /// dynamics under the planned torque there.
-    fn acceleration(&mut self, k: usize, s: f64, q: &[f64], qd: &[f64]) -> Option<Vec<f64>> {
+    /// The planned torque at `s` seconds into interval k, into `self.tau[slot]`.
+    fn torque_at(&mut self, k: usize, s: f64, slot: usize) {
         self.plan_at(k, s);
-        let dynamics = &self.problem.dynamics;
         let [pq, pqd, pqdd] = &self.plan;
-        dynamics.torque(&mut self.data, pq, pqd, pqdd, &mut self.tau);
-        let mut qdd = vec![0.0; q.len()];
-        dynamics
-            .acceleration(&mut self.data, q, qd, &self.tau, &mut qdd)
-            .ok()?;
-        qdd.iter().all(|a| a.is_finite()).then_some(qdd)
+        (self.problem.dynamics).torque(&mut self.data, pq, pqd, pqdd, &mut self.tau[slot]);
     }
 
-    /// One RK4 step of dt from `s` seconds into interval k; `None` if it fails.
-    fn step(&mut self, k: usize, s: f64, dt: f64, q: &mut [f64], qd: &mut [f64]) -> Option<()> {
-        let along = |x: &[f64], dx: &[f64], c: f64| -> Vec<f64> {
-            x.iter().zip(dx).map(|(x, d)| x + c * d).collect()
+    /// `self.a[stage]` = FD(`self.stage_q`, q̇, τ_`slot`), q̇ the start's or stage v's;
+    /// `None` if singular or not finite.
+    fn acceleration(&mut self, stage: usize, slot: usize, qd: Option<&[f64]>) -> Option<()> {
+        let qd = match qd {
+            Some(qd) => qd,
+            None => &self.v[stage - 1],
         };
-        let (k1q, k1v) = (qd.to_vec(), self.acceleration(k, s, q, qd)?);
-        let (q2, v2) = (along(q, &k1q, dt / 2.0), along(qd, &k1v, dt / 2.0));
-        let k2v = self.acceleration(k, s + dt / 2.0, &q2, &v2)?;
-        let (q3, v3) = (along(q, &v2, dt / 2.0), along(qd, &k2v, dt / 2.0));
-        let k3v = self.acceleration(k, s + dt / 2.0, &q3, &v3)?;
-        let (q4, v4) = (along(q, &v3, dt), along(qd, &k3v, dt));
-        let k4v = self.acceleration(k, s + dt, &q4, &v4)?;
-        for j in 0..q.len() {
-            q[j] += dt / 6.0 * (k1q[j] + 2.0 * v2[j] + 2.0 * v3[j] + v4[j]);
-            qd[j] += dt / 6.0 * (k1v[j] + 2.0 * k2v[j] + 2.0 * k3v[j] + k4v[j]);
+        let out = &mut self.a[stage];
+        (self.problem.dynamics)
+            .acceleration(&mut self.data, &self.stage_q, qd, &self.tau[slot], out)
+            .ok()?;
+        out.iter().all(|a| a.is_finite()).then_some(())
+    }
+
+    /// One RK4 step of dt from `s` seconds into interval k (whose start torque is in
+    /// `self.tau[2]`); `None` if it fails.
+    fn step(&mut self, k: usize, s: f64, dt: f64, q: &mut [f64], qd: &mut [f64]) -> Option<()> {
+        let n = q.len();
+        self.tau.swap(0, 2);
+        self.torque_at(k, s + dt / 2.0, 1);
+        self.torque_at(k, s + dt, 2);
+        self.stage_q.copy_from_slice(q);
+        self.acceleration(0, 0, Some(qd))?;
+        // Stages 2 and 3 at the middle, 4 at the end: x + c·(velocity, acceleration) of the
+        // stage before.
+        for (stage, c, slot) in [(1, dt / 2.0, 1), (2, dt / 2.0, 1), (3, dt, 2)] {
+            for j in 0..n {
+                let v_before = if stage == 1 {
+                    qd[j]
+                } else {
+                    self.v[stage - 2][j]
+                };
+                self.stage_q[j] = q[j] + c * v_before;
+                self.v[stage - 1][j] = qd[j] + c * self.a[stage - 1][j];
+            }
+            self.acceleration(stage, slot, None)?;
+        }
+        let ([v2, v3, v4], [a1, a2, a3, a4]) = (&self.v, &self.a);
+        for j in 0..n {
+            q[j] += dt / 6.0 * (qd[j] + 2.0 * v2[j] + 2.0 * v3[j] + v4[j]);
+            qd[j] += dt / 6.0 * (a1[j] + 2.0 * a2[j] + 2.0 * a3[j] + a4[j]);
         }
         Some(())
     }

@@ -1,6 +1,9 @@
 //! The kinematics of one trajectory point, evaluated once and read by every constraint there;
 //! and, when the problem's torque is a path constraint, the dynamics model's torque there with
-//! its derivatives (one inverse dynamics per point for every joint's two torque limits).
+//! its derivatives (one inverse dynamics per point for every joint's two torque limits; the
+//! derivatives only once a torque limit's gradient asks for them, at few of the points).
+
+use std::cell::RefCell;
 
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
 
@@ -18,7 +21,7 @@ pub struct PointKinematics {
     pub qdd: Vec<f64>,
     pub frames: Frames,
     /// The model's torque at (q, q̇, q̈), for problems whose torque is a path constraint.
-    torque: Option<Box<PointTorque>>,
+    torque: Option<Box<RefCell<PointTorque>>>,
     /// How many leading joints `frames` holds (the chain's dof unless evaluated for one
     /// constraint, see [`super::PathConstraint::joints`]).
     joints: usize,
@@ -56,13 +59,13 @@ impl PointKinematics {
         let mut at = PointKinematics::unevaluated(chain);
         if dynamics.diagonal().is_none() {
             let n = chain.dof();
-            at.torque = Some(Box::new(PointTorque {
+            at.torque = Some(Box::new(RefCell::new(PointTorque {
                 dynamics: dynamics.clone(),
                 data: dynamics.data(),
                 derivatives: TorqueDerivatives::zeros(n),
                 evaluated: false,
                 derived: false,
-            }));
+            })));
         }
         at
     }
@@ -83,7 +86,7 @@ impl PointKinematics {
         self.qdd.clear();
         self.qdd.extend(qdd);
         if let Some(torque) = &mut self.torque {
-            let t = &mut **torque;
+            let t = torque.get_mut();
             let d = &mut t.derivatives;
             t.dynamics
                 .torque(&mut t.data, &self.q, &self.qd, &self.qdd, &mut d.tau);
@@ -117,31 +120,17 @@ impl PointKinematics {
         self.twists = false;
         self.qdd.clear();
         if let Some(torque) = &mut self.torque {
-            torque.evaluated = false;
-            torque.derived = false;
+            let t = torque.get_mut();
+            t.evaluated = false;
+            t.derived = false;
         }
     }
 
-    /// Evaluates the Jacobians' twists of [`Self::update`]'s joints, unless done already, and
-    /// the torque's derivatives if the point has a torque.
+    /// Evaluates the Jacobians' twists of [`Self::update`]'s joints, unless done already.
     pub fn update_twists(&mut self, chain: &Chain) {
         if !self.twists {
             self.frames.update_twists(chain, self.joints);
             self.twists = true;
-        }
-        if let Some(torque) = &mut self.torque
-            && torque.evaluated
-            && !torque.derived
-        {
-            let t = &mut **torque;
-            (t.dynamics).torque_derivatives(
-                &mut t.data,
-                &self.q,
-                &self.qd,
-                &self.qdd,
-                &mut t.derivatives,
-            );
-            t.derived = true;
         }
     }
 
@@ -149,16 +138,39 @@ impl PointKinematics {
     /// without an acceleration, or for a model whose torque is the control).
     pub(super) fn torque(&self, joint: usize) -> f64 {
         match &self.torque {
-            Some(t) if t.evaluated => t.derivatives.tau[joint],
-            _ => f64::NAN,
+            Some(t) => {
+                let t = t.borrow();
+                if t.evaluated {
+                    t.derivatives.tau[joint]
+                } else {
+                    f64::NAN
+                }
+            }
+            None => f64::NAN,
         }
     }
 
-    /// ∂τ/∂q, ∂τ/∂q̇, ∂τ/∂q̈ at the point (after [`Self::update_twists`]).
-    pub(super) fn torque_derivatives(&self) -> Option<&TorqueDerivatives> {
-        let t = self.torque.as_ref()?;
-        debug_assert!(t.derived, "torque gradient before update_twists");
-        t.derived.then_some(&t.derivatives)
+    /// `f` of ∂τ/∂q, ∂τ/∂q̇, ∂τ/∂q̈ at the point, evaluated on the first call after
+    /// [`Self::set_acceleration`] and kept for the other joints' limits; `None` without a torque.
+    pub(super) fn with_torque_derivatives<R>(
+        &self,
+        f: impl FnOnce(&TorqueDerivatives) -> R,
+    ) -> Option<R> {
+        let mut t = self.torque.as_ref()?.borrow_mut();
+        if !t.evaluated {
+            return None;
+        }
+        if !t.derived {
+            let PointTorque {
+                dynamics,
+                data,
+                derivatives,
+                ..
+            } = &mut *t;
+            dynamics.torque_derivatives(data, &self.q, &self.qd, &self.qdd, derivatives);
+            t.derived = true;
+        }
+        Some(f(&t.derivatives))
     }
 
     /// World position of a keypoint.

@@ -29,18 +29,19 @@ impl PathConstraint for TorqueLimit {
     }
 
     fn gradient(&self, at: &PointKinematics, grad: &mut Gradient) {
-        let Some(d) = at.torque_derivatives() else {
+        let c = self.side.sign() / self.max;
+        let j = self.joint;
+        let done = at.with_torque_derivatives(|d| {
+            for i in 0..grad.q.len() {
+                grad.q[i] = c * d.dq[(j, i)];
+                grad.qd[i] = c * d.dqd[(j, i)];
+                grad.qdd[i] = c * d.dqdd[(j, i)];
+            }
+        });
+        if done.is_none() {
             grad.q.fill(f64::NAN);
             grad.qd.fill(f64::NAN);
             grad.qdd.fill(f64::NAN);
-            return;
-        };
-        let c = self.side.sign() / self.max;
-        let j = self.joint;
-        for i in 0..grad.q.len() {
-            grad.q[i] = c * d.dq[(j, i)];
-            grad.qd[i] = c * d.dqd[(j, i)];
-            grad.qdd[i] = c * d.dqdd[(j, i)];
         }
     }
 
