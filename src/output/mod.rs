@@ -10,7 +10,6 @@
 //! [`trajectory_json`]). Every file, column, key and channel is documented in
 //! `docs/outputs.md`.
 
-pub mod acceleration;
 pub mod atomic;
 pub mod csv;
 pub mod html;

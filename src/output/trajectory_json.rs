@@ -20,7 +20,6 @@
 use serde_json::{Value, json};
 
 use super::Report;
-use super::acceleration::accelerations;
 use super::ros2::msgs::Time;
 use super::summary::finite;
 
@@ -51,7 +50,7 @@ pub fn trajectory_json(report: &Report) -> String {
              \"time_from_start\":{{\"sec\":{},\"nanosec\":{}}}}}",
             numbers(&dense.q[i]),
             numbers(&dense.qd[i]),
-            numbers(&accelerations(report.problem, &dense.tau[i])),
+            numbers(&dense.qdd[i]),
             numbers(&dense.tau[i]),
             time.sec,
             time.nanosec
@@ -96,9 +95,7 @@ mod tests {
             assert_eq!(f("positions"), run.dense.q[i]);
             assert_eq!(f("velocities"), run.dense.qd[i]);
             assert_eq!(f("effort"), run.dense.tau[i]);
-            for (j, a) in f("accelerations").iter().enumerate() {
-                assert_eq!(*a, run.dense.tau[i][j] / run.problem.inertia[j]);
-            }
+            assert_eq!(f("accelerations"), run.dense.qdd[i]);
             let t = &p["time_from_start"];
             let seconds = t["sec"].as_f64().unwrap() + t["nanosec"].as_f64().unwrap() * 1e-9;
             assert!((seconds - run.dense.time[i]).abs() <= 0.5e-9 + 1e-15);

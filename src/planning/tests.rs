@@ -3,6 +3,7 @@
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::*;
+use crate::dynamics::{Diagonal, Dynamics};
 use crate::kinematics::{Chain, Frames};
 use crate::model::{Body, Joint, JointKind, ModelFormat, RobotModel};
 use crate::problem::{Keypoint, LinkCapsule, Obstacle};
@@ -121,7 +122,7 @@ fn mixed_arm() -> Problem {
     p.limits.q_max = vec![0.5, 3.0, 0.4, 2.0];
     p.limits.qd_max = vec![1.0; 4];
     p.limits.tau_max = vec![10.0; 4];
-    p.inertia = vec![1.0; 4];
+    p.dynamics = Dynamics::Diagonal(Diagonal::new(vec![1.0; 4]));
     let cap = |from, to| LinkCapsule {
         name: String::new(),
         from,

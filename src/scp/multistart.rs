@@ -42,14 +42,14 @@ pub fn solve_verified(
 ) -> Solution {
     let clock = Instant::now();
     let disc = Discretizer::new(problem, settings);
-    let ik_nodes = init::ik_nodes(problem);
+    let ik_nodes = init::node_configurations(problem);
     // The `ik_seed` guess goes first only when it respects the task at the waypoints;
     // otherwise it is the last resort.
     let first_ok = starts::respects_task(problem, &ik_nodes);
     let mut ms_guess = ms(clock);
     let mut done = Vec::new();
     let ik_start = |observe: &mut dyn FnMut(&IterationRecord)| {
-        let guess = init::guess_from_nodes(problem, &disc.layout, ik_nodes.clone());
+        let guess = init::timed_guess(problem, &disc.layout, ik_nodes.clone());
         let solution = run(&disc, settings, guess, observe);
         let failed = check(&solution.nodes);
         Outcome::new(0, IK_SEED_GUESS.into(), 0, solution, failed)
@@ -76,6 +76,17 @@ pub fn solve_verified(
         by_index.sort_by_key(|o| o.index);
         by_index.into_iter().map(Outcome::report).collect()
     };
+    // Gravity over a torque limit at the waypoint configurations of every start that ran is
+    // evidence too (each start's own, named by the first).
+    if evidence.is_none()
+        && let Some(ScpStatus::ProvablyInfeasible { evidence: first }) =
+            done.first().map(|o| &o.solution.status)
+        && done
+            .iter()
+            .all(|o| matches!(o.solution.status, ScpStatus::ProvablyInfeasible { .. }))
+    {
+        evidence = Some(format!("{first} (so at every start tried)"));
+    }
     // Some start always ran, so `done` is not empty.
     let best = (0..done.len())
         .min_by(|&a, &b| done[a].rank().total_cmp_key(&done[b].rank()))
@@ -138,11 +149,11 @@ fn planned(disc: &Discretizer, settings: &ScpSettings, plan: &starts::StartPlan)
         && let Some(dense) = starts::refine(problem, plan.refine)
     {
         let dense_disc = Discretizer::new(&dense, settings);
-        let guess = init::guess_from_nodes(&dense, &dense_disc.layout, nodes_q);
+        let guess = init::timed_guess(&dense, &dense_disc.layout, nodes_q);
         let first = run(&dense_disc, settings, guess, &mut |_| {});
         nodes_q = first.nodes.q.into_iter().step_by(plan.refine).collect();
     }
-    let guess = init::guess_from_nodes(problem, &disc.layout, nodes_q);
+    let guess = init::timed_guess(problem, &disc.layout, nodes_q);
     run(disc, settings, guess, &mut |_| {})
 }
 

@@ -14,6 +14,11 @@ pub enum ScpStatus {
     /// Stationary but still violating a constraint (named in `violated`) with the penalty
     /// weights at their limit: a local failure, not a proof that the constraint cannot be met.
     Stalled { violated: String },
+    /// This start cannot be timed at all (gravity alone exceeds a torque limit at one of its
+    /// waypoint configurations), found before iterating: the evidence in `evidence`. Its code is
+    /// `infeasible`; the verdict over the starts is [`ScpStatus::Infeasible`] only when every
+    /// start that ran ended so.
+    ProvablyInfeasible { evidence: String },
     /// The trust region shrank to its limit without an acceptable step.
     TrustRegionCollapsed { violated: String },
     /// The conic solver could not solve a subproblem.
@@ -34,6 +39,7 @@ impl ScpStatus {
             ScpStatus::Converged => "converged",
             ScpStatus::IterationLimit { .. } => "iteration_limit",
             ScpStatus::Stalled { .. } => "stalled",
+            ScpStatus::ProvablyInfeasible { .. } => "infeasible",
             ScpStatus::TrustRegionCollapsed { .. } => "trust_region_collapsed",
             ScpStatus::SubproblemFailed { .. } => "subproblem_failed",
             ScpStatus::NotConverged { .. } => "not_converged",
@@ -52,6 +58,9 @@ impl ScpStatus {
                 format!(
                     "stationary but infeasible with the penalty weights at their limit; still violated: {violated}"
                 )
+            }
+            ScpStatus::ProvablyInfeasible { evidence } => {
+                format!("no feasible trajectory exists: {evidence}")
             }
             ScpStatus::TrustRegionCollapsed { violated } => {
                 format!(

@@ -17,7 +17,7 @@
 //! | `/log` | `foxglove.Log` | t0 | the final status (info when converged and verified, warning otherwise), then one error per failed check |
 //! | `/tf` | `foxglove.FrameTransforms` | every dense sample | the kinematic tree ([`super::tf`]): `world` → first chain link → … → last link → `ee`, each frame (named as in the model) in its parent's |
 //! | `/robot` | `foxglove.SceneUpdate` | every dense sample | per problem capsule one entity `capsule:<name>` (a cylinder and two end spheres) in frame `world`, not frame-locked; and once at t0, when the model's mesh files exist, one frame-locked `mesh:<i>` model primitive per link mesh: the file's bytes in `data` with its media type ([`Meshes::Embed`], the default: the recording is self-contained), or a `file://` URL ([`Meshes::Link`]) |
-//! | `/joint_states` | `foxglove.JointStates` | every dense sample | per joint: name, position, velocity, acceleration (the problem model's, [`super::acceleration`]), effort (τ) |
+//! | `/joint_states` | `foxglove.JointStates` | every dense sample | per joint: name, position, velocity, acceleration (q̈ of the planned motion), effort (τ, the dynamics model's) |
 //! | `/scp/iterations` | `scpiteration.ScpIteration` | per SCP iteration | the iterations.csv fields but the wall-clock `ms_*` timings (not reproducible) |
 //!
 //! Capsules are published in `world` at every sample rather than frame-locked to a link: a
@@ -44,7 +44,6 @@ use foxglove::{Context, Encode, FoxgloveError, McapWriteOptions, PartialMetadata
 
 use self::convert::{timestamp, transform};
 use self::scene::{mesh_scene, robot_scene, world_scene};
-use super::acceleration::accelerations;
 use super::tf::frame_tree;
 use super::{Meshes, Report};
 use crate::kinematics::Frames;
@@ -199,7 +198,6 @@ fn messages(report: &Report, meshes: Meshes) -> Vec<(u64, Message)> {
             .collect();
         out.push((ns, Message::Tf(FrameTransforms { transforms })));
         out.push((ns, Message::Robot(robot_scene(report, &frames, ns))));
-        let acc = accelerations(problem, &dense.tau[i]);
         let joints = chain
             .joints()
             .iter()
@@ -208,7 +206,7 @@ fn messages(report: &Report, meshes: Meshes) -> Vec<(u64, Message)> {
                 name: joint.name.clone(),
                 position: Some(q[j]),
                 velocity: Some(dense.qd[i][j]),
-                acceleration: Some(acc[j]),
+                acceleration: Some(dense.qdd[i][j]),
                 effort: Some(dense.tau[i][j]),
             })
             .collect();

@@ -7,6 +7,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{DrawResult, bounds, cap, padded, series_color, short, svg};
+use crate::dynamics::Dynamics;
 use crate::model::JointKind;
 use crate::problem::Problem;
 use crate::verify::DenseTrajectory;
@@ -22,10 +23,16 @@ const POSITION_REACH: f64 = 10.0;
 /// reaches this fraction of it; below, the panel is scaled to the data and says the fraction.
 const NEAR_LIMIT: f64 = 0.5;
 
-/// What the τ column shows: the torque of the problem's dynamics model (the one model today; a
-/// new model names itself here).
-pub fn torque_model(_problem: &Problem) -> &'static str {
-    "the torque of the problem dynamics model: τ = inertia ∘ q̈ (diagonal inertia, [limits] inertia)"
+/// What the τ column shows: the torque of the problem's dynamics model, named by the model.
+pub fn torque_model(problem: &Problem) -> &'static str {
+    match problem.dynamics {
+        Dynamics::Diagonal(_) => {
+            "the torque of the problem dynamics model: τ = inertia ∘ q̈ (diagonal inertia, [limits] inertia)"
+        }
+        Dynamics::RigidBody(_) => {
+            "the torque of the problem dynamics model: τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + damping ∘ q̇ (rigid body, from the robot file)"
+        }
+    }
 }
 
 /// One column: quantity, unit of a revolute and of a prismatic joint, the rows, and whether the

@@ -6,7 +6,7 @@
 //!
 //! | topic | type | when | contents |
 //! |---|---|---|---|
-//! | `/joint_trajectory` | `trajectory_msgs/msg/JointTrajectory` | once, t0 | the whole trajectory: `joint_names` (chain order), one point per dense sample (the rows of `trajectory.csv`) with positions, velocities, accelerations (the problem model's, [`super::acceleration`]), effort (τ) and `time_from_start` (to the nearest nanosecond); `header.stamp` 0 (a controller starts it on receipt), `frame_id` empty — what a `joint_trajectory_controller` or MoveIt executes |
+//! | `/joint_trajectory` | `trajectory_msgs/msg/JointTrajectory` | once, t0 | the whole trajectory: `joint_names` (chain order), one point per dense sample (the rows of `trajectory.csv`) with positions, velocities, accelerations (q̈ of the planned motion), effort (τ, the dynamics model's) and `time_from_start` (to the nearest nanosecond); `header.stamp` 0 (a controller starts it on receipt), `frame_id` empty — what a `joint_trajectory_controller` or MoveIt executes |
 //! | `/joint_states` | `sensor_msgs/msg/JointState` | every dense sample | name, position, velocity, effort of every chain joint |
 //! | `/tf` | `tf2_msgs/msg/TFMessage` | every dense sample | the kinematic tree: `world` → first link → … → last link → `ee` ([`super::tf`]), each frame in its parent's |
 //!
@@ -27,7 +27,6 @@ use ::mcap::{McapError, WriteOptions, Writer};
 
 use self::msgs::{MessageType, Time, TrajectoryPoint, TransformStamped};
 use super::Report;
-use super::acceleration::accelerations;
 use super::mcap::log_time;
 use super::tf::frame_tree;
 use crate::kinematics::Frames;
@@ -91,15 +90,10 @@ impl Bag {
 /// The `/joint_trajectory` message: every dense sample as a point.
 fn joint_trajectory(report: &Report, names: &[&str]) -> io::Result<Vec<u8>> {
     let dense = report.dense;
-    let acc: Vec<Vec<f64>> = dense
-        .tau
-        .iter()
-        .map(|tau| accelerations(report.problem, tau))
-        .collect();
     let points = (0..dense.time.len()).map(|i| TrajectoryPoint {
         positions: &dense.q[i],
         velocities: &dense.qd[i],
-        accelerations: &acc[i],
+        accelerations: &dense.qdd[i],
         effort: &dense.tau[i],
         time_from_start: Time::from_seconds(dense.time[i]),
     });

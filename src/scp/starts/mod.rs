@@ -7,7 +7,7 @@
 //! 3. between consecutive waypoints, the straight joint segment when it is valid, else a
 //!    shortened RRT-Connect path from [`crate::planning::connect`] (deterministic seed), its
 //!    knots spread over the segment's nodes (`paths.rs`); the time scaling is the initial
-//!    guess's own ([`super::init::guess_from_nodes`]).
+//!    guess's own ([`super::init::timed_guess`]).
 //!
 //! Starts alternate between the best sequence with a fresh planner seed and the next-best
 //! sequences. Everything is deterministic: seeds are fixed, nothing depends on threads.
