@@ -170,7 +170,25 @@ fn fr3_json_is_one_object_with_exactly_the_documented_keys() {
         .map(String::as_str)
         .collect();
     keys.sort_unstable();
-    assert_eq!(keys, ["ee", "format", "joints", "screw_axes", "t_home"]);
+    assert_eq!(
+        keys,
+        [
+            "bodies",
+            "capsule_notes",
+            "capsules",
+            "dof",
+            "ee",
+            "format",
+            "joints",
+            "keyframes",
+            "robot",
+            "screw_axes",
+            "self_collision",
+            "self_test",
+            "source",
+            "t_home"
+        ]
+    );
     let mut joint_keys: Vec<&str> = json["joints"][0]
         .as_object()
         .expect("a joint object")

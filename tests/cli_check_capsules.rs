@@ -1,6 +1,6 @@
 //! `trajopt check` lists the collision capsules taken from the model's collision geoms and the
 //! self-collision gaps of capsule pairs on non-adjacent links, at q = 0 and at every keyframe
-//! (human report only: `--json` keeps exactly its keys). A model whose collision meshes cannot be
+//! (the human report, and `--json` with the same content). A model whose collision meshes cannot be
 //! read still checks, with a note per geom. Models read in place from `../shared` are skipped,
 //! with a message, when that folder is absent.
 // Test code: its helpers may unwrap and print too (clippy.toml allows it in #[test] only).
@@ -133,7 +133,7 @@ fn keyframe_columns_mark_touching_pairs_and_meshes_welded_bodies_are_used() {
 }
 
 #[test]
-fn json_output_has_no_capsule_key() {
+fn json_output_carries_the_capsules_and_the_gaps_of_the_report() {
     let out = check(&[
         "tests/models/capsules/mesh_arm.xml",
         "--ee",
@@ -142,14 +142,19 @@ fn json_output_has_no_capsule_key() {
     ]);
     assert_eq!(out.status.code(), Some(0));
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON value");
-    let mut keys: Vec<&str> = json
-        .as_object()
-        .unwrap()
-        .keys()
-        .map(String::as_str)
-        .collect();
-    keys.sort();
-    assert_eq!(keys, ["ee", "format", "joints", "screw_axes", "t_home"]);
+    let text = report(&["tests/models/capsules/mesh_arm.xml", "--ee", "tcp"]);
+    let caps = json["capsules"].as_array().unwrap();
+    assert!(!caps.is_empty());
+    for c in caps {
+        assert!(text.contains(c["name"].as_str().unwrap()), "{c}");
+    }
+    let pairs = json["self_collision"]["pairs"].as_array().unwrap();
+    let rows = section(&text, "self-collision distances");
+    // A header line, then one row per pair.
+    assert_eq!(
+        rows.iter().filter(|l| l.contains(" – ")).count(),
+        pairs.len()
+    );
 }
 
 #[test]

@@ -30,7 +30,8 @@ fn run_fk(args: &[&str]) -> Output {
         .expect("trajopt runs")
 }
 
-/// `trajopt fk ARGS… --json`, which must succeed; its stdout parsed as JSON.
+/// `trajopt fk ARGS… --json`, which must succeed; its stdout parsed as JSON Lines, one object per
+/// configuration: the object itself for `--q`, an array of them for `--q-file`.
 fn fk_json(args: &[&str]) -> Value {
     let mut args = args.to_vec();
     args.push("--json");
@@ -42,7 +43,17 @@ fn fk_json(args: &[&str]) -> Value {
         stderr(&out)
     );
     let text = stdout(&out);
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("fk {args:?}: {e}\n{text}"))
+    let mut lines: Vec<Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("fk {args:?}: {e}\n{text}")))
+        .collect();
+    assert!(lines.iter().all(Value::is_object), "{text}");
+    if args.contains(&"--q-file") {
+        Value::Array(lines)
+    } else {
+        assert_eq!(lines.len(), 1, "{text}");
+        lines.remove(0)
+    }
 }
 
 /// `a,b,c` of a configuration, written with full (round-trip) precision.
@@ -236,7 +247,7 @@ fn a_negative_first_value_parses_as_a_joint_value() {
 }
 
 #[test]
-fn q_file_with_three_lines_gives_an_array_of_three_poses() {
+fn q_file_with_three_lines_gives_three_json_lines() {
     let (samples, home) = fr3_reference();
     let lines = [&samples[0], &home, &samples[1]];
     let text: String = lines.iter().map(|s| q_arg(&s.q) + "\n").collect();
@@ -250,7 +261,7 @@ fn q_file_with_three_lines_gives_an_array_of_three_poses() {
 }
 
 #[test]
-fn q_file_with_one_line_is_still_an_array() {
+fn q_file_with_one_line_gives_one_json_line() {
     let file = q_file("0,0,0,0,0,0,0\n");
     let json = fk_json(&[FR3, "--q-file", file.path().to_str().expect("utf-8")]);
     let poses = json.as_array().expect("an array");

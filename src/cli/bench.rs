@@ -1,4 +1,5 @@
-//! `trajopt bench PROBLEM [--runs N] [--nodes-per-segment 2,4,8,16]`: how fast `solve` is.
+//! `trajopt bench PROBLEM [--runs N] [--nodes-per-segment 2,4,8,16] [--json]`: how fast `solve`
+//! is (`--json`: the same numbers as one JSON line).
 //! With `--tasks N`, the benchmark of random tasks generated from PROBLEM instead
 //! (`bench_tasks.rs`).
 //!
@@ -10,7 +11,9 @@ use std::path::PathBuf;
 use std::process::Command;
 use std::time::Instant;
 
-use trajopt::problem::{self, Problem};
+use serde::Serialize;
+
+use trajopt::problem::{self, Problem, ScpSettings};
 use trajopt::scp::{self, IterationRecord};
 
 use super::print::print_line;
@@ -31,11 +34,84 @@ pub struct Args {
     tasks: super::bench_tasks::TaskArgs,
 }
 
+/// `bench --json`: the whole line of one benchmark.
+#[derive(Serialize)]
+struct BenchJson {
+    problem_file: String,
+    runs: usize,
+    /// Wall time of the whole `trajopt solve` process (ms).
+    whole_process_ms: StatsJson,
+    densities: Vec<DensityJson>,
+}
+
+#[derive(Serialize)]
+struct StatsJson {
+    median: f64,
+    min: f64,
+    max: f64,
+}
+
+/// One grid density, solved in-process; `null`s when the waypoint nodes do not scale to it.
+#[derive(Serialize)]
+struct DensityJson {
+    nodes_per_segment: usize,
+    nodes: Option<usize>,
+    iterations: Option<usize>,
+    final_time: Option<f64>,
+    solve_ms: Option<f64>,
+    /// Median per SCP iteration (ms).
+    per_iteration_ms: Option<PerIterationJson>,
+    status: Option<&'static str>,
+}
+
+#[derive(Serialize)]
+struct PerIterationJson {
+    discretize: f64,
+    assemble: f64,
+    conic: f64,
+    total: f64,
+}
+
 pub fn run(args: &Args) -> Result<Outcome, CliError> {
     if let Some(n) = args.tasks.tasks {
         return super::bench_tasks::run(&args.problem, n, &args.tasks);
     }
     let (problem, settings) = problem::load(&args.problem)?;
+    let mut wall = whole_process(args)?;
+    let (median, min, max) = stats(&mut wall);
+    let base_density = density(&problem);
+    let densities = args
+        .nodes_per_segment
+        .iter()
+        .map(|&nps| match with_density(&problem, base_density, nps) {
+            Some(refined) => solve_at(&refined, &settings, nps),
+            None => DensityJson {
+                nodes_per_segment: nps,
+                nodes: None,
+                iterations: None,
+                final_time: None,
+                solve_ms: None,
+                per_iteration_ms: None,
+                status: None,
+            },
+        })
+        .collect();
+    let bench = BenchJson {
+        problem_file: args.problem.display().to_string(),
+        runs: args.runs,
+        whole_process_ms: StatsJson { median, min, max },
+        densities,
+    };
+    if args.tasks.json {
+        print_line(super::json::line(&bench))
+    } else {
+        print_table(&bench)
+    }?;
+    Ok(Outcome::Success)
+}
+
+/// Wall times (ms) of `args.runs` whole `trajopt solve` processes.
+fn whole_process(args: &Args) -> Result<Vec<f64>, CliError> {
     let exe = std::env::current_exe()
         .map_err(|e| CliError::io("cannot find the trajopt executable", e))?;
     let out = std::env::temp_dir().join(format!("trajopt-bench-{}", std::process::id()));
@@ -57,45 +133,73 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
         }
     }
     let _ = std::fs::remove_dir_all(&out);
-    let (median, min, max) = stats(&mut wall);
+    Ok(wall)
+}
+
+/// Solves `problem` in-process and times its iterations.
+fn solve_at(problem: &Problem, settings: &ScpSettings, nps: usize) -> DensityJson {
+    let clock = Instant::now();
+    let solution = scp::solve(problem, settings, &mut |_| {});
+    let solve_ms = clock.elapsed().as_secs_f64() * 1e3;
+    let per = |f: fn(&IterationRecord) -> f64| {
+        let mut v: Vec<f64> = solution.iterations.iter().map(f).collect();
+        stats(&mut v).0
+    };
+    let (discretize, assemble, conic) = (
+        per(|r| r.ms_discretize),
+        per(|r| r.ms_assemble),
+        per(|r| r.ms_conic),
+    );
+    DensityJson {
+        nodes_per_segment: nps,
+        nodes: Some(problem.n_nodes),
+        iterations: Some(solution.iterations.len()),
+        final_time: solution.nodes.time.last().copied(),
+        solve_ms: Some(solve_ms),
+        per_iteration_ms: Some(PerIterationJson {
+            discretize,
+            assemble,
+            conic,
+            total: discretize + assemble + conic,
+        }),
+        status: Some(solution.status.code()),
+    }
+}
+
+/// The human table of a benchmark.
+fn print_table(bench: &BenchJson) -> Result<(), CliError> {
+    let w = &bench.whole_process_ms;
     print_line(format_args!(
-        "whole process `trajopt solve {}`, {} runs: median {median:.1} ms (min {min:.1}, max {max:.1})\n",
-        args.problem.display(),
-        args.runs
+        "whole process `trajopt solve {}`, {} runs: median {:.1} ms (min {:.1}, max {:.1})\n",
+        bench.problem_file, bench.runs, w.median, w.min, w.max
     ))?;
     print_line(
         "nodes/segment  nodes  iterations  final time s  solve ms  per iteration ms: discretize  assemble     conic  total",
     )?;
-    let base_density = density(&problem);
-    for &nps in &args.nodes_per_segment {
-        let Some(refined) = with_density(&problem, base_density, nps) else {
+    for d in &bench.densities {
+        let nps = d.nodes_per_segment;
+        let (Some(nodes), Some(iterations), Some(solve_ms), Some(p), Some(status)) = (
+            d.nodes,
+            d.iterations,
+            d.solve_ms,
+            &d.per_iteration_ms,
+            d.status,
+        ) else {
             print_line(format_args!(
                 "{nps:>13}  (the waypoint nodes do not scale to this density)"
             ))?;
             continue;
         };
-        let clock = Instant::now();
-        let solution = scp::solve(&refined, &settings, &mut |_| {});
-        let solve_ms = clock.elapsed().as_secs_f64() * 1e3;
-        let per = |f: fn(&IterationRecord) -> f64| {
-            let mut v: Vec<f64> = solution.iterations.iter().map(f).collect();
-            stats(&mut v).0
-        };
-        let (d, a, c) = (
-            per(|r| r.ms_discretize),
-            per(|r| r.ms_assemble),
-            per(|r| r.ms_conic),
-        );
         print_line(format_args!(
-            "{nps:>13}  {:>5}  {:>10}  {:>12.4}  {solve_ms:>8.1}  {d:>28.2}  {a:>8.2}  {c:>8.2}  {:>5.2}   {}",
-            refined.n_nodes,
-            solution.iterations.len(),
-            solution.nodes.time.last().copied().unwrap_or(f64::NAN),
-            d + a + c,
-            solution.status.code()
+            "{nps:>13}  {nodes:>5}  {iterations:>10}  {:>12.4}  {solve_ms:>8.1}  {:>28.2}  {:>8.2}  {:>8.2}  {:>5.2}   {status}",
+            d.final_time.unwrap_or(f64::NAN),
+            p.discretize,
+            p.assemble,
+            p.conic,
+            p.total,
         ))?;
     }
-    Ok(Outcome::Success)
+    Ok(())
 }
 
 /// (median, min, max), sorting `values`.

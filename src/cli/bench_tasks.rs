@@ -44,8 +44,9 @@ pub struct TaskArgs {
     /// jobs than free cores inflate them.
     #[arg(short, long, default_value_t = 1, requires = "tasks")]
     pub jobs: usize,
-    /// One JSON line per task, then a summary line (with --tasks).
-    #[arg(long, requires = "tasks")]
+    /// Print JSON Lines: one line of the timings; with --tasks, one line per task, then a
+    /// summary line.
+    #[arg(long)]
     pub json: bool,
     /// Folder of the tasks, certificates and solver outputs (default out/bench-<stem>-seed<S>).
     #[arg(short, long, requires = "tasks")]

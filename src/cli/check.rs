@@ -1,4 +1,7 @@
-//! `trajopt check ROBOT [--ee NAME] [--json]`: what the model is, as trajopt understands it.
+//! `trajopt check ROBOT [--ee NAME] [--json]`: what the model is, as trajopt understands it —
+//! the tree, the chain, its screw axes and home pose, the collision capsules with their
+//! self-collision gaps, and a PoE self-test — as a report or, with `--json`, as one JSON line
+//! with the same content.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -24,18 +27,41 @@ pub struct Args {
     /// End-effector body, link or site (default: the model's unique leaf body).
     #[arg(long)]
     ee: Option<String>,
-    /// Print one JSON object instead of the human report.
+    /// Print the report as one JSON object on one line.
     #[arg(long)]
     json: bool,
 }
 
+/// `check --json`: everything the human report shows, in its order, on one line.
 #[derive(Serialize)]
 struct CheckJson<'a> {
+    robot: &'a str,
     format: &'static str,
+    source: String,
     ee: &'a str,
+    dof: usize,
+    /// The whole tree, bodies in file order.
+    bodies: Vec<BodyJson<'a>>,
+    keyframes: Vec<KeyframeJson<'a>>,
+    /// The chain's joints, root to tip.
     joints: Vec<JointJson<'a>>,
     screw_axes: Vec<[f64; 6]>,
     t_home: [[f64; 4]; 4],
+    capsules: Vec<CapsuleJson<'a>>,
+    /// Collision geoms that gave no capsule (an unreadable mesh), with the fix.
+    capsule_notes: Vec<NoteJson<'a>>,
+    self_collision: SelfCollisionJson<'a>,
+    self_test: SelfTestJson,
+}
+
+#[derive(Serialize)]
+struct BodyJson<'a> {
+    name: &'a str,
+    parent: Option<&'a str>,
+    on_chain: bool,
+    /// kg; `null` without an inertial.
+    mass: Option<f64>,
+    joints: Vec<JointJson<'a>>,
 }
 
 #[derive(Serialize)]
@@ -48,16 +74,115 @@ struct JointJson<'a> {
     effort: Option<f64>,
 }
 
+#[derive(Serialize)]
+struct KeyframeJson<'a> {
+    name: &'a str,
+    /// Chain order (a joint the keyframe does not set is 0).
+    q: &'a [f64],
+}
+
+#[derive(Serialize)]
+struct CapsuleJson<'a> {
+    name: &'a str,
+    /// The chain link it is fixed to.
+    link: &'a str,
+    /// Segment ends in the link frame (m).
+    a: [f64; 3],
+    b: [f64; 3],
+    length: f64,
+    radius: f64,
+}
+
+#[derive(Serialize)]
+struct NoteJson<'a> {
+    element: Option<&'a str>,
+    message: &'a str,
+    hint: Option<&'a str>,
+}
+
+#[derive(Serialize)]
+struct SelfCollisionJson<'a> {
+    /// Column labels of `gaps`: "q = 0", then the keyframes.
+    configurations: Vec<&'a str>,
+    pairs: Vec<PairJson<'a>>,
+}
+
+#[derive(Serialize)]
+struct PairJson<'a> {
+    a: &'a str,
+    b: &'a str,
+    /// Gap (segment distance − radii, m) per configuration; ≤ 0 when touching.
+    gaps: &'a [f64],
+}
+
+#[derive(Serialize)]
+struct SelfTestJson {
+    samples: usize,
+    worst_error: f64,
+    tolerance: f64,
+    passed: bool,
+}
+
+/// The collision capsules and their self-collision gaps, for both reports.
+struct CapsuleReport {
+    caps: Vec<kinematics::LinkCapsuleGeom>,
+    errors: Vec<trajopt::model::ModelError>,
+    pairs: Vec<[usize; 2]>,
+    /// "q = 0" and each keyframe, with its chain configuration.
+    configs: Vec<(String, Vec<f64>)>,
+    /// `gaps[pair][config]` (m).
+    gaps: Vec<Vec<f64>>,
+}
+
+impl CapsuleReport {
+    fn new(model: &RobotModel, chain: &Chain) -> Self {
+        let (caps, errors) = kinematics::link_capsules_lenient(model, chain);
+        let pairs = kinematics::non_adjacent_pairs(chain, &caps);
+        let mut configs: Vec<(String, Vec<f64>)> = vec![("q = 0".into(), vec![0.0; chain.dof()])];
+        for key in &model.keyframes {
+            let q = chain
+                .joints()
+                .iter()
+                .map(|j| {
+                    key.qpos
+                        .iter()
+                        .find(|(name, _)| *name == j.name)
+                        .map_or(0.0, |(_, v)| *v)
+                })
+                .collect();
+            configs.push((key.name.clone(), q));
+        }
+        let frames: Vec<Frames> = configs.iter().map(|(_, q)| Frames::new(chain, q)).collect();
+        let gaps = pairs
+            .iter()
+            .map(|&[i, j]| {
+                frames
+                    .iter()
+                    .map(|f| kinematics::capsule_gap(chain, f, &caps[i], &caps[j]))
+                    .collect()
+            })
+            .collect();
+        CapsuleReport {
+            caps,
+            errors,
+            pairs,
+            configs,
+            gaps,
+        }
+    }
+}
+
 pub fn run(args: &Args) -> Result<Outcome, CliError> {
     let (model, chain) = load_chain(&args.robot, args.ee.as_deref())?;
     let worst = kinematics::self_test(&model, &chain, SELF_TEST_SAMPLES);
+    let capsules = CapsuleReport::new(&model, &chain);
     if args.json {
-        print_line(json::to_string(&check_json(&model, &chain)))?;
+        print_line(json::line(&check_json(&model, &chain, &capsules, worst)))?;
     } else {
-        print(&report(&model, &chain, worst))?;
+        print(&report(&model, &chain, &capsules, worst))?;
     }
     // A PoE/tree disagreement is a bug in trajopt, not in the file; still, never hide it.
-    if worst > SELF_TEST_TOLERANCE || !worst.is_finite() {
+    if !self_test_passed(worst) {
         note(format_args!(
             "self-test failed: PoE and tree FK differ by {worst:.3e}"
         ));
@@ -66,17 +191,56 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
     Ok(Outcome::Success)
 }
 
-fn check_json<'a>(model: &RobotModel, chain: &'a Chain) -> CheckJson<'a> {
+fn self_test_passed(worst: f64) -> bool {
+    worst.is_finite() && worst <= SELF_TEST_TOLERANCE
+}
+
+fn joint_json(j: &trajopt::model::Joint) -> JointJson<'_> {
+    JointJson {
+        name: &j.name,
+        kind: j.kind.as_str(),
+        axis: [j.axis.x, j.axis.y, j.axis.z],
+        limits: j.limits.filter(|l| l.iter().all(|v| v.is_finite())),
+        effort: j.effort.filter(|e| e.is_finite()),
+    }
+}
+
+fn check_json<'a>(
+    model: &'a RobotModel,
+    chain: &'a Chain,
+    capsules: &'a CapsuleReport,
+    worst: f64,
+) -> CheckJson<'a> {
+    let xyz = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
     CheckJson {
+        robot: &model.name,
         format: model.format.as_str(),
+        source: model.source.display().to_string(),
         ee: chain.ee_name(),
+        dof: chain.dof(),
+        bodies: model
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(i, b)| BodyJson {
+                name: &b.name,
+                parent: b.parent.map(|p| model.bodies[p].name.as_str()),
+                on_chain: i == 0 || chain.links().iter().any(|l| l.body == i),
+                mass: b.inertial.as_ref().map(|i| i.mass),
+                joints: b.joints.iter().map(joint_json).collect(),
+            })
+            .collect(),
+        keyframes: capsules.configs[1..]
+            .iter()
+            .map(|(name, q)| KeyframeJson { name, q })
+            .collect(),
         joints: chain
             .joints()
             .iter()
             .map(|j| JointJson {
                 name: &j.name,
                 kind: j.kind.as_str(),
-                axis: [j.axis.x, j.axis.y, j.axis.z],
+                axis: xyz(j.axis.as_ref()),
                 limits: j.limits.filter(|l| l.iter().all(|v| v.is_finite())),
                 effort: j.effort.filter(|e| e.is_finite()),
             })
@@ -87,10 +251,53 @@ fn check_json<'a>(model: &RobotModel, chain: &'a Chain) -> CheckJson<'a> {
             .map(|s| [s[0], s[1], s[2], s[3], s[4], s[5]])
             .collect(),
         t_home: matrix4(&chain.home().to_homogeneous()),
+        capsules: capsules
+            .caps
+            .iter()
+            .map(|c| CapsuleJson {
+                name: &c.name,
+                link: &chain.links()[c.link].name,
+                a: xyz(&c.a),
+                b: xyz(&c.b),
+                length: c.length(),
+                radius: c.radius,
+            })
+            .collect(),
+        capsule_notes: capsules
+            .errors
+            .iter()
+            .map(|e| {
+                let d = e.diagnostic();
+                NoteJson {
+                    element: d.context.as_deref(),
+                    message: &d.message,
+                    hint: d.hint.as_deref(),
+                }
+            })
+            .collect(),
+        self_collision: SelfCollisionJson {
+            configurations: capsules.configs.iter().map(|(n, _)| n.as_str()).collect(),
+            pairs: capsules
+                .pairs
+                .iter()
+                .zip(&capsules.gaps)
+                .map(|(&[i, j], gaps)| PairJson {
+                    a: &capsules.caps[i].name,
+                    b: &capsules.caps[j].name,
+                    gaps,
+                })
+                .collect(),
+        },
+        self_test: SelfTestJson {
+            samples: SELF_TEST_SAMPLES,
+            worst_error: worst,
+            tolerance: SELF_TEST_TOLERANCE,
+            passed: self_test_passed(worst),
+        },
     }
 }
 
-fn report(model: &RobotModel, chain: &Chain, worst: f64) -> String {
+fn report(model: &RobotModel, chain: &Chain, capsules: &CapsuleReport, worst: f64) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -131,8 +338,8 @@ fn report(model: &RobotModel, chain: &Chain, worst: f64) -> String {
             m[(i, 3)]
         );
     }
-    write_capsules(&mut out, model, chain);
-    let verdict = if worst <= SELF_TEST_TOLERANCE {
+    write_capsules(&mut out, chain, capsules);
+    let verdict = if self_test_passed(worst) {
         "ok"
     } else {
         "FAILED"
@@ -189,8 +396,14 @@ fn write_tree(out: &mut String, model: &RobotModel, chain: &Chain, body: usize, 
 /// The collision capsules of the chain's links (from the model's collision geoms) and the gaps of
 /// every pair on non-adjacent links at q = 0 and at each keyframe. Geoms that give no capsule
 /// (an unreadable mesh) are listed as notes: the rest of the report still stands.
-fn write_capsules(out: &mut String, model: &RobotModel, chain: &Chain) {
-    let (caps, errors) = kinematics::link_capsules_lenient(model, chain);
+fn write_capsules(out: &mut String, chain: &Chain, report: &CapsuleReport) {
+    let CapsuleReport {
+        caps,
+        errors,
+        pairs,
+        configs,
+        gaps,
+    } = report;
     let _ = writeln!(
         out,
         "\ncollision capsules (enclosing the model's collision geoms, fixed to links):"
@@ -226,7 +439,6 @@ fn write_capsules(out: &mut String, model: &RobotModel, chain: &Chain) {
         let _ = writeln!(out, "  hint: {hint}");
     }
 
-    let pairs = kinematics::non_adjacent_pairs(chain, &caps);
     let _ = writeln!(
         out,
         "\nself-collision distances (capsules on non-adjacent links; gap = segment distance − radii, mm; * = touching, gap ≤ 0):"
@@ -235,21 +447,6 @@ fn write_capsules(out: &mut String, model: &RobotModel, chain: &Chain) {
         let _ = writeln!(out, "  none: no capsules on non-adjacent links");
         return;
     }
-    let mut configs: Vec<(String, Vec<f64>)> = vec![("q = 0".into(), vec![0.0; chain.dof()])];
-    for key in &model.keyframes {
-        let q = chain
-            .joints()
-            .iter()
-            .map(|j| {
-                key.qpos
-                    .iter()
-                    .find(|(name, _)| *name == j.name)
-                    .map_or(0.0, |(_, v)| *v)
-            })
-            .collect();
-        configs.push((key.name.clone(), q));
-    }
-    let frames: Vec<Frames> = configs.iter().map(|(_, q)| Frames::new(chain, q)).collect();
     let labels: Vec<String> = pairs
         .iter()
         .map(|&[i, j]| format!("{} – {}", caps[i].name, caps[j].name))
@@ -264,11 +461,10 @@ fn write_capsules(out: &mut String, model: &RobotModel, chain: &Chain) {
         let _ = write!(header, "  {name:>w$} ");
     }
     let _ = writeln!(out, "{}", header.trim_end());
-    for (label, &[i, j]) in labels.iter().zip(&pairs) {
+    for (label, row_gaps) in labels.iter().zip(gaps) {
         let pad = label_width - label.chars().count();
         let mut row = format!("  {label}{}", " ".repeat(pad));
-        for (f, w) in frames.iter().zip(&widths) {
-            let gap = kinematics::capsule_gap(chain, f, &caps[i], &caps[j]);
+        for (&gap, w) in row_gaps.iter().zip(&widths) {
             let mark = if gap <= 0.0 { "*" } else { " " };
             let _ = write!(row, "  {:>w$.1}{mark}", gap * 1e3);
         }

@@ -95,10 +95,7 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
         ));
     }
     if args.json {
-        let text = serde_json::to_string(&out).map_err(|e| {
-            CliError::argument(format!("cannot write JSON: {e}"), "report this as a bug")
-        })?;
-        print_line(text)?;
+        print_line(super::json::line(&out))?;
     } else {
         print(&table(&args.robot, &chain, &model, &out, [&q, &qd, &qdd]))?;
     }

@@ -23,7 +23,7 @@ pub struct Args {
     /// File with one comma-separated configuration per line.
     #[arg(long)]
     q_file: Option<PathBuf>,
-    /// Print JSON (one object for --q, an array for --q-file).
+    /// Print JSON Lines: one object per configuration (one for --q, one per line of --q-file).
     #[arg(long)]
     json: bool,
 }
@@ -45,9 +45,8 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
         .map(|q| PoseJson::new(&kinematics::fk(&chain, q)))
         .collect();
     if args.json {
-        match (&args.q, poses.as_slice()) {
-            (Some(_), [one]) => print_line(json::to_string(one))?,
-            _ => print_line(json::to_string(&poses))?,
+        for pose in &poses {
+            print_line(json::line(pose))?;
         }
     } else {
         for pose in &poses {

@@ -1,4 +1,7 @@
-//! JSON shapes shared by the subcommands' `--json` output.
+//! JSON shapes shared by the subcommands' `--json` output. Every `--json` prints JSON Lines: one
+//! compact object per line (per problem, run, configuration or benchmark), so that a file of
+//! several commands' output reads with `pandas.read_json(path, lines=True)` or `jq -c`. Objects
+//! are serialised from structs, whose field order is the key order.
 
 use nalgebra::Isometry3;
 use serde::Serialize;
@@ -38,8 +41,27 @@ pub fn matrix4(m: &nalgebra::Matrix4<f64>) -> [[f64; 4]; 4] {
     rows
 }
 
-/// Pretty-printed JSON of a value made only of finite numbers (serde_json refuses NaN/∞ by
-/// writing `null`; callers make sure there are none).
-pub fn to_string<T: Serialize>(value: &T) -> String {
-    serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+/// One compact JSON line (no newline) of a value made only of finite numbers (serde_json writes
+/// NaN and ∞ as `null`; callers make sure there are none).
+pub fn line<T: Serialize>(value: &T) -> String {
+    serde_json::to_string(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+}
+
+/// The `--json` line of a problem of a batch (`solve A B …`, `sweep`) that could not be run: the
+/// first keys of summary.json that it has, then the error.
+#[derive(Serialize)]
+pub struct BadInputLine {
+    pub problem_file: String,
+    pub status: &'static str,
+    pub error: String,
+}
+
+impl BadInputLine {
+    pub fn new(problem_file: &std::path::Path, error: &super::CliError) -> Self {
+        BadInputLine {
+            problem_file: problem_file.display().to_string(),
+            status: "bad_input",
+            error: error.to_string(),
+        }
+    }
 }

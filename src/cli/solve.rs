@@ -17,6 +17,7 @@ use trajopt::problem;
 use trajopt::scp::{self, IterationRecord};
 use trajopt::verify;
 
+use super::json;
 use super::print::{note, print_line};
 use super::{CliError, Outcome};
 
@@ -35,7 +36,8 @@ pub struct Args {
     /// Override a problem-file value by its key path (repeatable), e.g. --set scp.lam_vc=200.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
-    /// Print summary.json to stdout (one compact line per problem when there are several).
+    /// Print summary.json on stdout as one compact line per problem (JSON Lines), keys in the
+    /// file's order.
     #[arg(long)]
     json: bool,
     /// No progress or report on stderr.
@@ -90,7 +92,7 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
         let progress = Progress::new(args.quiet);
         let run = solve_one(problem, &out, &args.set, &progress, args.extras())?;
         if args.json {
-            print_line(pretty(&run.summary_line))?;
+            print_line(&run.summary_line)?;
         }
         if !args.quiet {
             note(&run.message);
@@ -146,8 +148,7 @@ pub fn run_batch_with(
             }
             Err(error) => {
                 if json {
-                    let line = serde_json::json!({ "problem_file": problem.display().to_string(), "status": "bad_input", "error": error.to_string() });
-                    print_line(line)?;
+                    print_line(json::line(&json::BadInputLine::new(problem, &error)))?;
                 }
                 note(format_args!("error: {error}"));
                 worst = Outcome::BadInput;
@@ -237,21 +238,9 @@ pub fn solve_one(
         } else {
             Outcome::NotVerified
         },
-        summary_line: compact(&output::summary_json(&report)),
+        summary_line: output::summary_line(&report),
         message,
     })
-}
-
-fn compact(json: &str) -> String {
-    serde_json::from_str::<serde_json::Value>(json)
-        .map_or_else(|_| json.replace('\n', " "), |v| v.to_string())
-}
-
-fn pretty(json: &str) -> String {
-    serde_json::from_str::<serde_json::Value>(json)
-        .ok()
-        .and_then(|v| serde_json::to_string_pretty(&v).ok())
-        .unwrap_or_else(|| json.to_string())
 }
 
 /// The file stem of a problem file.

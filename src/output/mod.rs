@@ -27,7 +27,7 @@ use std::io;
 use std::path::Path;
 
 pub use atomic::write_outputs;
-pub use summary::{Timings, summary_json};
+pub use summary::{Timings, summary_json, summary_line};
 
 use crate::kinematics::LinkMesh;
 use crate::parallel;

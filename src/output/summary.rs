@@ -280,6 +280,12 @@ pub fn summary_json(report: &Report) -> String {
     s
 }
 
+/// summary.json as one compact line, without the newline: what `solve --json` and `sweep --json`
+/// print (JSON Lines), with the same keys in the same order as the file.
+pub fn summary_line(report: &Report) -> String {
+    serde_json::to_string(&summary(report)).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
