@@ -271,3 +271,13 @@ cases! {
     fk_on_a_bad_model: BadInput::command(&["fk", "tests/models/mjcf/bad/zero_axis.xml", "--q", "0,0"]);
     fk_unknown_end_effector: fk(&["--ee", "tcp", "--q", "0,0,0,0,0,0,0"]);
 }
+
+// ---- starting problems (`init`) ----
+cases! {
+    init_missing_model: BadInput::command(&["init", "robots/no_such_robot.xml"]);
+    init_unknown_end_effector: BadInput::command(&["init", "robots/fr3v2.xml", "--ee", "tcp"]);
+    init_over_an_existing_file: BadInput::command(&["init", "robots/ur5e.xml", "-o", "mine.toml"])
+        .file("mine.toml", "# my problem\n");
+    init_into_a_missing_folder: BadInput::command(&["init", "robots/ur5e.xml", "-o", "no_such_folder/p.toml"]);
+    init_force_without_a_file: BadInput::command(&["init", "robots/ur5e.xml", "--force"]);
+}

@@ -6,6 +6,7 @@ mod check;
 mod dynamics;
 mod error;
 mod fk;
+mod init;
 mod json;
 mod print;
 mod solve;
@@ -40,6 +41,9 @@ enum Command {
     /// Time `solve`: whole-process runs and a per-iteration breakdown by grid density; with
     /// --tasks N, success rates and times on N random certified tasks made from the problem.
     Bench(bench::Args),
+    /// Write a commented starting problem for a robot: limits, capsules and two waypoints from
+    /// the model, placeholders marked where the model has none.
+    Init(init::Args),
 }
 
 /// How a command that ran to the end came out, from best to worst.
@@ -73,6 +77,7 @@ pub fn run(cli: Cli) -> Result<Outcome, CliError> {
         Command::Solve(args) => solve::run(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Init(args) => init::run(&args),
     }
 }
 

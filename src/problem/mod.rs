@@ -6,6 +6,7 @@
 //! `file.rs` (and `settings.rs` for `[scp]`); `read.rs` reads it, with `--set` overrides
 //! (`overrides.rs`), and `resolve/` turns it into a [`Problem`], one section per file. Every error
 //! names the file, the key path (`key_path.rs`) and its line and column (`diagnostics.rs`).
+//! `template.rs` goes the other way: a commented starting file for a robot (`trajopt init`).
 
 mod diagnostics;
 mod error;
@@ -15,6 +16,7 @@ pub mod overrides;
 mod read;
 mod resolve;
 mod settings;
+pub mod template;
 mod trajectory;
 
 use std::path::Path;
@@ -29,6 +31,7 @@ pub use key_path::KeyPath;
 pub use read::{ParsedProblem, load_model, parse, read, read_with_overrides};
 pub use resolve::resolve;
 pub use settings::{ScpSettings, SettingsError};
+pub use template::{TemplateInput, template};
 pub use trajectory::NodeTrajectory;
 
 /// Reads the problem file at `path`, loads its robot model (relative to the file) and resolves
