@@ -3,11 +3,13 @@
 mod bench;
 mod bench_tasks;
 mod check;
+mod completions;
 mod dynamics;
 mod error;
 mod fk;
 mod init;
 mod json;
+mod man;
 mod print;
 mod solve;
 mod sweep;
@@ -17,9 +19,12 @@ use clap::{Parser, Subcommand};
 pub use error::CliError;
 pub use print::note;
 
+/// `--version`: the crate version and the commit it was built from (`build.rs`).
+const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), " (", env!("TRAJOPT_COMMIT"), ")");
+
 /// Time-optimal, constraint-satisfying trajectories for robot arms.
 #[derive(Parser, Debug)]
-#[command(name = "trajopt", version, about, propagate_version = true)]
+#[command(name = "trajopt", version = VERSION, about, propagate_version = true)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -44,6 +49,10 @@ enum Command {
     /// Write a commented starting problem for a robot: limits, capsules and two waypoints from
     /// the model, placeholders marked where the model has none.
     Init(init::Args),
+    /// Print a shell completion script (bash, elvish, fish, powershell, zsh).
+    Completions(completions::Args),
+    /// Print the manual page (roff), e.g. `trajopt man > trajopt.1`.
+    Man(man::Args),
 }
 
 /// How a command that ran to the end came out, from best to worst.
@@ -78,6 +87,8 @@ pub fn run(cli: Cli) -> Result<Outcome, CliError> {
         Command::Sweep(args) => sweep::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Init(args) => init::run(&args),
+        Command::Completions(args) => completions::run(&args),
+        Command::Man(args) => man::run(&args),
     }
 }
 
