@@ -313,8 +313,11 @@ fn reference_trajectory_rechecked_from_the_csv() {
         "--json",
     ]);
     assert_exit(&fk, 0);
-    let poses: Value = serde_json::from_str(&stdout(&fk)).expect("fk --json");
-    let poses = poses.as_array().expect("an array of poses");
+    // JSON Lines: one pose per configuration.
+    let poses: Vec<Value> = stdout(&fk)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("fk --json"))
+        .collect();
     assert_eq!(poses.len(), picks.len());
     for (pose, &i) in poses.iter().zip(&picks) {
         let expected: Vec<f64> = pose["position"]
