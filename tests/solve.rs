@@ -317,8 +317,11 @@ fn check_ee_against_fk(rows: &[Vec<f64>], q: &[usize], ee: &[usize]) {
         "--json",
     ]);
     assert_exit(&fk, 0);
-    let poses: Value = serde_json::from_str(&stdout(&fk)).expect("fk --json");
-    let poses = poses.as_array().expect("an array of poses");
+    // JSON Lines: one pose per configuration.
+    let poses: Vec<Value> = stdout(&fk)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("fk --json"))
+        .collect();
     assert_eq!(poses.len(), picks.len());
     for (pose, &i) in poses.iter().zip(&picks) {
         let expected: Vec<f64> = pose["position"]
