@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 /// What is wrong where. Displayed as
 /// `problems/x.toml:12:3: waypoints[2].tolerance: must be > 0 (got -0.01)`, followed by an
-/// indented `hint:` line when there is one.
+/// indented `note:` line per note and a `hint:` line when there is one.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diagnostic {
     /// The file at fault.
@@ -15,11 +15,14 @@ pub struct Diagnostic {
     /// 1-based line and column (in characters) of the offending key, value or element.
     pub position: Option<(u32, u32)>,
     /// The key path (`waypoints[2].tolerance`) or element (`joint 'j4'`) at fault.
-    pub context: Option<String>,
+    pub context: Option<Box<str>>,
     /// What is wrong.
     pub message: String,
+    /// More about where or why, one line each (e.g. the `<include>` that brought the file in).
+    /// (`context`, `notes` and `hint` are boxed slices to keep errors small: they travel in `Result`s.)
+    pub notes: Box<[String]>,
     /// What would fix it.
-    pub hint: Option<String>,
+    pub hint: Option<Box<str>>,
 }
 
 impl Diagnostic {
@@ -30,6 +33,7 @@ impl Diagnostic {
             position: None,
             context: None,
             message: message.into(),
+            notes: Box::default(),
             hint: None,
         }
     }
@@ -42,13 +46,21 @@ impl Diagnostic {
 
     /// Names the key or element at fault.
     pub fn in_context(mut self, context: impl Into<String>) -> Self {
-        self.context = Some(context.into());
+        self.context = Some(context.into().into_boxed_str());
+        self
+    }
+
+    /// Adds a note (shown after the message, before the hint).
+    pub fn with_note(mut self, note: impl Into<String>) -> Self {
+        let mut notes = std::mem::take(&mut self.notes).into_vec();
+        notes.push(note.into());
+        self.notes = notes.into_boxed_slice();
         self
     }
 
     /// Says what would fix it.
     pub fn with_hint(mut self, hint: impl Into<String>) -> Self {
-        self.hint = Some(hint.into());
+        self.hint = Some(hint.into().into_boxed_str());
         self
     }
 
@@ -79,6 +91,9 @@ impl fmt::Display for Headline<'_> {
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}", self.headline())?;
+        for note in self.notes.iter() {
+            write!(f, "\n  note: {note}")?;
+        }
         if let Some(hint) = &self.hint {
             write!(f, "\n  hint: {hint}")?;
         }

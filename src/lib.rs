@@ -29,6 +29,7 @@
 pub mod diagnostic;
 pub mod dynamics;
 pub mod geometry;
+pub mod input;
 pub mod kinematics;
 pub mod model;
 pub mod output;

@@ -158,11 +158,9 @@ pub fn solve_one(
 ) -> Result<Run, CliError> {
     let clock = Instant::now();
     let parsed = problem::read_with_overrides(problem_file, set)?;
-    // The file was just read whole; its fingerprint (before any --set) goes into the MCAP
-    // metadata, the settings after the overrides.
-    let problem_hash = std::fs::read(problem_file)
-        .map(|bytes| output::fnv1a64(&bytes))
-        .map_err(|e| CliError::io(format!("cannot read {}", problem_file.display()), e))?;
+    // The fingerprint of the file as read (before any --set) goes into the MCAP metadata, the
+    // settings after the overrides.
+    let problem_hash = output::fnv1a64(parsed.text().as_bytes());
     let model = problem::load_model(&parsed)?;
     let (problem, settings) = problem::resolve(&parsed, &model)?;
     let ms_parse = ms(clock);

@@ -30,17 +30,16 @@ impl ModelError {
         ModelError::Syntax(Diagnostic::new(file, message))
     }
 
-    /// The file could not be read.
-    pub fn io(file: &Path, err: &std::io::Error) -> Self {
-        let hint = match err.kind() {
-            std::io::ErrorKind::NotFound => {
+    /// The file could not be read (see [`crate::input`]).
+    pub fn read(file: &Path, err: &crate::input::ReadError) -> Self {
+        let mut d = err.diagnostic(file, "file");
+        if err.is_not_found() {
+            d.hint = Some(
                 "check the path (relative paths start at the current directory, or at the including file for <include>)"
-            }
-            std::io::ErrorKind::PermissionDenied => "make the file readable",
-            _ => "check that the path names a readable text file",
-        };
-        let message = format!("cannot read the file: {err}");
-        ModelError::Read(Diagnostic::new(file, message).with_hint(hint))
+                    .into(),
+            );
+        }
+        ModelError::Read(d)
     }
 
     /// What is wrong where.
@@ -64,13 +63,20 @@ impl ModelError {
 
     /// Names the element at fault.
     pub fn in_element(mut self, element: impl Into<String>) -> Self {
-        self.diagnostic_mut().context = Some(element.into());
+        self.diagnostic_mut().context = Some(element.into().into_boxed_str());
+        self
+    }
+
+    /// Adds a note (shown after the message, before the hint).
+    pub fn with_note(mut self, note: impl Into<String>) -> Self {
+        let d = self.diagnostic_mut();
+        *d = std::mem::replace(d, Diagnostic::new(Path::new(""), "")).with_note(note);
         self
     }
 
     /// Says what would fix it.
     pub fn with_hint(mut self, hint: impl Into<String>) -> Self {
-        self.diagnostic_mut().hint = Some(hint.into());
+        self.diagnostic_mut().hint = Some(hint.into().into_boxed_str());
         self
     }
 }

@@ -50,7 +50,7 @@ pub fn read_vertices(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read the file: {e}"))?;
+    let bytes = crate::input::read_bytes(path, super::MAX_MESH_BYTES).map_err(|e| e.to_string())?;
     let vertices = match ext.as_deref() {
         Some("stl") => stl(&bytes)?,
         Some("obj") => obj(&String::from_utf8_lossy(&bytes))?,
@@ -134,7 +134,7 @@ pub fn read_triangles(path: &Path) -> Result<Triangles, String> {
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read the file: {e}"))?;
+    let bytes = crate::input::read_bytes(path, super::MAX_MESH_BYTES).map_err(|e| e.to_string())?;
     let mesh = match ext.as_deref() {
         Some("stl") => {
             let corners = stl(&bytes)?;

@@ -269,6 +269,14 @@ impl RobotModel {
     }
 }
 
+/// The most bytes a model is read from: the largest model file, and the total of a model's file
+/// and every file it includes. The largest MuJoCo Menagerie models, inline meshes included, are a
+/// few megabytes.
+pub const MAX_MODEL_BYTES: u64 = 64 << 20;
+
+/// The most bytes a mesh file (STL, OBJ) is read from: about 1.3 million binary-STL triangles.
+pub const MAX_MESH_BYTES: u64 = 64 << 20;
+
 /// Reads a robot model, choosing the format by extension (`.urdf` ⇒ URDF, `.xml`/`.mjcf` ⇒
 /// MJCF) or, failing that, by the root element.
 pub fn load(path: &Path) -> Result<RobotModel, ModelError> {
@@ -277,7 +285,8 @@ pub fn load(path: &Path) -> Result<RobotModel, ModelError> {
 
 /// [`load`], with what the file says about gravity and masses (for dynamics).
 pub fn load_with_physics(path: &Path) -> Result<(RobotModel, Physics), ModelError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ModelError::io(path, &e))?;
+    let text =
+        crate::input::read_text(path, MAX_MODEL_BYTES).map_err(|e| ModelError::read(path, &e))?;
     let ext = path
         .extension()
         .and_then(|e| e.to_str())

@@ -197,8 +197,8 @@ pub fn toml_error(
             .replace("expected u32", "expected a whole number ≥ 0")
     };
     let mut d = Diagnostic::new(path, message);
-    d.context = key.clone();
-    d.hint = hint;
+    d.context = key.as_deref().map(Box::from);
+    d.hint = hint.map(String::into_boxed_str);
     // An unknown key is shown where it is written (serde may report it at the end of its table).
     let at_key = key
         .as_deref()

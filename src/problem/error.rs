@@ -36,6 +36,9 @@ pub enum ProblemError {
 fn model_text(at: &Diagnostic, source: &ModelError) -> String {
     let cause = source.diagnostic();
     let mut text = format!("{}: {}", at.headline(), cause.headline());
+    for note in at.notes.iter().chain(cause.notes.iter()) {
+        text.push_str(&format!("\n  note: {note}"));
+    }
     if let Some(hint) = at.hint.as_ref().or(cause.hint.as_ref()) {
         text.push_str(&format!("\n  hint: {hint}"));
     }
@@ -72,7 +75,7 @@ impl ProblemError {
 
     /// Says what would fix it.
     pub fn with_hint(mut self, hint: impl Into<String>) -> Self {
-        self.diagnostic_mut().hint = Some(hint.into());
+        self.diagnostic_mut().hint = Some(hint.into().into_boxed_str());
         self
     }
 }

@@ -24,6 +24,11 @@ pub struct ParsedProblem {
 }
 
 impl ParsedProblem {
+    /// The problem file's text as read (before any `--set`).
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
     /// The robot model file: `robot.model`, relative to the problem file's directory.
     pub fn model_path(&self) -> PathBuf {
         let model = Path::new(&self.file.robot.model);
@@ -73,15 +78,18 @@ impl ParsedProblem {
     }
 }
 
+/// The largest problem file read (bytes): a problem of a thousand waypoints and obstacles is
+/// about 100 kB, so a file this large is not a problem file.
+pub const MAX_PROBLEM_FILE_BYTES: u64 = 4 << 20;
+
 /// Reads and parses the problem file at `path`.
 pub fn read(path: &Path) -> Result<ParsedProblem, ProblemError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        let hint = match e.kind() {
-            std::io::ErrorKind::NotFound => "check the path of the problem file",
-            _ => "check that the path names a readable TOML file",
-        };
-        let message = format!("cannot read the problem file: {e}");
-        ProblemError::Read(Diagnostic::new(path, message).with_hint(hint))
+    let text = crate::input::read_text(path, MAX_PROBLEM_FILE_BYTES).map_err(|e| {
+        let mut d = e.diagnostic(path, "problem file");
+        if e.is_not_found() {
+            d.hint = Some("check the path of the problem file".into());
+        }
+        ProblemError::Read(d)
     })?;
     parse(path, &text)
 }

@@ -1,7 +1,7 @@
 //! The element tree ⇒ [`RobotModel`]: compiler settings, the body tree with its joints, geoms
 //! and sites, actuator force limits, keyframes.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Matrix3, Point3, Unit, Vector3};
@@ -32,11 +32,12 @@ pub(super) fn build(path: &Path, root: &Element) -> Result<RobotModel, ModelErro
         defaults,
         meshes,
         bodies: vec![world(root)],
+        body_names: HashSet::from(["world".to_string()]),
         joints: HashMap::new(),
         sites: 0,
     };
     for worldbody in root.children_named("worldbody") {
-        builder.contents(worldbody, 0, Isometry3::identity(), None)?;
+        builder.tree(worldbody)?;
     }
     builder.actuators(root)?;
     let keyframes = keyframes(root, &builder.bodies)?;
@@ -118,61 +119,107 @@ struct Builder {
     defaults: Defaults,
     meshes: HashMap<String, MeshAsset>,
     bodies: Vec<Body>,
+    /// The names in `bodies`.
+    body_names: HashSet<String>,
     /// Joint name ⇒ (body index, index in the body's joints).
     joints: HashMap<String, (usize, usize)>,
     /// Sites so far, to name unnamed ones.
     sites: usize,
 }
 
+/// A `<worldbody>`, `<body>` or `<frame>` whose children are being read: the element and its
+/// next child, the body they belong to, the pose of the enclosing frames in that body, and the
+/// `childclass` in force.
+struct Scope<'e> {
+    element: &'e Element,
+    next: usize,
+    body: usize,
+    frame: Isometry3<f64>,
+    childclass: Option<&'e str>,
+}
+
 impl Builder {
-    /// The children of a `<worldbody>`, `<body>` or `<frame>` that belong to body `body`;
-    /// `frame` is the pose of the enclosing frames in the body.
-    fn contents<'e>(
-        &mut self,
-        parent: &'e Element,
-        body: usize,
-        frame: Isometry3<f64>,
-        childclass: Option<&'e str>,
-    ) -> Result<(), ModelError> {
-        for child in &parent.children {
-            match child.tag.as_str() {
-                "body" => self.body(child, body, &frame, childclass)?,
+    /// The bodies under a `<worldbody>`, depth first in file order. The walk keeps its own
+    /// stack of [`Scope`]s rather than recursing, so that no nesting depth can overflow the call
+    /// stack.
+    fn tree(&mut self, worldbody: &Element) -> Result<(), ModelError> {
+        let mut stack = vec![Scope {
+            element: worldbody,
+            next: 0,
+            body: 0,
+            frame: Isometry3::identity(),
+            childclass: None,
+        }];
+        while let Some(scope) = stack.last_mut() {
+            let Some(child) = scope.element.children.get(scope.next) else {
+                stack.pop();
+                continue;
+            };
+            scope.next += 1;
+            let (body, frame, childclass) = (scope.body, scope.frame, scope.childclass);
+            let inner = match child.tag.as_str() {
+                "body" => {
+                    let (index, childclass) = self.body(child, body, &frame, childclass)?;
+                    (index, Isometry3::identity(), childclass)
+                }
                 "frame" => {
                     let inner = frame * orient::pose(&Props::of(child), &self.compiler.angles)?;
-                    let childclass = self.childclass(child, childclass)?;
-                    self.contents(child, body, inner, childclass)?;
+                    (body, inner, self.childclass(child, childclass)?)
                 }
-                "joint" | "freejoint" | "inertial" if body == 0 => {
-                    return Err(child
-                        .error(format!(
-                            "<{}> is not allowed directly in <worldbody>",
-                            child.tag
-                        ))
-                        .with_hint(
-                            "the world body is fixed and massless: put it inside a <body>",
-                        ));
+                _ => {
+                    self.item(child, body, &frame, childclass)?;
+                    continue;
                 }
-                "joint" | "freejoint" => {
-                    let joint = self.joint(child, &frame, childclass)?;
-                    self.add_joint(child, body, joint)?;
-                }
-                "inertial" => self.bodies[body].inertial = Some(self.inertial(child, &frame)?),
-                "geom" => {
-                    if let Some(geom) = self.geom(child, &frame, childclass)? {
-                        self.bodies[body].geoms.push(geom);
-                    }
-                }
-                "site" => {
-                    let site = self.site(child, &frame, childclass)?;
-                    self.bodies[body].sites.push(site);
-                }
-                tag if UNSUPPORTED.contains(&tag) => {
-                    return Err(child
-                        .error(format!("<{tag}> is not supported"))
-                        .with_hint(format!("expand the <{tag}> into plain <body> elements (e.g. save the model from MuJoCo with mj_saveLastXML)")));
-                }
-                _ => {}
+            };
+            stack.push(Scope {
+                element: child,
+                next: 0,
+                body: inner.0,
+                frame: inner.1,
+                childclass: inner.2,
+            });
+        }
+        Ok(())
+    }
+
+    /// A child of a body (or of a frame in it) other than a body or frame; `frame` is the pose
+    /// of the enclosing frames in the body.
+    fn item(
+        &mut self,
+        child: &Element,
+        body: usize,
+        frame: &Isometry3<f64>,
+        childclass: Option<&str>,
+    ) -> Result<(), ModelError> {
+        match child.tag.as_str() {
+            "joint" | "freejoint" | "inertial" if body == 0 => {
+                return Err(child
+                    .error(format!(
+                        "<{}> is not allowed directly in <worldbody>",
+                        child.tag
+                    ))
+                    .with_hint("the world body is fixed and massless: put it inside a <body>"));
             }
+            "joint" | "freejoint" => {
+                let joint = self.joint(child, frame, childclass)?;
+                self.add_joint(child, body, joint)?;
+            }
+            "inertial" => self.bodies[body].inertial = Some(self.inertial(child, frame)?),
+            "geom" => {
+                if let Some(geom) = self.geom(child, frame, childclass)? {
+                    self.bodies[body].geoms.push(geom);
+                }
+            }
+            "site" => {
+                let site = self.site(child, frame, childclass)?;
+                self.bodies[body].sites.push(site);
+            }
+            tag if UNSUPPORTED.contains(&tag) => {
+                return Err(child
+                    .error(format!("<{tag}> is not supported"))
+                    .with_hint(format!("expand the <{tag}> into plain <body> elements (e.g. save the model from MuJoCo with mj_saveLastXML)")));
+            }
+            _ => {}
         }
         Ok(())
     }
@@ -189,19 +236,21 @@ impl Builder {
         }
     }
 
+    /// Adds the body of `element` below body `parent`: its index, and the `childclass` its
+    /// children inherit.
     fn body<'e>(
         &mut self,
         element: &'e Element,
         parent: usize,
         frame: &Isometry3<f64>,
         childclass: Option<&'e str>,
-    ) -> Result<(), ModelError> {
+    ) -> Result<(usize, Option<&'e str>), ModelError> {
         let props = Props::of(element);
         let index = self.bodies.len();
         let name = props
             .str("name")
             .map_or_else(|| format!("body{index}"), str::to_string);
-        if self.bodies.iter().any(|b| b.name == name) {
+        if !self.body_names.insert(name.clone()) {
             return Err(element
                 .error(format!("there is already a body called '{name}'"))
                 .with_hint("give each body a unique name"));
@@ -217,7 +266,7 @@ impl Builder {
             sites: Vec::new(),
             line: Some(element.pos.line),
         });
-        self.contents(element, index, Isometry3::identity(), childclass)
+        Ok((index, childclass))
     }
 
     fn add_joint(

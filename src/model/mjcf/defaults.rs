@@ -76,7 +76,13 @@ impl Class {
 #[derive(Debug)]
 pub(super) struct Defaults {
     classes: HashMap<String, Class>,
+    /// Attribute values stored in `classes` so far.
+    entries: usize,
 }
+
+/// The most attribute values the default classes may hold, each class counting the values it
+/// inherits (MuJoCo Menagerie models hold a few hundred).
+const MAX_CLASS_ENTRIES: usize = 1_000_000;
 
 impl Defaults {
     /// Reads the `<default>` sections among the children of `root`.
@@ -90,20 +96,34 @@ impl Defaults {
         }
         let mut defaults = Defaults {
             classes: HashMap::new(),
+            entries: 0,
         };
-        for section in &sections {
+        // Nested classes, each with the class it inherits from, depth first with a stack of
+        // their own (not by recursion, so that no nesting depth can overflow the call stack).
+        let mut pending: Vec<(&Element, std::rc::Rc<Class>)> = Vec::new();
+        let main = std::rc::Rc::new(main);
+        for section in sections.iter().rev() {
             if is_main(section) {
-                defaults.nested(section, &main)?;
+                let nested = section.children_named("default").collect::<Vec<_>>();
+                pending.extend(nested.into_iter().rev().map(|c| (c, main.clone())));
             } else {
-                defaults.class(section, &main)?;
+                pending.push((section, main.clone()));
             }
         }
-        defaults.classes.insert(MAIN.to_string(), main);
+        while let Some((section, parent)) = pending.pop() {
+            let class = std::rc::Rc::new(defaults.class(section, &parent)?);
+            let nested = section.children_named("default").collect::<Vec<_>>();
+            pending.extend(nested.into_iter().rev().map(|c| (c, class.clone())));
+        }
+        defaults
+            .classes
+            .insert(MAIN.to_string(), std::rc::Rc::unwrap_or_clone(main));
         Ok(defaults)
     }
 
-    /// Adds the class `section` declares, inheriting from `parent`, and its nested classes.
-    fn class(&mut self, section: &Element, parent: &Class) -> Result<(), ModelError> {
+    /// Adds the class `section` declares, inheriting from `parent`, and returns it (for its
+    /// nested classes to inherit from).
+    fn class(&mut self, section: &Element, parent: &Class) -> Result<Class, ModelError> {
         let Some(name) = section.value("class") else {
             return Err(section
                 .error("a nested <default> has no 'class' attribute")
@@ -116,16 +136,18 @@ impl Defaults {
         }
         let mut class = parent.clone();
         class.overlay(section);
-        self.nested(section, &class)?;
-        self.classes.insert(name.to_string(), class);
-        Ok(())
-    }
-
-    fn nested(&mut self, section: &Element, parent: &Class) -> Result<(), ModelError> {
-        for child in section.children_named("default") {
-            self.class(child, parent)?;
+        // Each class is stored complete: deep nesting with new attributes at every level would
+        // need memory quadratic in the depth.
+        self.entries += class.kinds.values().map(HashMap::len).sum::<usize>();
+        if self.entries > MAX_CLASS_ENTRIES {
+            return Err(section
+                .error(format!(
+                    "the default classes hold more than {MAX_CLASS_ENTRIES} attribute values, their inherited ones counted in"
+                ))
+                .with_hint("a model has tens of default classes: check that this is the file you meant"));
         }
-        Ok(())
+        self.classes.insert(name.to_string(), class.clone());
+        Ok(class)
     }
 
     /// Checks that `attr` (a `class` or `childclass`) names a class.

@@ -30,7 +30,8 @@ pub fn parse(path: &Path, text: &str) -> Result<RobotModel, ModelError> {
 
 /// [`parse`], with the file's gravity and mass settings.
 pub fn parse_with_physics(path: &Path, text: &str) -> Result<(RobotModel, Physics), ModelError> {
-    let root = reader::read(path, text)?;
-    let model = build::build(path, &root)?;
-    Ok((model, mass::physics(&root)?))
+    let doc = reader::read(path, text)?;
+    let model = build::build(path, &doc.root).map_err(|e| doc.annotate(e))?;
+    let physics = mass::physics(&doc.root).map_err(|e| doc.annotate(e))?;
+    Ok((model, physics))
 }

@@ -4,12 +4,13 @@
 //! roxmltree documents borrow their text, and an included file is a separate document, so the
 //! loader works on this owned copy instead: one tree for the whole model, positions intact.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 use crate::model::ModelError;
+use crate::model::syntax::Positions;
 
 /// Where something was written: file and 1-based line/column.
 #[derive(Clone, Debug)]
@@ -64,6 +65,17 @@ impl Element {
     }
 }
 
+/// Dropped with a stack rather than by recursion: a deeply nested tree must not overflow the
+/// call stack on the way out either.
+impl Drop for Element {
+    fn drop(&mut self) {
+        let mut pending = std::mem::take(&mut self.children);
+        while let Some(mut element) = pending.pop() {
+            pending.append(&mut element.children);
+        }
+    }
+}
+
 /// `joint 'j4'` when named, else `<joint>`.
 impl fmt::Display for Element {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -74,14 +86,63 @@ impl fmt::Display for Element {
     }
 }
 
+/// The most elements a model may have, its included files' counted in: a robot of hundreds of
+/// bodies has thousands; the limit keeps a generated or hostile file from filling the memory.
+pub(crate) const MAX_ELEMENTS: usize = 1_000_000;
+
+/// The deepest chain of files including each other.
+const MAX_INCLUDE_DEPTH: usize = 64;
+
+/// The element tree of a model, and where each included file was included from.
+pub(super) struct Document {
+    pub root: Element,
+    includes: Includes,
+}
+
+impl Document {
+    /// `error`, with a note for every `<include>` that led to the file it is in.
+    pub fn annotate(&self, error: ModelError) -> ModelError {
+        self.includes.annotate(error)
+    }
+}
+
+/// For each included file, the `<include>` element that first brought it in.
+#[derive(Default)]
+struct Includes(HashMap<PathBuf, (Pos, String)>);
+
+impl Includes {
+    fn annotate(&self, mut error: ModelError) -> ModelError {
+        let mut file = error.diagnostic().file.clone();
+        let mut seen = HashSet::new();
+        while let Some((pos, name)) = self.0.get(&file) {
+            if !seen.insert(file.clone()) {
+                break;
+            }
+            error = error.with_note(format!(
+                "included from {}:{}:{}: <include file=\"{name}\">",
+                pos.file.display(),
+                pos.line,
+                pos.col
+            ));
+            file = pos.file.to_path_buf();
+        }
+        error
+    }
+}
+
 /// Reads the model `text` of file `path`: its `<mujoco>` root, includes spliced in.
-pub(super) fn read(path: &Path, text: &str) -> Result<Element, ModelError> {
-    let main_dir = directory_of(path);
+pub(super) fn read(path: &Path, text: &str) -> Result<Document, ModelError> {
     let mut reader = Reader {
-        main_dir,
-        open: HashSet::new(),
+        main_dir: directory_of(path),
+        open: Vec::new(),
+        includes: Includes::default(),
+        bytes: text.len() as u64,
+        elements: 0,
     };
-    let root = reader.document(path, text)?;
+    let root = match reader.document(path, text) {
+        Ok(root) => root,
+        Err(e) => return Err(reader.includes.annotate(e)),
+    };
     if root.tag != "mujoco" {
         return Err(root
             .pos
@@ -90,7 +151,10 @@ pub(super) fn read(path: &Path, text: &str) -> Result<Element, ModelError> {
                 "an MJCF model starts with <mujoco model=\"...\">; for URDF use a .urdf file",
             ));
     }
-    Ok(root)
+    Ok(Document {
+        root,
+        includes: reader.includes,
+    })
 }
 
 fn directory_of(path: &Path) -> PathBuf {
@@ -101,51 +165,91 @@ struct Reader {
     /// Directory of the main model file, MuJoCo's base for include paths.
     main_dir: PathBuf,
     /// Files on the current include chain, to catch cycles.
-    open: HashSet<PathBuf>,
+    open: Vec<PathBuf>,
+    includes: Includes,
+    /// Bytes read so far, the main file's and every included file's.
+    bytes: u64,
+    /// Elements made so far.
+    elements: usize,
 }
+
+/// An element being made: it, and the children of its XML node still to read.
+type Open<'a, 'input> = (Element, roxmltree::Children<'a, 'input>);
 
 impl Reader {
     /// Parses one file into its root element.
     fn document(&mut self, path: &Path, text: &str) -> Result<Element, ModelError> {
-        let doc = roxmltree::Document::parse(text)
-            .map_err(|e| crate::model::syntax::xml_error(path, text, &e, "mujoco"))?;
+        let doc = crate::model::syntax::parse_xml(path, text, "mujoco")?;
         let file: Rc<Path> = Rc::from(path);
-        let key = identity(path);
-        self.open.insert(key.clone());
-        let root = self.element(&doc, doc.root_element(), &file);
-        self.open.remove(&key);
+        self.open.push(identity(path));
+        let root = self.tree(&doc, &file);
+        self.open.pop();
         root
     }
 
+    /// The element tree of `doc`, made depth first with a stack of its own rather than by
+    /// recursion, so that no nesting depth can overflow the call stack.
+    fn tree(&mut self, doc: &roxmltree::Document, file: &Rc<Path>) -> Result<Element, ModelError> {
+        let at = Positions::new(doc.input_text());
+        let root = doc.root_element();
+        let mut stack: Vec<Open> = vec![(self.element(&at, root, file)?, root.children())];
+        loop {
+            let Some((_, children)) = stack.last_mut() else {
+                // The stack starts non-empty and a pop of its last entry returns below.
+                return Err(ModelError::syntax(file, "the file holds no XML element"));
+            };
+            match children.next() {
+                Some(child) if !child.is_element() => {}
+                Some(child) if child.tag_name().name() == "include" => {
+                    let spliced = self.include(&at, child, file)?;
+                    if let Some((parent, _)) = stack.last_mut() {
+                        parent.children.extend(spliced);
+                    }
+                }
+                Some(child) => stack.push((self.element(&at, child, file)?, child.children())),
+                None => {
+                    let Some((done, _)) = stack.pop() else {
+                        continue;
+                    };
+                    match stack.last_mut() {
+                        Some((parent, _)) => parent.children.push(done),
+                        None => return Ok(done),
+                    }
+                }
+            }
+        }
+    }
+
+    /// The element of `node`, without its children.
     fn element(
         &mut self,
-        doc: &roxmltree::Document,
+        at: &Positions,
         node: roxmltree::Node,
         file: &Rc<Path>,
     ) -> Result<Element, ModelError> {
-        let pos = position(doc, node.range().start, file);
+        let pos = position(at, node.range().start, file);
+        self.elements += 1;
+        if self.elements > MAX_ELEMENTS {
+            return Err(pos
+                .error(format!(
+                    "the model has more than {MAX_ELEMENTS} XML elements (its included files counted in)"
+                ))
+                .with_hint("a robot model has thousands of elements: check that this is the file you meant"));
+        }
         let attrs = node
             .attributes()
             .map(|a| {
                 let attr = Attr {
                     value: a.value().to_string(),
-                    pos: position(doc, a.range().start, file),
+                    pos: position(at, a.range().start, file),
                 };
                 (a.name().to_string(), attr)
             })
             .collect();
-        let mut children = Vec::new();
-        for child in node.children().filter(roxmltree::Node::is_element) {
-            if child.tag_name().name() == "include" {
-                children.extend(self.include(doc, child, file)?);
-            } else {
-                children.push(self.element(doc, child, file)?);
-            }
-        }
         Ok(Element {
             tag: node.tag_name().name().to_string(),
             attrs,
-            children,
+            children: Vec::new(),
             pos,
         })
     }
@@ -153,16 +257,17 @@ impl Reader {
     /// The children of the root of the file named by `<include file>`.
     fn include(
         &mut self,
-        doc: &roxmltree::Document,
+        at: &Positions,
         node: roxmltree::Node,
         file: &Rc<Path>,
     ) -> Result<Vec<Element>, ModelError> {
-        let pos = position(doc, node.range().start, file);
+        let pos = position(at, node.range().start, file);
         let Some(name) = node.attribute("file") else {
             return Err(pos
                 .error("<include> has no 'file' attribute")
                 .with_hint("write <include file=\"other.xml\"/>"));
         };
+        let element = format!("include '{name}'");
         let target = self.resolve(Path::new(name), file);
         if self.open.contains(&identity(&target)) {
             return Err(pos
@@ -170,15 +275,41 @@ impl Reader {
                     "include cycle: '{}' includes itself",
                     target.display()
                 ))
-                .in_element(format!("include '{name}'"))
+                .in_element(element)
                 .with_hint("remove the <include> that leads back to a file being read"));
         }
-        let text = std::fs::read_to_string(&target).map_err(|e| {
-            pos.error(format!("cannot read included file '{}': {e}", target.display()))
-                .in_element(format!("include '{name}'"))
-                .with_hint("include paths are relative to the including file's directory or the main model's directory")
+        if self.open.len() >= MAX_INCLUDE_DEPTH {
+            return Err(pos
+                .error(format!(
+                    "more than {MAX_INCLUDE_DEPTH} files include each other in a chain"
+                ))
+                .in_element(element)
+                .with_hint("include the parts from fewer levels of files"));
+        }
+        let budget = crate::model::MAX_MODEL_BYTES.saturating_sub(self.bytes);
+        let text = crate::input::read_text(&target, budget).map_err(|e| {
+            let too_large = matches!(e, crate::input::ReadError::TooLarge { .. });
+            let message = match too_large {
+                true => format!(
+                    "with '{}' the model's files hold more than {} MiB, the most trajopt reads for a model",
+                    target.display(),
+                    crate::model::MAX_MODEL_BYTES >> 20
+                ),
+                false => format!("cannot read included file '{}': {e}", target.display()),
+            };
+            let hint = match too_large || !e.is_not_found() {
+                true => e.hint(),
+                false => "include paths are relative to the including file's directory or the main model's directory",
+            };
+            pos.error(message).in_element(&element).with_hint(hint)
         })?;
-        Ok(self.document(&target, &text)?.children)
+        self.bytes += text.len() as u64;
+        self.includes
+            .0
+            .entry(target.clone())
+            .or_insert_with(|| (pos.clone(), name.to_string()));
+        let mut root = self.document(&target, &text)?;
+        Ok(std::mem::take(&mut root.children))
     }
 
     /// An include path: relative to the including file's directory if it exists there, else to
@@ -201,11 +332,11 @@ fn identity(path: &Path) -> PathBuf {
     std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
 }
 
-fn position(doc: &roxmltree::Document, offset: usize, file: &Rc<Path>) -> Pos {
-    let at = doc.text_pos_at(offset);
+fn position(at: &Positions, offset: usize, file: &Rc<Path>) -> Pos {
+    let (line, col) = at.at(offset);
     Pos {
         file: Rc::clone(file),
-        line: at.row,
-        col: at.col,
+        line,
+        col,
     }
 }

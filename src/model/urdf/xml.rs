@@ -12,9 +12,10 @@
 use std::ops::Range;
 use std::path::Path;
 
-use roxmltree::{Document, Node};
+use roxmltree::Node;
 
 use crate::model::ModelError;
+use crate::model::syntax::Positions;
 
 /// 1-based line and column.
 pub(super) type Pos = (u32, u32);
@@ -147,12 +148,11 @@ pub(super) fn scan(path: &Path, text: &str) -> Result<RawRobot, ModelError> {
             "a URDF file holds one <robot name=\"...\"> element with links and joints",
         ));
     }
-    let doc = Document::parse(text)
-        .map_err(|e| crate::model::syntax::xml_error(path, text, &e, "robot"))?;
+    let doc = crate::model::syntax::parse_xml(path, text, "robot")?;
     let robot = doc.root_element();
     let scanner = Scanner {
         path,
-        doc: &doc,
+        at: Positions::new(text),
         since_1_2: is_version_1_2(robot),
     };
     if robot.tag_name().name() != "robot" {
@@ -238,16 +238,15 @@ fn children_named<'a, 'input>(
         .filter(move |c| c.is_element() && c.tag_name().name() == tag)
 }
 
-struct Scanner<'a, 'input> {
+struct Scanner<'a> {
     path: &'a Path,
-    doc: &'a Document<'input>,
+    at: Positions<'a>,
     since_1_2: bool,
 }
 
-impl Scanner<'_, '_> {
+impl Scanner<'_> {
     fn pos(&self, node: Node) -> Pos {
-        let p = self.doc.text_pos_at(node.range().start);
-        (p.row, p.col)
+        self.at.at(node.range().start)
     }
 
     /// An error at `node`; [`Scanner::check_tree`] names the element it belongs to.
@@ -348,7 +347,7 @@ impl Scanner<'_, '_> {
             _ if count == 1 => "a finite number".to_owned(),
             _ => format!("{count} finite numbers separated by spaces"),
         };
-        let p = self.doc.text_pos_at(attr.range().start);
+        let (line, column) = self.at.at(attr.range().start);
         Err(ModelError::new(
             self.path,
             format!(
@@ -358,7 +357,7 @@ impl Scanner<'_, '_> {
                 attr.value()
             ),
         )
-        .at(p.row, p.col)
+        .at(line, column)
         .with_hint(format!("write {expected}, e.g. {}", example(count))))
     }
 
