@@ -81,7 +81,9 @@ impl ReadError {
     /// The message about `file` (a `what`: "problem file", "file"), positioned at the first
     /// invalid byte for [`ReadError::NotUtf8`], with [`ReadError::hint`].
     pub fn diagnostic(&self, file: &Path, what: &str) -> Diagnostic {
-        let message = self.to_string().replacen("the file", &format!("the {what}"), 1);
+        let message = self
+            .to_string()
+            .replacen("the file", &format!("the {what}"), 1);
         let d = Diagnostic::new(file, message).with_hint(self.hint());
         match self {
             ReadError::NotUtf8 { line, column, .. } => d.at(*line, *column),

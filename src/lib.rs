@@ -34,8 +34,10 @@ pub mod kinematics;
 pub mod model;
 pub mod output;
 pub mod parallel;
+pub mod planning;
 pub mod problem;
 pub mod scp;
+pub mod tasks;
 #[cfg(test)]
 pub(crate) mod testing;
 pub mod verify;

@@ -19,16 +19,21 @@ const LAYERS: &[(&str, u32)] = &[
     ("diagnostic", 0),
     ("parallel", 0),
     ("testing", 0),
+    // Reading the files a user names, with size caps.
     ("input", 1),
     ("model", 2),
     ("geometry", 3),
     ("kinematics", 4),
     ("dynamics", 5),
     ("problem", 6),
-    ("scp", 7),
-    ("verify", 7),
-    ("output", 8),
-    ("cli", 9),
+    // A joint-space planner: seeds for the solver, certificates for the task generator.
+    ("planning", 7),
+    ("scp", 8),
+    ("verify", 8),
+    ("output", 9),
+    // Random benchmark tasks: problems written as files, certified by the planner and verifier.
+    ("tasks", 10),
+    ("cli", 11),
 ];
 
 fn layer(module: &str) -> Option<u32> {

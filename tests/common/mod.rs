@@ -1,7 +1,7 @@
 //! Helpers shared by the command-line tests: the binary, run from the repository root, and its
 //! output as text; the reference problem and edits of it; the bad-input snapshots. Each test file
 //! uses a subset, hence the allowance.
-#![allow(dead_code)]
+#![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 
 pub mod bad_input;
 
