@@ -101,9 +101,35 @@ impl fmt::Display for Diagnostic {
     }
 }
 
+/// A number as messages print it: as Rust's shortest round-trip form, but in scientific notation
+/// (`1e-300`, `2.5e20`) outside 1e-4 ≤ |x| < 1e15, where that form runs to hundreds of digits.
+#[derive(Clone, Copy, Debug)]
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0;
+        if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) {
+            write!(f, "{v}")
+        } else {
+            write!(f, "{v:e}")
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_print_short() {
+        assert_eq!(Num(1e-300).to_string(), "1e-300");
+        assert_eq!(Num(1.7e308).to_string(), "1.7e308");
+        assert_eq!(Num(0.01).to_string(), "0.01");
+        assert_eq!(Num(-2.5).to_string(), "-2.5");
+        assert_eq!(Num(0.0).to_string(), "0");
+        assert_eq!(Num(f64::NAN).to_string(), "NaN");
+    }
 
     #[test]
     fn display_has_file_position_context_message_and_hint() {

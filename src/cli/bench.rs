@@ -35,7 +35,22 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
     if let Some(n) = args.tasks.tasks {
         return super::bench_tasks::run(&args.problem, n, &args.tasks);
     }
+    check_sizes(args)?;
     let (problem, settings) = problem::load(&args.problem)?;
+    let segments = problem.waypoints.len().saturating_sub(1).max(1);
+    if let Some(&nps) = args
+        .nodes_per_segment
+        .iter()
+        .find(|&&nps| nps.saturating_mul(segments) >= problem::sizes::MAX_NODES)
+    {
+        return Err(CliError::argument(
+            format!(
+                "--nodes-per-segment {nps}: {segments} segments of {nps} nodes are more than the {} nodes a grid may have",
+                problem::sizes::MAX_NODES
+            ),
+            "use fewer nodes per segment (docs/problem-format.md, \"Size limits\")",
+        ));
+    }
     let exe = std::env::current_exe()
         .map_err(|e| CliError::io("cannot find the trajopt executable", e))?;
     let out = std::env::temp_dir().join(format!("trajopt-bench-{}", std::process::id()));
@@ -96,6 +111,37 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
         ))?;
     }
     Ok(Outcome::Success)
+}
+
+/// The most whole-process runs.
+const MAX_RUNS: usize = 10_000;
+
+/// `--runs` in 1..=[`MAX_RUNS`], every `--nodes-per-segment` in 1..= the problem format's limit.
+fn check_sizes(args: &Args) -> Result<(), CliError> {
+    if !(1..=MAX_RUNS).contains(&args.runs) {
+        return Err(CliError::argument(
+            format!("--runs {}: must be between 1 and {MAX_RUNS}", args.runs),
+            "the median of the whole-process times needs at least one run, e.g. --runs 10",
+        ));
+    }
+    let limit = problem::sizes::MAX_NODES_PER_SEGMENT;
+    if let Some(&nps) = args
+        .nodes_per_segment
+        .iter()
+        .find(|&&n| !(1..=limit).contains(&n))
+    {
+        return Err(CliError::argument(
+            format!("--nodes-per-segment {nps}: must be between 1 and {limit}"),
+            "grid densities, e.g. --nodes-per-segment 2,4,8,16 (the limit is grid.nodes_per_segment's in docs/problem-format.md)",
+        ));
+    }
+    if args.nodes_per_segment.is_empty() {
+        return Err(CliError::argument(
+            "--nodes-per-segment: no densities given",
+            "e.g. --nodes-per-segment 2,4,8,16",
+        ));
+    }
+    Ok(())
 }
 
 /// (median, min, max), sorting `values`.

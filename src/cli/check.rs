@@ -198,7 +198,12 @@ fn write_capsules(out: &mut String, model: &RobotModel, chain: &Chain) {
     if caps.is_empty() && errors.is_empty() {
         let _ = writeln!(out, "  none: no collision geoms on the chain");
     }
-    let width = caps.iter().map(|c| c.name.len()).max().unwrap_or(0);
+    let width = caps
+        .iter()
+        .map(|c| c.name.len())
+        .max()
+        .unwrap_or(0)
+        .min(MAX_COLUMN);
     for (link, l) in chain.links().iter().enumerate() {
         let mine: Vec<_> = caps.iter().filter(|c| c.link == link).collect();
         if mine.is_empty() {
@@ -254,10 +259,15 @@ fn write_capsules(out: &mut String, model: &RobotModel, chain: &Chain) {
         .iter()
         .map(|&[i, j]| format!("{} – {}", caps[i].name, caps[j].name))
         .collect();
-    let label_width = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+    let label_width = labels
+        .iter()
+        .map(|l| l.chars().count())
+        .max()
+        .unwrap_or(0)
+        .min(MAX_COLUMN);
     let widths: Vec<usize> = configs
         .iter()
-        .map(|(name, _)| name.chars().count().max(8))
+        .map(|(name, _)| name.chars().count().clamp(8, MAX_COLUMN))
         .collect();
     let mut header = format!("  {:<label_width$}", "pair");
     for ((name, _), w) in configs.iter().zip(&widths) {
@@ -265,7 +275,7 @@ fn write_capsules(out: &mut String, model: &RobotModel, chain: &Chain) {
     }
     let _ = writeln!(out, "{}", header.trim_end());
     for (label, &[i, j]) in labels.iter().zip(&pairs) {
-        let pad = label_width - label.chars().count();
+        let pad = label_width.saturating_sub(label.chars().count());
         let mut row = format!("  {label}{}", " ".repeat(pad));
         for (f, w) in frames.iter().zip(&widths) {
             let gap = kinematics::capsule_gap(chain, f, &caps[i], &caps[j]);
@@ -275,3 +285,7 @@ fn write_capsules(out: &mut String, model: &RobotModel, chain: &Chain) {
         let _ = writeln!(out, "{}", row.trim_end());
     }
 }
+
+/// The widest column of a table: a longer name is printed whole and shifts its row (format
+/// widths above u16::MAX would panic).
+const MAX_COLUMN: usize = 200;

@@ -169,7 +169,13 @@ fn table(
         g.y,
         g.z
     );
-    let width = out.joints.iter().map(|j| j.len()).max().unwrap_or(5).max(5);
+    let width = out
+        .joints
+        .iter()
+        .map(|j| j.len())
+        .max()
+        .unwrap_or(5)
+        .clamp(5, 200); // widths above u16::MAX panic
     let _ = writeln!(
         s,
         "{:width$}  {:>11} {:>11} {:>11}  {:>12} {:>12} {:>12}",

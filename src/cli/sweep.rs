@@ -50,6 +50,7 @@ pub fn run(args: &Args) -> Result<Outcome, CliError> {
         .iter()
         .map(|g| axis(g))
         .collect::<Result<Vec<_>, _>>()?;
+    check_axes(&args.grid, &axes)?;
     let base = args
         .out
         .clone()
@@ -85,9 +86,22 @@ fn axis(grid: &str) -> Result<Vec<String>, CliError> {
     } else {
         ','
     };
+    let key = key.trim();
+    if key.is_empty() {
+        return Err(CliError::argument(
+            format!("--grid {grid}: no key before '='"),
+            "e.g. --grid obstacles.0.radius=0.04,0.06",
+        ));
+    }
+    let values: Vec<&str> = values.split(separator).map(str::trim).collect();
+    if values.len() > 1 && values.iter().any(|v| v.is_empty()) {
+        return Err(CliError::argument(
+            format!("--grid {grid}: an empty value between '{separator}'s"),
+            format!("remove the extra '{separator}', or write the value"),
+        ));
+    }
     let values: Vec<String> = values
-        .split(separator)
-        .map(str::trim)
+        .into_iter()
         .filter(|v| !v.is_empty())
         .map(|v| format!("{key}={v}"))
         .collect();
@@ -98,6 +112,41 @@ fn axis(grid: &str) -> Result<Vec<String>, CliError> {
         ));
     }
     Ok(values)
+}
+
+/// The most runs one sweep makes.
+const MAX_RUNS: usize = 100_000;
+
+/// No key on two axes (both would set the same value, the later winning), and at most
+/// [`MAX_RUNS`] combinations.
+fn check_axes(grids: &[String], axes: &[Vec<String>]) -> Result<(), CliError> {
+    let key = |grid: &str| {
+        grid.split_once('=')
+            .map_or("", |(k, _)| k.trim())
+            .to_string()
+    };
+    for (i, grid) in grids.iter().enumerate() {
+        if let Some(earlier) = grids[..i].iter().find(|g| key(g) == key(grid)) {
+            return Err(CliError::argument(
+                format!(
+                    "--grid {grid}: the key {} is already swept by --grid {earlier}",
+                    key(grid)
+                ),
+                "give each key one --grid with all its values",
+            ));
+        }
+    }
+    let runs = axes
+        .iter()
+        .try_fold(1usize, |n, axis| n.checked_mul(axis.len()))
+        .filter(|&n| n <= MAX_RUNS);
+    if runs.is_none() {
+        return Err(CliError::argument(
+            format!("the --grid values make more than {MAX_RUNS} runs"),
+            "sweep fewer values per key, or split the sweep",
+        ));
+    }
+    Ok(())
 }
 
 /// Every combination, the first axis varying slowest.

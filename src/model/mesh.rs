@@ -63,8 +63,17 @@ pub fn read_vertices(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
     if vertices.is_empty() {
         return Err("the mesh has no vertices".into());
     }
-    if let Some(v) = vertices.iter().find(|v| !v.iter().all(|x| x.is_finite())) {
-        return Err(format!("non-finite vertex ({}, {}, {})", v.x, v.y, v.z));
+    if let Some(v) = vertices.iter().find(|v| {
+        !v.iter()
+            .all(|x| x.is_finite() && x.abs() <= super::MAX_NUMBER)
+    }) {
+        return Err(format!(
+            "a vertex ({}, {}, {}) that is not finite or beyond ±{:e}",
+            v.x,
+            v.y,
+            v.z,
+            super::MAX_NUMBER
+        ));
     }
     Ok(vertices)
 }
@@ -157,12 +166,17 @@ pub fn read_triangles(path: &Path) -> Result<Triangles, String> {
             .collect(),
         faces: mesh.faces,
     };
-    if let Some(v) = mesh
-        .vertices
-        .iter()
-        .find(|v| !v.iter().all(|x| x.is_finite()))
-    {
-        return Err(format!("non-finite vertex ({}, {}, {})", v.x, v.y, v.z));
+    if let Some(v) = mesh.vertices.iter().find(|v| {
+        !v.iter()
+            .all(|x| x.is_finite() && x.abs() <= super::MAX_NUMBER)
+    }) {
+        return Err(format!(
+            "a vertex ({}, {}, {}) that is not finite or beyond ±{:e}",
+            v.x,
+            v.y,
+            v.z,
+            super::MAX_NUMBER
+        ));
     }
     if mesh.faces.is_empty() {
         return Err("the mesh has no faces".into());

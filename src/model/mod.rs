@@ -274,6 +274,10 @@ impl RobotModel {
 /// few megabytes.
 pub const MAX_MODEL_BYTES: u64 = 64 << 20;
 
+/// The largest magnitude of a number in a model (lengths in metres, masses, limits): no robot
+/// comes near it, and larger values overflow to infinity in products and squares.
+pub const MAX_NUMBER: f64 = 1e9;
+
 /// The most bytes a mesh file (STL, OBJ) is read from: about 1.3 million binary-STL triangles.
 pub const MAX_MESH_BYTES: u64 = 64 << 20;
 

@@ -77,47 +77,70 @@ pub fn line_col(text: &str, offset: usize) -> (u32, u32) {
     (line as u32, col as u32)
 }
 
+/// The value of a TOML float literal, `None` for NaN or an infinity.
+fn finite_value(raw: &str) -> Option<f64> {
+    let lower = raw.to_ascii_lowercase();
+    if lower.contains("nan") || lower.contains("inf") {
+        return None;
+    }
+    raw.replace('_', "")
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+}
+
 /// The first (in file order) float that is NaN or infinite: its key path and literal.
 pub fn first_non_finite(text: &str) -> Option<(String, String)> {
-    fn walk(v: &DeValue, span: Range<usize>, path: &str, out: &mut Vec<(usize, String, String)>) {
-        match v {
-            DeValue::Float(f) => {
-                let raw = f.as_str();
-                let lower = raw.to_ascii_lowercase();
-                let finite = !lower.contains("nan")
-                    && !lower.contains("inf")
-                    && raw
-                        .replace('_', "")
-                        .parse::<f64>()
-                        .is_ok_and(f64::is_finite);
-                if !finite {
-                    out.push((span.start, path.to_string(), raw.to_string()));
+    first_float(text, |raw| finite_value(raw).is_none())
+}
+
+/// The first (in file order) finite float whose magnitude exceeds `max`: its key path and
+/// literal.
+pub fn first_too_large(text: &str, max: f64) -> Option<(String, String)> {
+    first_float(text, |raw| finite_value(raw).is_some_and(|v| v.abs() > max))
+}
+
+/// The first (in file order) float literal that `bad` picks out: its key path and literal.
+fn first_float(text: &str, bad: impl Fn(&str) -> bool) -> Option<(String, String)> {
+    struct Walk<F> {
+        bad: F,
+        found: Vec<(usize, String, String)>,
+    }
+    impl<F: Fn(&str) -> bool> Walk<F> {
+        fn walk(&mut self, v: &DeValue, span: Range<usize>, path: &str) {
+            match v {
+                DeValue::Float(f) if (self.bad)(f.as_str()) => {
+                    self.found
+                        .push((span.start, path.to_string(), f.as_str().to_string()));
                 }
-            }
-            DeValue::Array(a) => {
-                for (i, item) in a.iter().enumerate() {
-                    walk(item.get_ref(), item.span(), &format!("{path}[{i}]"), out);
+                DeValue::Array(a) => {
+                    for (i, item) in a.iter().enumerate() {
+                        self.walk(item.get_ref(), item.span(), &format!("{path}[{i}]"));
+                    }
                 }
-            }
-            DeValue::Table(t) => {
-                for (k, item) in t.iter() {
-                    let p = if path.is_empty() {
-                        k.get_ref().to_string()
-                    } else {
-                        format!("{path}.{}", k.get_ref())
-                    };
-                    walk(item.get_ref(), item.span(), &p, out);
+                DeValue::Table(t) => {
+                    for (k, item) in t.iter() {
+                        let p = if path.is_empty() {
+                            k.get_ref().to_string()
+                        } else {
+                            format!("{path}.{}", k.get_ref())
+                        };
+                        self.walk(item.get_ref(), item.span(), &p);
+                    }
                 }
+                _ => {}
             }
-            _ => {}
         }
     }
     let root = DeTable::parse(text).ok()?;
-    let mut found = Vec::new();
+    let mut walk = Walk {
+        bad,
+        found: Vec::new(),
+    };
     for (k, item) in root.get_ref().iter() {
-        walk(item.get_ref(), item.span(), k.get_ref(), &mut found);
+        walk.walk(item.get_ref(), item.span(), k.get_ref());
     }
-    found
+    walk.found
         .into_iter()
         .min_by_key(|(start, _, _)| *start)
         .map(|(_, path, raw)| (path, raw))
@@ -314,6 +337,10 @@ mod tests {
             Some(("b.c[1]".into(), "-inf".into()))
         );
         assert_eq!(first_non_finite("a = 1e308\nb = [1, 2.5]\n"), None);
+        assert_eq!(
+            first_too_large("a = 1e9\nb = [1, -2e9]\n", 1e9),
+            Some(("b[1]".into(), "-2e9".into()))
+        );
     }
 
     #[test]

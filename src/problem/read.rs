@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::diagnostics::{diagnostic_at, first_non_finite, key_of, toml_error};
+use super::diagnostics::{diagnostic_at, first_non_finite, first_too_large, key_of, toml_error};
 use super::error::ProblemError;
 use super::file::ProblemFile;
 use super::key_path::KeyPath;
@@ -82,6 +82,11 @@ impl ParsedProblem {
 /// about 100 kB, so a file this large is not a problem file.
 pub const MAX_PROBLEM_FILE_BYTES: u64 = 4 << 20;
 
+/// The largest magnitude of any number in a problem file. No quantity of an arm task (metres,
+/// seconds, radians per second, newton-metres, solver weights) comes near it; squares and
+/// products of such numbers stay far from overflow.
+pub const MAX_NUMBER: f64 = 1e9;
+
 /// Reads and parses the problem file at `path`.
 pub fn read(path: &Path) -> Result<ParsedProblem, ProblemError> {
     let text = crate::input::read_text(path, MAX_PROBLEM_FILE_BYTES).map_err(|e| {
@@ -157,6 +162,13 @@ pub fn parse(path: &Path, text: &str) -> Result<ParsedProblem, ProblemError> {
         let message = format!("`{literal}` is not allowed: every number must be finite");
         return Err(ProblemError::Format(parsed.diagnostic(&key, message).with_hint(
             "TOML accepts nan and inf, but no limit, position or setting may be one; write a finite number",
+        )));
+    }
+    if let Some((key, literal)) = first_too_large(text, MAX_NUMBER) {
+        let message =
+            format!("`{literal}` is too large: every number must lie within ±{MAX_NUMBER:e}");
+        return Err(ProblemError::Format(parsed.diagnostic(&key, message).with_hint(
+            "no length (m), duration (s), rate or weight of an arm task comes near it, and larger values overflow to infinity in the solver's arithmetic; check the units",
         )));
     }
     Ok(parsed)

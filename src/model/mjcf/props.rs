@@ -87,7 +87,19 @@ impl<'a> Props<'a> {
         let mut values = Vec::new();
         for word in attr.value.split_whitespace() {
             match word.parse::<f64>() {
-                Ok(v) if v.is_finite() => values.push(v),
+                Ok(v) if v.is_finite() && v.abs() <= crate::model::MAX_NUMBER => values.push(v),
+                Ok(v) if v.is_finite() => {
+                    return Err(self
+                        .error(
+                            name,
+                            format!(
+                                "attribute '{name}': {} is too large: numbers in a model must lie within ±{:e}",
+                                crate::diagnostic::Num(v),
+                                crate::model::MAX_NUMBER
+                            ),
+                        )
+                        .with_hint("no robot has lengths, masses or limits near it: check the units"));
+                }
                 _ => {
                     return Err(self
                         .error(

@@ -14,7 +14,12 @@ use std::path::Path;
 
 use roxmltree::Node;
 
-use crate::model::ModelError;
+use crate::model::{MAX_NUMBER, ModelError};
+
+/// A finite number within ±[`MAX_NUMBER`].
+fn representable(x: f64) -> bool {
+    x.is_finite() && x.abs() <= MAX_NUMBER
+}
 use crate::model::syntax::Positions;
 
 /// 1-based line and column.
@@ -336,16 +341,19 @@ impl Scanner<'_> {
             .map(|s| s.parse::<f64>().ok())
             .collect();
         let valid = numbers.len() == count
-            && numbers
-                .iter()
-                .all(|n| n.is_some_and(|x| x.is_finite() || (allow_infinite && x.is_infinite())));
+            && numbers.iter().all(|n| {
+                n.is_some_and(|x| representable(x) || (allow_infinite && x.is_infinite()))
+            });
         if valid {
             return Ok(());
         }
         let expected = match value {
-            Limit => "a number (or inf for no limit)".to_owned(),
-            _ if count == 1 => "a finite number".to_owned(),
-            _ => format!("{count} finite numbers separated by spaces"),
+            Limit => format!("a number within ±{:e} (or inf for no limit)", MAX_NUMBER),
+            _ if count == 1 => format!("a finite number within ±{:e}", MAX_NUMBER),
+            _ => format!(
+                "{count} finite numbers within ±{:e} separated by spaces",
+                MAX_NUMBER
+            ),
         };
         let (line, column) = self.at.at(attr.range().start);
         Err(ModelError::new(

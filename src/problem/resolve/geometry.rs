@@ -124,7 +124,7 @@ impl Resolver<'_> {
                 return Err(self
                     .error(
                         &format!("{key}.radius"),
-                        format!("must be ≥ 0 (got {})", c.radius),
+                        format!("must be ≥ 0 (got {})", crate::diagnostic::Num(c.radius)),
                     )
                     .with_hint("the capsule's radius in metres (0 for a bare segment)"));
             }

@@ -170,7 +170,7 @@ impl Resolver<'_> {
                 match values.iter().position(|v| not_positive(*v)) {
                     Some(i) => Err(self.error(
                         &format!("{key}[{i}]"),
-                        format!("must be > 0 (got {})", values[i]),
+                        format!("must be > 0 (got {})", crate::diagnostic::Num(values[i])),
                     )),
                     None => Ok(values.clone()),
                 }

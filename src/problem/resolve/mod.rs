@@ -10,6 +10,7 @@
 mod geometry;
 mod limits;
 mod robot;
+pub mod sizes;
 mod time;
 mod waypoints;
 
@@ -27,6 +28,7 @@ pub fn resolve(
 ) -> Result<(Problem, ScpSettings), ProblemError> {
     let name = problem_name(parsed)?;
     let r = Resolver::new(parsed, model)?;
+    r.check_counts()?;
     let limits = r.limits()?;
     let inertia = r.inertia()?;
     let (n_nodes, waypoints) = r.waypoints()?;
@@ -39,7 +41,9 @@ pub fn resolve(
     let (self_collision, self_collision_skipped) = r.self_collision(&capsules, &ik_seed)?;
     let time = r.time(n_nodes)?;
     let output_period = r.output_period()?;
+    r.check_samples(time.max_duration, output_period)?;
     let scp = r.scp_settings()?;
+    r.check_scp(&scp, n_nodes)?;
     let problem = Problem {
         name,
         chain: r.chain,

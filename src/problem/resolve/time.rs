@@ -4,6 +4,7 @@
 use super::super::TimeBounds;
 use super::super::error::ProblemError;
 use super::{Resolver, not_positive};
+use crate::diagnostic::Num;
 
 /// Default output sample period (s).
 pub const DEFAULT_SAMPLE_PERIOD: f64 = 0.01;
@@ -14,20 +15,24 @@ impl Resolver<'_> {
     /// The time bounds of a grid of `n_nodes` nodes.
     pub(super) fn time(&self, n_nodes: usize) -> Result<TimeBounds, ProblemError> {
         let t = &self.file.time;
+        let max = Num(t.max);
         if not_positive(t.max) {
             return Err(self
-                .error("time.max", format!("must be > 0 (got {})", t.max))
+                .error("time.max", format!("must be > 0 (got {max})"))
                 .with_hint("the longest allowed duration, in seconds"));
         }
         let guess = t.guess.unwrap_or(t.max);
         if not_positive(guess) {
-            return Err(self.error("time.guess", format!("must be > 0 (got {guess})")));
+            let guess = Num(guess);
+            return Err(self
+                .error("time.guess", format!("must be > 0 (got {guess})"))
+                .with_hint("the guessed duration, in seconds, within time.max"));
         }
         if guess > t.max {
             return Err(self
                 .error(
                     "time.guess",
-                    format!("{guess} s exceeds time.max = {} s", t.max),
+                    format!("{} s exceeds time.max = {max} s", Num(guess)),
                 )
                 .with_hint("the initial guess of the duration must be within time.max"));
         }
@@ -37,7 +42,7 @@ impl Resolver<'_> {
         let [lo, hi] = dilation;
         if !(lo > 0.0 && lo < hi) {
             return Err(self
-                .error("time.dilation", format!("[{lo}, {hi}]: need 0 < lower < upper"))
+                .error("time.dilation", format!("[{}, {}]: need 0 < lower < upper", Num(lo), Num(hi)))
                 .with_hint(
                     "bounds on the total duration the dilation allows, in seconds, e.g. [1.5, 15.0]",
                 ));
@@ -48,21 +53,26 @@ impl Resolver<'_> {
                 .error(
                     "time.dilation",
                     format!(
-                        "impossible limits: every one of the {intervals} node intervals lasts at least dilation[0]/(N − 1) = {} s, so the trajectory takes at least {lo} s, more than time.max = {} s",
-                        lo / intervals as f64,
-                        t.max
+                        "impossible limits: every one of the {intervals} node intervals lasts at least dilation[0]/(N − 1) = {} s, so the trajectory takes at least {} s, more than time.max = {max} s",
+                        Num(lo / intervals as f64),
+                        Num(lo)
                     ),
                 )
                 .with_hint(format!(
-                    "lower time.dilation[0] to at most {} or raise time.max to at least {lo}",
-                    t.max
+                    "lower time.dilation[0] to at most {max} or raise time.max to at least {}",
+                    Num(lo)
                 )));
         }
         if guess < lo || guess > hi {
             return Err(self
                 .error(
                     "time.guess",
-                    format!("{guess} s is outside the dilation bounds [{lo}, {hi}] s"),
+                    format!(
+                        "{} s is outside the dilation bounds [{}, {}] s",
+                        Num(guess),
+                        Num(lo),
+                        Num(hi)
+                    ),
                 )
                 .with_hint("the guessed duration must be one the dilation bounds allow"));
         }
@@ -85,7 +95,7 @@ impl Resolver<'_> {
             return Err(self
                 .error(
                     "output.sample_period",
-                    format!("must be > 0 (got {period})"),
+                    format!("must be > 0 (got {})", Num(period)),
                 )
                 .with_hint("the period of the dense output trajectory, in seconds, e.g. 0.01"));
         }

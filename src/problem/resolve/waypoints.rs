@@ -22,6 +22,7 @@ impl Resolver<'_> {
         }
         let segments = n_wp - 1;
         let nodes_per_segment = self.grid(segments)?;
+        let n_nodes = self.check_grid(nodes_per_segment, segments)?;
         let mut waypoints = Vec::with_capacity(n_wp);
         for (i, w) in entries.iter().enumerate() {
             let key = format!("waypoints[{i}]");
@@ -29,7 +30,7 @@ impl Resolver<'_> {
                 return Err(self
                     .error(
                         &format!("{key}.tolerance"),
-                        format!("must be > 0 (got {})", w.tolerance),
+                        format!("must be > 0 (got {})", crate::diagnostic::Num(w.tolerance)),
                     )
                     .with_hint("the allowed distance from the position, in metres, e.g. 0.01"));
             }
@@ -43,7 +44,7 @@ impl Resolver<'_> {
                 orientation,
             });
         }
-        Ok((nodes_per_segment * segments + 1, waypoints))
+        Ok((n_nodes, waypoints))
     }
 
     /// Nodes per segment from `[grid]`, for `segments` segments between the waypoints.
@@ -55,23 +56,24 @@ impl Resolver<'_> {
                 .error("grid.nodes_per_segment", "must be ≥ 1 (got 0)")
                 .with_hint("waypoint i sits at node i·nodes_per_segment")),
             (Some(k), None) => Ok(k),
-            (Some(k), Some(n)) if n == k * segments + 1 => Ok(k),
+            (Some(k), _) if k > super::sizes::MAX_NODES_PER_SEGMENT => Ok(k),
+            (Some(k), Some(n)) if Some(n) == k.checked_mul(segments).map(|m| m + 1) => Ok(k),
             (Some(k), Some(n)) => Err(self
                 .error(
                     "grid.nodes",
                     format!(
                         "waypoint count vs nodes mismatch: nodes = {n}, but nodes_per_segment = {k} with {n_wp} waypoints gives {k}·{segments} + 1 = {}",
-                        k * segments + 1
+                        k.saturating_mul(segments).saturating_add(1)
                     ),
                 )
                 .with_hint(format!(
                     "give only one of the two keys, or set nodes = {}",
-                    k * segments + 1
+                    k.saturating_mul(segments).saturating_add(1)
                 ))),
             (None, Some(n)) if n >= 2 && (n - 1) % segments == 0 => Ok((n - 1) / segments),
             (None, Some(n)) => {
                 let below = (n.saturating_sub(1) / segments).max(1);
-                let above = below + 1;
+                let above = below.saturating_add(1);
                 Err(self
                     .error(
                         "grid.nodes",
@@ -81,8 +83,8 @@ impl Resolver<'_> {
                     )
                     .with_hint(format!(
                         "use nodes = {} or {}, or give nodes_per_segment instead (nodes = nodes_per_segment·{segments} + 1)",
-                        below * segments + 1,
-                        above * segments + 1
+                        below.saturating_mul(segments).saturating_add(1),
+                        above.saturating_mul(segments).saturating_add(1)
                     )))
             }
             (None, None) => Err(self
@@ -114,7 +116,10 @@ impl Resolver<'_> {
             if !(w.max_angle_deg > 0.0 && w.max_angle_deg <= 180.0) {
                 return Err(self.error(
                     &format!("{key}.max_angle_deg"),
-                    format!("must be in (0, 180] degrees (got {})", w.max_angle_deg),
+                    format!(
+                        "must be in (0, 180] degrees (got {})",
+                        crate::diagnostic::Num(w.max_angle_deg)
+                    ),
                 ));
             }
             let target = match w.target_wxyz {
