@@ -8,6 +8,7 @@ mod error;
 mod fk;
 mod json;
 mod print;
+pub mod signals;
 mod solve;
 mod sweep;
 

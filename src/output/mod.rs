@@ -26,7 +26,7 @@ pub mod trajectory_json;
 use std::io;
 use std::path::Path;
 
-pub use atomic::write_outputs;
+pub use atomic::{remove_pending, write_outputs};
 pub use summary::{Timings, summary_json};
 
 use crate::kinematics::LinkMesh;
@@ -46,6 +46,22 @@ pub const TRAJECTORY_HTML: &str = "trajectory.html";
 pub const CONVERGENCE_SVG: &str = "plots/convergence.svg";
 pub const JOINTS_SVG: &str = "plots/joints.svg";
 pub const EE_PATH_SVG: &str = "plots/ee_path.svg";
+
+/// Every file a run may write: a results folder holding only these (or nothing) is replaced by
+/// the next run into it; any other file in it makes the run refuse the folder.
+pub const ALL_OUTPUTS: &[&str] = &[
+    TRAJECTORY_CSV,
+    NODES_CSV,
+    ITERATIONS_CSV,
+    SUMMARY_JSON,
+    TRAJECTORY_MCAP,
+    TRAJECTORY_ROS2_MCAP,
+    TRAJECTORY_JSON,
+    TRAJECTORY_HTML,
+    CONVERGENCE_SVG,
+    JOINTS_SVG,
+    EE_PATH_SVG,
+];
 
 /// Everything the output files are made of.
 #[derive(Clone, Copy, Debug)]
@@ -211,13 +227,14 @@ pub fn render(report: &Report, extras: Extras) -> io::Result<Vec<(&'static str, 
     .collect()
 }
 
-/// Writes the files of [`render`] into `dir` (created if needed), atomically: all or none.
+/// Writes the files of [`render`] as the folder `dir` (created if needed), atomically: the
+/// folder is one complete run, this one or the earlier one (see `atomic.rs`).
 /// Files are rendered and written on the available processors, a file's flush to disk
 /// overlapping the rendering of others.
 pub fn write_run(dir: &Path, report: &Report, extras: Extras) -> io::Result<()> {
     let files = renderers(report, extras);
     let names: Vec<&str> = files.iter().map(|(name, _)| *name).collect();
-    atomic::write_rendered(dir, &names, |i| files[i].1())
+    atomic::write_rendered(dir, &names, ALL_OUTPUTS, |i| files[i].1())
 }
 
 #[cfg(test)]
