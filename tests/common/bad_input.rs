@@ -68,6 +68,13 @@ impl BadInput {
         self
     }
 
+    /// Writes the bytes `bytes` (not necessarily UTF-8) to `rel` in the case's directory.
+    #[allow(dead_code)] // used by some of the test binaries that include `common`
+    pub fn file_bytes(self, rel: &str, bytes: &[u8]) -> Self {
+        std::fs::write(self.dir.path().join(rel), bytes).expect("the file is written");
+        self
+    }
+
     /// Adds `--set KEY=VALUE`.
     pub fn set(mut self, key_value: &str) -> Self {
         self.args
