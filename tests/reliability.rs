@@ -138,7 +138,8 @@ fn check_prints_names_longer_than_a_format_width() {
 }
 
 /// Nested bodies: no stack overflow at 10,000 levels, and the time grows linearly (the old
-/// reader took 11.5 s at 2,000). A chain of 10,000 one-joint bodies is read in well under the
+/// reader took 11.5 s at 2,000). A chain of 10,000 one-joint bodies without geoms (so without the
+/// quadratic capsule-pair table of `check`) is read in well under the
 /// 20 s bound.
 #[test]
 fn deep_body_trees_are_read_without_recursion() {
@@ -146,7 +147,7 @@ fn deep_body_trees_are_read_without_recursion() {
     let mut xml = String::from("<mujoco model=\"deep\"><worldbody>");
     for i in 0..depth {
         xml.push_str(&format!(
-            "<body name=\"b{i}\" pos=\"0 0 0.01\"><joint name=\"j{i}\" axis=\"0 0 1\" range=\"-1 1\"/><geom type=\"sphere\" size=\"0.01\"/>"
+            "<body name=\"b{i}\" pos=\"0 0 0.01\"><joint name=\"j{i}\" axis=\"0 0 1\" range=\"-1 1\"/>"
         ));
     }
     xml.push_str(&"</body>".repeat(depth));
