@@ -19,19 +19,21 @@ const LAYERS: &[(&str, u32)] = &[
     ("diagnostic", 0),
     ("parallel", 0),
     ("testing", 0),
-    ("model", 1),
-    ("geometry", 2),
-    ("kinematics", 3),
-    ("dynamics", 4),
-    ("problem", 5),
+    // Reading the files a user names, with size caps.
+    ("input", 1),
+    ("model", 2),
+    ("geometry", 3),
+    ("kinematics", 4),
+    ("dynamics", 5),
+    ("problem", 6),
     // A joint-space planner: seeds for the solver, certificates for the task generator.
-    ("planning", 6),
-    ("scp", 7),
-    ("verify", 7),
-    ("output", 8),
+    ("planning", 7),
+    ("scp", 8),
+    ("verify", 8),
+    ("output", 9),
     // Random benchmark tasks: problems written as files, certified by the planner and verifier.
-    ("tasks", 9),
-    ("cli", 10),
+    ("tasks", 10),
+    ("cli", 11),
 ];
 
 fn layer(module: &str) -> Option<u32> {

@@ -1,7 +1,9 @@
 //! Issue 13, item 2: plots on huge finite values. Each reproducer once made `trajopt solve` panic
 //! inside plotters (exit 101, `.tmp-` files left) or spin for minutes while drawing; now every
 //! plot is drawn in bounded time, what cannot be drawn is clipped or left out, and the SVG says
-//! so in a note. A watchdog (not a timing assertion) fails a run that does not end.
+//! so in a note. A watchdog (not a timing assertion) fails a run that does not end. Since the
+//! input bound of ±1e9 on every number (docs/problem-format.md, "Size limits") the 1e308 cases
+//! are refused at input (tests/reliability.rs); the largest accepted value, 1e9, is drawn here.
 // Test code: its helpers may unwrap and print too (clippy.toml allows it in #[test] only).
 #![allow(
     clippy::unwrap_used,
@@ -70,30 +72,30 @@ fn problem(name: &str) -> PathBuf {
 }
 
 #[test]
-fn a_waypoint_tolerance_of_1e308_is_left_out_of_the_path_plot_with_a_note() {
+fn a_waypoint_tolerance_of_1e9_is_left_out_of_the_path_plot_with_a_note() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("run");
     let code = solve(
         &problem("fr3v2_pick_place.toml"),
         &out,
-        "waypoints.0.tolerance=1e308",
+        "waypoints.0.tolerance=1e9",
     );
     assert!(code == 0 || code == 1, "exit {code}");
     let [_, _, ee] = plots(&out);
     assert!(
-        ee.contains("tolerance circle (r = 1.000e308 m) lies outside the view, not drawn"),
+        ee.contains("tolerance circle (r = 1.000e9 m) lies outside the view, not drawn"),
         "{ee}"
     );
 }
 
 #[test]
-fn an_obstacle_at_1e308_is_left_out_of_the_path_plot_with_a_note() {
+fn an_obstacle_at_1e9_is_left_out_of_the_path_plot_with_a_note() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("run");
     let code = solve(
         &problem("fr3v2_pick_place.toml"),
         &out,
-        "obstacles.0.center=[1e308, 0, 0]",
+        "obstacles.0.center=[1e9, 0, 0]",
     );
     assert!(code == 0 || code == 1, "exit {code}");
     let [_, _, ee] = plots(&out);
@@ -104,28 +106,24 @@ fn an_obstacle_at_1e308_is_left_out_of_the_path_plot_with_a_note() {
 }
 
 #[test]
-fn a_velocity_limit_of_1e308_keeps_the_velocity_panels_scaled_to_the_data() {
+fn a_velocity_limit_of_1e9_keeps_the_velocity_panels_scaled_to_the_data() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("run");
-    let code = solve(
-        &problem("fr3v2_pick_place.toml"),
-        &out,
-        "limits.qd_max=1e308",
-    );
+    let code = solve(&problem("fr3v2_pick_place.toml"), &out, "limits.qd_max=1e9");
     assert!(code == 0 || code == 1, "exit {code}");
     let [_, joints, _] = plots(&out);
-    // Scaled to the data: the limit is a ratio in the panel, not a line at 1e308.
-    assert!(joints.contains("% of the limit 1.000e308"), "{joints}");
+    // Scaled to the data: the limit is a ratio in the panel, not a line at 1e9.
+    assert!(joints.contains("% of the limit 1.000e9"), "{joints}");
 }
 
 #[test]
-fn a_box_of_half_extent_1_7e308_is_clipped_to_the_view_and_1_8e308_is_refused() {
+fn a_box_of_half_extent_1e9_is_clipped_to_the_view_and_1_8e308_is_refused() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("run");
     let code = solve(
         &problem("fr3v2_table_box.toml"),
         &out,
-        "obstacles.0.half_extents=[1.7e308, 0.06, 0.1]",
+        "obstacles.0.half_extents=[1e9, 0.06, 0.1]",
     );
     assert!(code == 0 || code == 1, "exit {code}");
     let [_, _, ee] = plots(&out);

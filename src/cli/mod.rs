@@ -11,6 +11,7 @@ mod init;
 mod json;
 mod man;
 mod print;
+pub mod signals;
 mod solve;
 mod sweep;
 

@@ -172,11 +172,9 @@ pub fn solve_one(
         ros2: extras.ros2 || parsed.file.output.as_ref().and_then(|o| o.ros2) == Some(true),
         ..extras
     };
-    // The file was just read whole; its fingerprint (before any --set) goes into the MCAP
-    // metadata, the settings after the overrides.
-    let problem_hash = std::fs::read(problem_file)
-        .map(|bytes| output::fnv1a64(&bytes))
-        .map_err(|e| CliError::io(format!("cannot read {}", problem_file.display()), e))?;
+    // The fingerprint of the file as read (before any --set) goes into the MCAP metadata, the
+    // settings after the overrides.
+    let problem_hash = output::fnv1a64(parsed.text().as_bytes());
     let model = problem::load_model(&parsed)?;
     let (problem, settings) = problem::resolve(&parsed, &model)?;
     let ms_parse = ms(clock);

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::diagnostics::{diagnostic_at, first_non_finite, key_of, toml_error};
+use super::diagnostics::{diagnostic_at, first_non_finite, first_too_large, key_of, toml_error};
 use super::error::ProblemError;
 use super::file::ProblemFile;
 use super::key_path::KeyPath;
@@ -24,6 +24,11 @@ pub struct ParsedProblem {
 }
 
 impl ParsedProblem {
+    /// The problem file's text as read (before any `--set`).
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
     /// The robot model file: `robot.model`, relative to the problem file's directory.
     pub fn model_path(&self) -> PathBuf {
         let model = Path::new(&self.file.robot.model);
@@ -73,15 +78,23 @@ impl ParsedProblem {
     }
 }
 
+/// The largest problem file read (bytes): a problem of a thousand waypoints and obstacles is
+/// about 100 kB, so a file this large is not a problem file.
+pub const MAX_PROBLEM_FILE_BYTES: u64 = 4 << 20;
+
+/// The largest magnitude of any number in a problem file. No quantity of an arm task (metres,
+/// seconds, radians per second, newton-metres, solver weights) comes near it; squares and
+/// products of such numbers stay far from overflow.
+pub const MAX_NUMBER: f64 = 1e9;
+
 /// Reads and parses the problem file at `path`.
 pub fn read(path: &Path) -> Result<ParsedProblem, ProblemError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        let hint = match e.kind() {
-            std::io::ErrorKind::NotFound => "check the path of the problem file",
-            _ => "check that the path names a readable TOML file",
-        };
-        let message = format!("cannot read the problem file: {e}");
-        ProblemError::Read(Diagnostic::new(path, message).with_hint(hint))
+    let text = crate::input::read_text(path, MAX_PROBLEM_FILE_BYTES).map_err(|e| {
+        let mut d = e.diagnostic(path, "problem file");
+        if e.is_not_found() {
+            d.hint = Some("check the path of the problem file".into());
+        }
+        ProblemError::Read(d)
     })?;
     parse(path, &text)
 }
@@ -149,6 +162,13 @@ pub fn parse(path: &Path, text: &str) -> Result<ParsedProblem, ProblemError> {
         let message = format!("`{literal}` is not allowed: every number must be finite");
         return Err(ProblemError::Format(parsed.diagnostic(&key, message).with_hint(
             "TOML accepts nan and inf, but no limit, position or setting may be one; write a finite number",
+        )));
+    }
+    if let Some((key, literal)) = first_too_large(text, MAX_NUMBER) {
+        let message =
+            format!("`{literal}` is too large: every number must lie within ±{MAX_NUMBER:e}");
+        return Err(ProblemError::Format(parsed.diagnostic(&key, message).with_hint(
+            "no length (m), duration (s), rate or weight of an arm task comes near it, and larger values overflow to infinity in the solver's arithmetic; check the units",
         )));
     }
     Ok(parsed)

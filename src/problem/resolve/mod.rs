@@ -11,6 +11,7 @@ mod dynamics;
 mod geometry;
 mod limits;
 mod robot;
+pub mod sizes;
 mod time;
 mod waypoints;
 
@@ -30,6 +31,7 @@ pub fn resolve(
 ) -> Result<(Problem, ScpSettings), ProblemError> {
     let name = problem_name(parsed)?;
     let r = Resolver::new(parsed, model)?;
+    r.check_counts()?;
     let limits = r.limits()?;
     let (n_nodes, waypoints) = r.waypoints()?;
     let orientation_windows = r.orientation_windows(&waypoints)?;
@@ -43,7 +45,9 @@ pub fn resolve(
     let (self_collision, self_collision_skipped) = r.self_collision(&capsules, &touching_at)?;
     let time = r.time(n_nodes)?;
     let output_period = r.output_period()?;
+    r.check_samples(time.max_duration, output_period)?;
     let scp = r.scp_settings()?;
+    r.check_scp(&scp, n_nodes)?;
     let workspace = r.workspace()?;
     let problem = Problem {
         name,
