@@ -163,6 +163,9 @@ def main():
     for i in range(a.args):
         cmd = random_args(rng, ref, str(out))
         judge("args", i, cmd, run(cmd, work), work, out, counts, failures)
+        if cmd[0] == "sweep":
+            # A sweep leaves run-NNN folders, which a later solve rightly refuses to replace.
+            shutil.rmtree(out, ignore_errors=True)
     counts["failures"] = len(failures)
     print(json.dumps(counts, indent=1, sort_keys=True))
     for f in failures[:40]:
