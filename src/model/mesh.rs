@@ -63,18 +63,7 @@ pub fn read_vertices(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
     if vertices.is_empty() {
         return Err("the mesh has no vertices".into());
     }
-    if let Some(v) = vertices.iter().find(|v| {
-        !v.iter()
-            .all(|x| x.is_finite() && x.abs() <= super::MAX_NUMBER)
-    }) {
-        return Err(format!(
-            "a vertex ({}, {}, {}) that is not finite or beyond ±{:e}",
-            v.x,
-            v.y,
-            v.z,
-            super::MAX_NUMBER
-        ));
-    }
+    representable(&vertices)?;
     Ok(vertices)
 }
 
@@ -166,18 +155,7 @@ pub fn read_triangles(path: &Path) -> Result<Triangles, String> {
             .collect(),
         faces: mesh.faces,
     };
-    if let Some(v) = mesh.vertices.iter().find(|v| {
-        !v.iter()
-            .all(|x| x.is_finite() && x.abs() <= super::MAX_NUMBER)
-    }) {
-        return Err(format!(
-            "a vertex ({}, {}, {}) that is not finite or beyond ±{:e}",
-            v.x,
-            v.y,
-            v.z,
-            super::MAX_NUMBER
-        ));
-    }
+    representable(&mesh.vertices)?;
     if mesh.faces.is_empty() {
         return Err("the mesh has no faces".into());
     }
@@ -236,6 +214,23 @@ fn three_numbers<'a>(
             .map_err(|_| format!("line {line}: '{word}' is not a number"))?;
     }
     Ok(v)
+}
+
+/// Every vertex finite and within the input bound of ±[`super::MAX_NUMBER`].
+fn representable(vertices: &[Vector3<f64>]) -> Result<(), String> {
+    match vertices.iter().find(|v| {
+        !v.iter()
+            .all(|x| x.is_finite() && x.abs() <= super::MAX_NUMBER)
+    }) {
+        Some(v) => Err(format!(
+            "a vertex ({}, {}, {}) that is not finite or beyond ±{:e}",
+            v.x,
+            v.y,
+            v.z,
+            super::MAX_NUMBER
+        )),
+        None => Ok(()),
+    }
 }
 
 #[cfg(test)]
