@@ -10,6 +10,7 @@ use toml::de::{DeTable, DeValue};
 use super::error::ProblemError;
 use super::key_path::{KeyPath, Segment};
 use super::settings::FORMER_NAMES;
+use super::toml_hints;
 use crate::diagnostic::Diagnostic;
 
 /// What is wrong at `key` of the file at `path` whose text is `text`, positioned at the key's
@@ -170,7 +171,7 @@ pub fn toml_error(
 ) -> ProblemError {
     let raw = e.message().trim().to_string();
     let mut key = key.map(|k| k.to_string()).filter(|k| !k.is_empty());
-    let mut hint = None;
+    let hint;
     let mut unknown_key = false;
     let message = if let Some(rest) = raw.strip_prefix("unknown field `") {
         // serde: "unknown field `x`, expected one of `a`, `b`" / "expected `a`" / "there are no fields"
@@ -216,15 +217,19 @@ pub fn toml_error(
             "add `{field} = …` here (docs/problem-format.md lists every key)"
         ));
         "missing required key".to_string()
-    } else if key.is_none() {
+    } else if let Some(k) = key.as_deref() {
+        // serde names Rust types; say what the file should contain.
+        let (message, fix) = toml_hints::type_error(&raw, k);
+        hint = Some(fix);
+        message
+    } else {
         // A syntax error: toml's message may span lines; keep it compact.
         let one_line = raw.lines().map(str::trim).collect::<Vec<_>>().join("; ");
-        format!("invalid TOML: {one_line}")
-    } else {
-        // serde names Rust types; say what the file should contain.
-        raw.replace("expected f64", "expected a number")
-            .replace("expected usize", "expected a whole number ≥ 0")
-            .replace("expected u32", "expected a whole number ≥ 0")
+        let syntax = toml_hints::syntax(&one_line, text, e.span());
+        hint = Some(syntax.hint);
+        syntax
+            .message
+            .unwrap_or_else(|| format!("invalid TOML: {one_line}"))
     };
     let mut d = Diagnostic::new(path, message);
     d.context = key.as_deref().map(Box::from);
@@ -327,13 +332,18 @@ mod tests {
         );
         let e = error_of::<File>("[grid]\nnodes = 1.5\n");
         assert_eq!(e.context.as_deref(), Some("grid.nodes"));
-        assert!(e.message.ends_with("expected a whole number ≥ 0"), "{e}");
+        assert_eq!(
+            e.message,
+            "expected a whole number from 0 to 10000, got floating point `1.5`"
+        );
+        assert!(e.hint.is_some(), "{e}");
         let e = error_of::<File>("[grid\n");
         assert!(
             e.context.is_none() && e.message.starts_with("invalid TOML"),
             "{e}"
         );
         assert_eq!(e.position.map(|p| p.0), Some(1));
+        assert!(e.hint.is_some(), "{e}");
     }
 
     #[test]

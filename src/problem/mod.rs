@@ -17,6 +17,7 @@ mod read;
 mod resolve;
 mod settings;
 pub mod template;
+mod toml_hints;
 mod trajectory;
 
 use std::path::Path;

@@ -99,6 +99,9 @@ pub fn read(path: &Path) -> Result<ParsedProblem, ProblemError> {
     parse(path, &text)
 }
 
+/// The fix for a `--set` that cannot be applied.
+const SET_HINT: &str = "--set takes KEY=VALUE: KEY a key path of the problem file (e.g. obstacles.0.radius), VALUE a TOML value (0.05, \"name\", [1, 2, 3]); see docs/problem-format.md";
+
 /// Reads the problem file at `path` with `--set KEY=VALUE` overrides applied to its values.
 pub fn read_with_overrides(
     path: &Path,
@@ -114,17 +117,21 @@ pub fn read_with_overrides(
         .map_err(|e: toml::de::Error| toml_error(path, &original.text, &e, None))?;
     let mut parsed_overrides = Vec::with_capacity(overrides.len());
     for text in overrides {
-        let o =
-            Override::parse(text).map_err(|m| ProblemError::Override(Diagnostic::new(path, m)))?;
+        let o = Override::parse(text)
+            .map_err(|m| ProblemError::Override(Diagnostic::new(path, m).with_hint(SET_HINT)))?;
         o.apply(&mut table).map_err(|m| {
-            ProblemError::Override(Diagnostic::new(path, m).in_context(&o.key).with_hint(
-                "--set takes a key path of the problem file; see docs/problem-format.md",
-            ))
+            ProblemError::Override(
+                Diagnostic::new(path, m)
+                    .in_context(&o.key)
+                    .with_hint(SET_HINT),
+            )
         })?;
         parsed_overrides.push(o);
     }
     let text = toml::to_string(&table).map_err(|e| {
-        ProblemError::Override(Diagnostic::new(path, format!("cannot apply --set: {e}")))
+        ProblemError::Override(
+            Diagnostic::new(path, format!("cannot apply --set: {e}")).with_hint(SET_HINT),
+        )
     })?;
     let mut parsed = parse(path, &text).map_err(|mut e| {
         // Positions in the rewritten text mean nothing to the user: name the key and the override.

@@ -83,7 +83,11 @@ impl Resolver<'_> {
         })?;
         if let Some(g) = section.and_then(|d| d.gravity) {
             if let Some(i) = g.iter().position(|v| !v.is_finite()) {
-                return Err(self.error(&format!("dynamics.gravity[{i}]"), "must be finite"));
+                return Err(self
+                    .error(&format!("dynamics.gravity[{i}]"), "must be finite")
+                    .with_hint(
+                        "the gravity vector in the base frame, in m/s², e.g. [0, 0, -9.81]",
+                    ));
             }
             model = model.with_gravity(Vector3::from(g));
         }
@@ -98,7 +102,11 @@ impl Resolver<'_> {
             }
             let com = payload.com.unwrap_or([0.0; 3]);
             if let Some(i) = com.iter().position(|v| !v.is_finite()) {
-                return Err(self.error(&format!("dynamics.payload.com[{i}]"), "must be finite"));
+                return Err(self
+                    .error(&format!("dynamics.payload.com[{i}]"), "must be finite")
+                    .with_hint(
+                        "the payload's centre of mass in the end-effector frame, in metres",
+                    ));
             }
             model = model.with_payload(payload.mass, Vector3::from(com));
         }

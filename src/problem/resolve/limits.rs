@@ -12,7 +12,6 @@ enum Side {
     Lower,
     Upper,
 }
-
 impl Resolver<'_> {
     /// The joint limits, each checked against the model.
     pub(super) fn limits(&self) -> Result<JointLimits, ProblemError> {
@@ -164,20 +163,36 @@ impl Resolver<'_> {
     /// One positive number for every joint, or one positive number per joint.
     fn per_joint_positive(&self, key: &str, value: &PerJoint) -> Result<Vec<f64>, ProblemError> {
         match value {
-            PerJoint::All(v) if not_positive(*v) => {
-                Err(self.error(key, format!("must be > 0 (got {v})")))
-            }
+            PerJoint::All(v) if not_positive(*v) => Err(self
+                .error(
+                    key,
+                    format!("must be > 0 (got {})", crate::diagnostic::Num(*v)),
+                )
+                .with_hint(positive_hint(key))),
             PerJoint::All(v) => Ok(vec![*v; self.nq()]),
             PerJoint::Each(values) => {
                 self.per_joint(key, values)?;
                 match values.iter().position(|v| not_positive(*v)) {
-                    Some(i) => Err(self.error(
-                        &format!("{key}[{i}]"),
-                        format!("must be > 0 (got {})", crate::diagnostic::Num(values[i])),
-                    )),
+                    Some(i) => Err(self
+                        .error(
+                            &format!("{key}[{i}]"),
+                            format!("must be > 0 (got {})", crate::diagnostic::Num(values[i])),
+                        )
+                        .with_hint(positive_hint(key))),
                     None => Ok(values.clone()),
                 }
             }
         }
     }
+}
+
+/// The fix for a per-joint value at `key` that is not positive: what it means, in its units.
+fn positive_hint(key: &str) -> String {
+    let what = match key.rsplit('.').next().unwrap_or(key) {
+        "qd_max" => "the speed limit of each joint, in rad/s (m/s for a sliding joint)",
+        "tau_max" => "the torque limit of each joint, in N·m (N for a sliding joint)",
+        "inertia" => "the inertia each joint drives, in kg·m² (kg for a sliding joint)",
+        _ => "a positive bound per joint",
+    };
+    format!("{what}: one positive number for every joint, or an array of one per joint")
 }

@@ -75,7 +75,9 @@ pub fn resolve(
 /// The problem's name: the file's `name`, or the file stem.
 fn problem_name(parsed: &ParsedProblem) -> Result<String, ProblemError> {
     match &parsed.file.name {
-        Some(n) if n.trim().is_empty() => Err(parsed.error("name", "must not be empty")),
+        Some(n) if n.trim().is_empty() => Err(parsed
+            .error("name", "must not be empty")
+            .with_hint("give the problem a name, or remove the key to use the file's name")),
         Some(n) => Ok(n.clone()),
         None => Ok(parsed
             .path

@@ -120,7 +120,8 @@ impl Resolver<'_> {
                         "must be in (0, 180] degrees (got {})",
                         crate::diagnostic::Num(w.max_angle_deg)
                     ),
-                ));
+                )
+                .with_hint("the largest angle from the target orientation in degrees, above 0 (0 leaves no freedom), e.g. 10; 180 allows any"));
             }
             let target = match w.target_wxyz {
                 Some(q) => self.unit_quaternion(&format!("{key}.target_wxyz"), q)?,
