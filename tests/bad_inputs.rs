@@ -330,3 +330,119 @@ cases! {
     init_into_a_missing_folder: BadInput::command(&["init", "robots/ur5e.xml", "-o", "no_such_folder/p.toml"]);
     init_force_without_a_file: BadInput::command(&["init", "robots/ur5e.xml", "--force"]);
 }
+
+/// One reproducer per kind of TOML syntax or type error the mutation campaign met (each a
+/// one-place edit of the reference problem): `(name, nth occurrence, from, to)`.
+const TOML_KINDS: &[(&str, usize, &str, &str)] = &[
+    (
+        "duplicate_key",
+        0,
+        "tolerance = 0.01\n",
+        "tolerance = 0.01\ntolerance = 0.02\n",
+    ),
+    ("duplicate_table", 0, "[grid]", "[robot]"),
+    ("key_with_no_value", 0, "qd_max = 2.5", "qd_max"),
+    ("invalid_unquoted_key", 0, "qd_max = 2.5", "qd%max = 2.5"),
+    ("empty_unquoted_key", 0, "qd_max = 2.5", "= 2.5"),
+    (
+        "unquoted_string",
+        0,
+        "tau_max = \"model\"",
+        "tau_max = model",
+    ),
+    (
+        "unclosed_array",
+        0,
+        "position = [0.45, 0.0, 0.55]",
+        "position = [0.45, 0.0, 0.55",
+    ),
+    ("unclosed_array_table", 0, "[[waypoints]]", "[[waypoints]"),
+    ("unclosed_table", 0, "[grid]", "[grid"),
+    (
+        "comment_control_character",
+        0,
+        "# the flange",
+        "# the \u{1}flange",
+    ),
+    (
+        "text_after_a_value",
+        0,
+        "ee = \"fr3v2_link8\"",
+        "ee = \"fr3v2_link8\" x",
+    ),
+    ("unclosed_string", 0, "name = \"home\"", "name = \"home"),
+    ("invalid_float", 0, "qd_max = 2.5", "qd_max = 2.5.1"),
+    ("invalid_fraction", 0, "qd_max = 2.5", "qd_max = 2."),
+    ("invalid_exponent", 0, "qd_max = 2.5", "qd_max = 2.5e"),
+    ("leading_zero", 0, "qd_max = 2.5", "qd_max = 02"),
+    ("uppercase_radix", 0, "qd_max = 2.5", "qd_max = 0B1"),
+    ("lone_carriage_return", 0, "# the flange", "# the\rflange"),
+    (
+        "missing_comma_in_array",
+        0,
+        "[0.45, 0.0, 0.55]",
+        "[0.45 0.0, 0.55]",
+    ),
+    (
+        "equals_in_array",
+        0,
+        "[0.45, 0.0, 0.55]",
+        "[0.45, 0.0 = 0.55]",
+    ),
+    ("invalid_boolean", 0, "qd_max = 2.5", "qd_max = tru"),
+    ("bad_escape", 0, "name = \"home\"", "name = \"ho\\qme\""),
+    (
+        "float_for_a_count",
+        0,
+        "nodes_per_segment = 2",
+        "nodes_per_segment = 1e10",
+    ),
+    (
+        "negative_count",
+        0,
+        "nodes_per_segment = 2",
+        "nodes_per_segment = -1",
+    ),
+    (
+        "number_for_an_array",
+        0,
+        "position = [0.45, 0.0, 0.55]",
+        "position = 1",
+    ),
+    ("number_for_a_string", 0, "ee = \"fr3v2_link8\"", "ee = 8"),
+];
+
+#[test]
+fn toml_error_kinds() {
+    for (name, nth, from, to) in TOML_KINDS {
+        problem(*nth, from, to).check(&format!("toml_{name}"));
+    }
+}
+
+/// Every kind: refused, with `file:line:col` and a `hint:` line.
+#[test]
+fn every_toml_error_kind_has_a_place_and_a_hint() {
+    for (name, nth, from, to) in TOML_KINDS {
+        let out = problem(*nth, from, to).run();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        let first = err.lines().next().unwrap_or_default();
+        let place = first
+            .strip_prefix(&format!("error: {CASE_FILE}:"))
+            .and_then(|rest| {
+                rest.split(':')
+                    .take(2)
+                    .map(str::parse::<u32>)
+                    .collect::<Result<Vec<_>, _>>()
+                    .ok()
+            });
+        assert!(
+            place.is_some_and(|p| p.len() == 2),
+            "{name}: no line:col\n{err}"
+        );
+        assert!(
+            err.lines().any(|l| l.starts_with("  hint: ")),
+            "{name}: no hint\n{err}"
+        );
+    }
+}

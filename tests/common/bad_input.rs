@@ -88,19 +88,29 @@ impl BadInput {
         self
     }
 
-    /// Runs the case, asserts it was refused, and compares it with `tests/snapshots/<name>.txt`.
-    pub fn check(self, name: &str) {
-        let cwd = if self.in_repo {
+    /// Runs the case: its exit status and output.
+    #[allow(dead_code)] // not every test binary that shares this module runs cases by hand
+    pub fn run(&self) -> Output {
+        Command::cargo_bin("trajopt")
+            .expect("the trajopt binary is built")
+            .current_dir(self.cwd())
+            .args(&self.args)
+            .output()
+            .expect("trajopt runs")
+    }
+
+    fn cwd(&self) -> PathBuf {
+        if self.in_repo {
             repo("")
         } else {
             self.dir.path().to_path_buf()
-        };
-        let output = Command::cargo_bin("trajopt")
-            .expect("the trajopt binary is built")
-            .current_dir(&cwd)
-            .args(&self.args)
-            .output()
-            .expect("trajopt runs");
+        }
+    }
+
+    /// Runs the case, asserts it was refused, and compares it with `tests/snapshots/<name>.txt`.
+    pub fn check(self, name: &str) {
+        let cwd = self.cwd();
+        let output = self.run();
         let shown = self.snapshot(&cwd, &output);
         assert_eq!(
             output.status.code(),
