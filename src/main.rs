@@ -6,12 +6,9 @@ mod cli;
 use std::io::ErrorKind;
 use std::process::ExitCode;
 
-use clap::Parser;
-
 fn main() -> ExitCode {
     cli::signals::install();
-    let args = cli::Cli::parse();
-    match cli::run(args) {
+    match cli::parse().and_then(cli::run) {
         Ok(outcome) => ExitCode::from(outcome.exit_code()),
         // The reader of stdout has gone (`trajopt … | head`): it has what it wanted.
         Err(cli::CliError::Stdout(e)) if e.kind() == ErrorKind::BrokenPipe => ExitCode::SUCCESS,

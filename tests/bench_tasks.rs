@@ -134,7 +134,11 @@ fn the_same_seed_writes_the_same_files_and_a_task_file_solves_on_its_own() {
 fn bad_task_counts_and_stray_task_options_are_rejected() {
     let o = run(&["bench", "--tasks", "0", SMALL]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--tasks 0"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--tasks takes a whole number ≥ 1, got '0'"),
+        "{}",
+        stderr(&o)
+    );
     let o = run(&["bench", "--seed", "3", SMALL]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--tasks"), "{}", stderr(&o));

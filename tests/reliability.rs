@@ -95,6 +95,48 @@ cases! {
     urdf_number_1e308: BadInput::command(&["check", "r.urdf"]).file("r.urdf", "<robot name=\"r\">\n  <link name=\"a\"/>\n  <link name=\"b\"/>\n  <joint name=\"j\" type=\"revolute\">\n    <parent link=\"a\"/><child link=\"b\"/>\n    <origin xyz=\"1e308 0 0\"/>\n    <axis xyz=\"0 0 1\"/>\n    <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>\n  </joint>\n</robot>\n");
 }
 
+// ---- command-line arguments: every clap error as `error:` naming the argument, then `hint:` ----
+cases! {
+    args_negative_runs: bench(&["--runs", "-1"]);
+    args_runs_not_a_number: bench(&["--runs", "abc"]);
+    args_runs_in_exponent_form: bench(&["--runs", "1e9"]);
+    args_runs_without_a_value: bench(&["--runs"]);
+    args_nodes_per_segment_above_u64: bench(&["--nodes-per-segment", "18446744073709551616"]);
+    args_nodes_per_segment_negative_in_a_list: bench(&["--nodes-per-segment", "2,-4"]);
+    args_negative_jobs: BadInput::in_repo(&["solve", REFERENCE, "-o", "out/never-written", "-j", "-1"]);
+    args_unknown_flag_with_a_suggestion: bench(&["--rnus", "3"]);
+    args_unknown_command_with_a_suggestion: BadInput::command(&["slove", "p.toml"]);
+    args_problem_file_without_a_command: BadInput::command(&["p.toml"]);
+    args_no_command: BadInput::command(&[]);
+    args_missing_positional: BadInput::command(&["solve"]);
+    args_missing_one_of_a_group: BadInput::command(&["fk", "robots/fr3v2.xml"]);
+    args_value_not_among_the_possible_values: BadInput::command(&["completions", "tcsh"]);
+    args_value_refused_by_its_parser: BadInput::in_repo(&["solve", REFERENCE, "-o", "out/never-written", "--meshes", "all"]);
+    args_option_that_needs_another: bench(&["--seed", "3"]);
+    args_option_given_twice: BadInput::command(&["fk", "robots/fr3v2.xml", "--q", "0", "--q", "1"]);
+}
+
+/// `--help` and `--version` are not errors: stdout, exit code 0, nothing on stderr.
+#[test]
+fn help_and_version_go_to_stdout_with_exit_code_0() {
+    for args in [
+        &["--help"][..],
+        &["--version"],
+        &["bench", "--help"],
+        &["help", "solve"],
+        &["-V"],
+    ] {
+        let out = common::run(args);
+        assert_eq!(out.status.code(), Some(0), "{args:?}");
+        assert!(!common::stdout(&out).is_empty(), "{args:?}");
+        assert!(
+            common::stderr(&out).is_empty(),
+            "{args:?}: {}",
+            common::stderr(&out)
+        );
+    }
+}
+
 /// A small problem with an impossible size is refused at once: the bound is checked before any
 /// node is allocated (measured: a few milliseconds; 5 s only guards against a hang).
 #[test]

@@ -16,6 +16,7 @@ use serde::Serialize;
 use trajopt::problem::{self, Problem, ScpSettings};
 use trajopt::scp::{self, IterationRecord};
 
+use super::arguments::count;
 use super::print::print_line;
 use super::{CliError, Outcome};
 
@@ -24,10 +25,11 @@ pub struct Args {
     /// Problem file (TOML).
     problem: PathBuf,
     /// Whole-process runs of `trajopt solve` to time.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, allow_negative_numbers = true, value_parser = count::<1>)]
     runs: usize,
     /// Grid densities (nodes per segment between waypoints) for the per-iteration breakdown.
-    #[arg(long, value_delimiter = ',', default_value = "2,4,8,16")]
+    #[arg(long, value_delimiter = ',', default_value = "2,4,8,16", allow_hyphen_values = true,
+          value_parser = count::<1>)]
     nodes_per_segment: Vec<usize>,
     /// Random tasks from PROBLEM instead (--tasks N): bench_tasks.rs.
     #[command(flatten)]

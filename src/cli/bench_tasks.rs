@@ -15,6 +15,7 @@ use serde_json::{Value, json};
 use trajopt::parallel;
 use trajopt::tasks::{self, Base, Task};
 
+use super::arguments::{count, whole};
 use super::print::{note, print, print_line};
 use super::{CliError, Outcome};
 
@@ -35,14 +36,16 @@ macro_rules! say {
 #[derive(clap::Args, Debug)]
 pub struct TaskArgs {
     /// Generate N random tasks from PROBLEM (the base) and solve each (see bench/README.md).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = count::<1>)]
     pub tasks: Option<usize>,
     /// Seed of the task generator (with --tasks).
-    #[arg(long, default_value_t = 1, requires = "tasks")]
+    #[arg(long, default_value_t = 1, requires = "tasks", allow_negative_numbers = true,
+          value_parser = whole::<0>)]
     pub seed: u64,
     /// Tasks generated and solved at once (with --tasks). Wall times are per process; more
     /// jobs than free cores inflate them.
-    #[arg(short, long, default_value_t = 1, requires = "tasks")]
+    #[arg(short, long, default_value_t = 1, requires = "tasks", allow_negative_numbers = true,
+          value_parser = count::<0>)]
     pub jobs: usize,
     /// Print JSON Lines: one line of the timings; with --tasks, one line per task, then a
     /// summary line.

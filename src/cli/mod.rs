@@ -1,5 +1,6 @@
 //! Command-line interface: argument definitions and dispatch, one file per subcommand.
 
+mod arguments;
 mod bench;
 mod bench_tasks;
 mod check;
@@ -17,6 +18,7 @@ mod sweep;
 
 use clap::{Parser, Subcommand};
 
+pub use arguments::parse;
 pub use error::CliError;
 pub use print::note;
 

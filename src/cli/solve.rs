@@ -31,7 +31,8 @@ pub struct Args {
     #[arg(short, long)]
     out: Option<PathBuf>,
     /// Problems solved at once.
-    #[arg(short, long, default_value_t = 1)]
+    #[arg(short, long, default_value_t = 1, allow_negative_numbers = true,
+          value_parser = super::arguments::count::<0>)]
     jobs: usize,
     /// Override a problem-file value by its key path (repeatable), e.g. --set scp.lam_vc=200.
     #[arg(long = "set", value_name = "KEY=VALUE")]

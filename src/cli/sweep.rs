@@ -25,7 +25,8 @@ pub struct Args {
     #[arg(short, long)]
     out: Option<PathBuf>,
     /// Runs solved at once.
-    #[arg(short, long, default_value_t = 1)]
+    #[arg(short, long, default_value_t = 1, allow_negative_numbers = true,
+          value_parser = super::arguments::count::<0>)]
     jobs: usize,
     /// Print one summary.json line per run on stdout.
     #[arg(long)]

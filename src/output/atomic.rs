@@ -129,7 +129,8 @@ fn parent_and_name(dir: &Path) -> io::Result<(PathBuf, String)> {
         return Err(io::Error::new(
             io::ErrorKind::InvalidInput,
             format!(
-                "cannot write the results to {}: it has no name",
+                "cannot write the results to {}: it has no name\n  hint: name a folder with \
+                 -o, e.g. -o out/run",
                 dir.display()
             ),
         ));
@@ -152,7 +153,8 @@ fn check_replaceable(dir: &Path, known: &[&str]) -> io::Result<()> {
         return Err(io::Error::new(
             io::ErrorKind::AlreadyExists,
             format!(
-                "cannot write the results to {}: it is not a folder",
+                "cannot write the results to {}: it is not a folder\n  hint: name a new or \
+                 empty folder with -o",
                 dir.display()
             ),
         ));
@@ -170,9 +172,9 @@ fn check_replaceable(dir: &Path, known: &[&str]) -> io::Result<()> {
             return Err(io::Error::new(
                 io::ErrorKind::AlreadyExists,
                 format!(
-                    "cannot replace {}: it holds '{name}', which trajopt does not write; a results \
-                     folder is replaced as a whole, so name a new or empty folder with -o (or move \
-                     the file away)",
+                    "cannot replace {}: it holds '{name}', which trajopt does not write\n  hint: a \
+                     results folder is replaced as a whole, so name a new or empty folder with -o \
+                     (or move '{name}' away)",
                     dir.display()
                 ),
             ));
