@@ -9,6 +9,13 @@ panics (exit 101 or "panicked"), dies of a signal, times out, writes NaN/inf int
 leaves a `.tmp-` folder or file behind, or exits 2 with a message lacking a place
 (`file:line:col`, a file path or a `--flag`) or a `hint:`. The counts are printed as JSON; the
 failing cases are kept under the work folder (default /tmp/trajopt-campaign) for replay.
+
+Model mutations reach the parser and builder, not just the mesh loader: each mutated model is
+written beside a copy of its own folder (work/models/<stem>/, every entry of the original folder
+symlinked in), so its relative mesh and include paths resolve as the original's do. `check` gets
+the model's end-effector (the `ee` beside `model` in a shipped problem that uses it; models no problem uses get none) 3 times in 4, and no
+`--ee` otherwise, so multi-leaf models get past "ambiguous end-effector" but the default is
+still tried.
 """
 import argparse, json, os, random, re, shutil, signal, subprocess, sys, time
 from pathlib import Path
@@ -151,13 +158,16 @@ def main():
         shutil.copy(path, work / "case.toml")
         cmd = ["solve", "problems/case.toml", "-o", str(out), "--quiet"] + rng.choice(OUTPUT_FLAGS)
         judge("problem", i, cmd, run(cmd, work), work, out, counts, failures)
+    ees = model_ees(problems)
     for i in range(a.models):
         src = rng.choice(models)
         text = mutate_text(src.read_text(), rng)
-        path = work / ("case" + src.suffix)
+        path = model_folder(work, src) / ("case" + src.suffix)
         path.write_text(text, errors="surrogateescape")
-        # Meshes resolve against the real models' folder: write the case beside them via a link.
         cmd = ["check", str(path)]
+        ee = ees.get(src.resolve())
+        if ee and rng.random() < 0.75:
+            cmd += ["--ee", ee]
         judge("model", i, cmd, run(cmd, work), work, out, counts, failures)
     ref = str(REPO / "problems/fr3v2_pick_place.toml")
     for i in range(a.args):
@@ -170,6 +180,28 @@ def main():
     print(json.dumps(counts, indent=1, sort_keys=True))
     for f in failures[:40]:
         print(f, file=sys.stderr)
+
+
+def model_ees(problems):
+    """The end-effector each shipped problem names for its robot, by the model's resolved path."""
+    ees = {}
+    for p in problems:
+        text = p.read_text()
+        robot = re.search(r'^model\s*=\s*"([^"]+)"', text, re.M)
+        ee = re.search(r'^ee\s*=\s*"([^"]+)"', text, re.M)
+        if robot and ee:
+            ees.setdefault((p.parent / robot.group(1)).resolve(), ee.group(1))
+    return ees
+
+
+def model_folder(work, src):
+    """work/models/<stem>/: every entry of the model's folder linked in, so relative paths resolve."""
+    folder = work / "models" / src.stem
+    if not folder.exists():
+        folder.mkdir(parents=True)
+        for entry in src.parent.iterdir():
+            os.symlink(entry.resolve(), folder / entry.name)
+    return folder
 
 
 def random_args(rng, ref, out):
