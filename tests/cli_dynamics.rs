@@ -359,7 +359,7 @@ fn overflowing_values_are_refused_not_printed_as_null() {
 #[test]
 fn q_is_required() {
     let err = dynamics_fails(&[FR3]);
-    assert!(err.contains("--q") && err.contains("Usage"), "{err}");
+    assert!(err.contains("--q") && err.contains("usage:"), "{err}");
 }
 
 #[test]
