@@ -203,6 +203,15 @@ fn deep_body_trees_are_read_without_recursion() {
     assert!(out.status.code().is_some(), "killed by a signal");
     assert!(!common::stderr(&out).contains("panicked"));
     assert!(!common::stderr(&out).contains("overflow"));
+    // The tree's indentation stops at depth 32 (the depth is printed instead), so the report
+    // grows linearly: it was 202 MB at this depth with one indent per level.
+    assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
+    let report = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        report.contains("[depth 9999] * b9998"),
+        "deepest body not numbered"
+    );
+    assert!(report.len() < 8_000_000, "report of {} bytes", report.len());
 }
 
 /// A reader that goes away (`trajopt check … | head -1`) ends trajopt quietly, not with a panic.

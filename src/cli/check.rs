@@ -313,7 +313,7 @@ fn report(model: &RobotModel, chain: &Chain, capsules: &CapsuleReport, worst: f6
         chain.dof()
     );
     let _ = writeln!(out, "tree (* = on the chain):");
-    write_tree(&mut out, model, chain, 0, 0);
+    write_tree(&mut out, model, chain);
     if !model.keyframes.is_empty() {
         let names: Vec<&str> = model.keyframes.iter().map(|k| k.name.as_str()).collect();
         let _ = writeln!(out, "\nkeyframes: {}", names.join(", "));
@@ -351,17 +351,41 @@ fn report(model: &RobotModel, chain: &Chain, capsules: &CapsuleReport, worst: f6
     out
 }
 
-fn write_tree(out: &mut String, model: &RobotModel, chain: &Chain, body: usize, depth: usize) {
+/// Indentation stops growing at this depth: deeper bodies print their depth as a number instead,
+/// so the report of a long chain grows linearly with the number of bodies, not quadratically.
+const MAX_INDENT_DEPTH: usize = 32;
+
+/// The body tree, depth first in model order. The walk keeps its own stack (no recursion, so no
+/// nesting depth overflows the call stack) and an index of each body's children (linear time).
+fn write_tree(out: &mut String, model: &RobotModel, chain: &Chain) {
+    let mut children = vec![Vec::new(); model.bodies.len()];
+    for (c, b) in model.bodies.iter().enumerate() {
+        if let Some(p) = b.parent.filter(|&p| c != 0 && p < children.len() && p != c) {
+            children[p].push(c);
+        }
+    }
+    let mut stack = vec![(0usize, 0usize)];
+    while let Some((body, depth)) = stack.pop() {
+        write_body(out, model, chain, body, depth);
+        stack.extend(children[body].iter().rev().map(|&c| (c, depth + 1)));
+    }
+}
+
+fn write_body(out: &mut String, model: &RobotModel, chain: &Chain, body: usize, depth: usize) {
     let b = &model.bodies[body];
     let on_chain = body == 0 || chain.links().iter().any(|l| l.body == body);
     let mass = b
         .inertial
         .as_ref()
         .map_or(String::new(), |i| format!("  mass {:.4} kg", i.mass));
+    let indent = if depth <= MAX_INDENT_DEPTH {
+        "  ".repeat(depth + 1)
+    } else {
+        format!("{}[depth {depth}] ", "  ".repeat(MAX_INDENT_DEPTH + 1))
+    };
     let _ = writeln!(
         out,
-        "{}{} {}{}",
-        "  ".repeat(depth + 1),
+        "{indent}{} {}{}",
         if on_chain { "*" } else { "-" },
         b.name,
         mass
@@ -379,17 +403,13 @@ fn write_tree(out: &mut String, model: &RobotModel, chain: &Chain, body: usize, 
         };
         let _ = writeln!(
             out,
-            "{}  joint {} {} axis [{:.4} {:.4} {:.4}] limits {limits} {unit} effort {effort}",
-            "  ".repeat(depth + 1),
+            "{indent}  joint {} {} axis [{:.4} {:.4} {:.4}] limits {limits} {unit} effort {effort}",
             j.name,
             j.kind.as_str(),
             j.axis.x,
             j.axis.y,
             j.axis.z
         );
-    }
-    for child in (0..model.bodies.len()).filter(|&c| model.bodies[c].parent == Some(body)) {
-        write_tree(out, model, chain, child, depth + 1);
     }
 }
 
