@@ -11,7 +11,7 @@ use super::error::ProblemError;
 use super::key_path::{KeyPath, Segment};
 use super::settings::FORMER_NAMES;
 use super::toml_hints;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, line_col};
 
 /// What is wrong at `key` of the file at `path` whose text is `text`, positioned at the key's
 /// value or, when the key is absent, at the closest enclosing table that is present.
@@ -64,19 +64,6 @@ fn walk(text: &str, key: &str) -> Option<Spans> {
         };
     }
     best
-}
-
-/// 1-based line and column (in characters) of byte `offset`.
-pub fn line_col(text: &str, offset: usize) -> (u32, u32) {
-    let mut offset = offset.min(text.len());
-    while !text.is_char_boundary(offset) {
-        offset -= 1;
-    }
-    let before = &text[..offset];
-    let line = before.matches('\n').count() + 1;
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    let col = before[line_start..].chars().count() + 1;
-    (line as u32, col as u32)
 }
 
 /// The value of a TOML float literal, `None` for NaN or an infinity.

@@ -4,8 +4,8 @@
 
 use std::ops::Range;
 
-use super::diagnostics::line_col;
 use super::resolve::sizes;
+use crate::diagnostic::line_col;
 
 /// The hint every syntax error kind not known here gets.
 const SYNTAX_FALLBACK: &str = "this line is not valid TOML; docs/problem-format.md shows how each key is written (TOML itself: https://toml.io)";
