@@ -13,7 +13,7 @@ use std::time::Instant;
 use serde_json::{Value, json};
 
 use trajopt::parallel;
-use trajopt::tasks::{self, Base, Task};
+use trajopt::tasks::{self, Base, Task, TimeBounds};
 
 use super::print::{note, print, print_line};
 use super::{CliError, Outcome};
@@ -54,6 +54,10 @@ pub struct TaskArgs {
     /// The trajopt binary that solves the tasks (default: this one), for A/B comparisons.
     #[arg(long, requires = "tasks")]
     pub binary: Option<PathBuf>,
+    /// Keep the base's time.guess and time.dilation in the tasks, scaled like time.max (default:
+    /// the format's defaults, whose interval bounds do not pin the final time).
+    #[arg(long, requires = "tasks")]
+    pub keep_time_bounds: bool,
     /// Generate and certify the tasks, solve none.
     #[arg(long, requires = "tasks")]
     pub generate_only: bool,
@@ -86,10 +90,7 @@ pub fn run(base_path: &Path, n: usize, args: &TaskArgs) -> Result<Outcome, CliEr
             format!("give between 1 and {MAX_TASKS} tasks"),
         ));
     }
-    let base = Base::load(base_path).map_err(|source| CliError::Task {
-        context: "cannot use the base problem".into(),
-        source: Box::new(source),
-    })?;
+    let base = load_base(base_path, args)?;
     let stem = base_path
         .file_stem()
         .map_or_else(|| "base".into(), |s| s.to_string_lossy().into_owned());
@@ -180,6 +181,18 @@ pub fn run(base_path: &Path, n: usize, args: &TaskArgs) -> Result<Outcome, CliEr
         return Ok(Outcome::NotVerified);
     }
     Ok(Outcome::Success)
+}
+
+/// The base problem, with the time bounds its tasks take.
+fn load_base(base_path: &Path, args: &TaskArgs) -> Result<Base, CliError> {
+    let mut base = Base::load(base_path).map_err(|source| CliError::Task {
+        context: "cannot use the base problem".into(),
+        source: Box::new(source),
+    })?;
+    if args.keep_time_bounds {
+        base.time_bounds = TimeBounds::Base;
+    }
+    Ok(base)
 }
 
 fn write(path: &Path, text: &str) -> Result<(), CliError> {
@@ -367,6 +380,7 @@ fn summarise(records: &[Record], base: &Base, args: &TaskArgs, binary: &Path) ->
         "binary": binary.display().to_string(),
         "jobs": args.jobs.max(1),
         "generator_version": tasks::GENERATOR_VERSION,
+        "keep_time_bounds": args.keep_time_bounds,
         "certified": {
             "total": subset(&|r| r.certified).len(),
             "straight": subset(&|r| r.method == Some("straight")).len(),
@@ -465,7 +479,7 @@ fn print_report(s: &Value) -> Result<(), CliError> {
         );
     }
     out!(
-        "final time within 1 % of the dilation lower bound: {} tasks",
+        "final time within 1 % of the interval lower bound (time.dilation[0]): {} tasks",
         s["at_dilation_lower_bound"]
     );
     out!("iterations: {}", q(&s["iterations"]));

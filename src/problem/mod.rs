@@ -30,7 +30,7 @@ use crate::kinematics::Chain;
 pub use error::ProblemError;
 pub use key_path::KeyPath;
 pub use read::{ParsedProblem, load_model, parse, read, read_with_overrides};
-pub use resolve::{resolve, sizes};
+pub use resolve::{DEFAULT_DILATION, resolve, sizes};
 pub use settings::{ScpSettings, SettingsError};
 pub use template::{TemplateInput, template};
 pub use trajectory::NodeTrajectory;

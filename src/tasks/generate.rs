@@ -6,7 +6,7 @@
 //! range, which changes no pose), so that on arms whose joints span more than a turn the
 //! waypoints' configurations do not wind apart.
 //!
-//! Draw order (generator version 1; changing it changes every task): the waypoint count;
+//! Draw order (the same since generator version 1; changing it changes every task): the waypoint count;
 //! whether the task has windows, then which segments; for each waypoint its configuration
 //! (redrawn until valid; inside its window when the segment that ends there has one) and its
 //! tolerance; the sphere count, then each sphere (redrawn until clear); the time factor. Every

@@ -5,7 +5,9 @@
 //! at the forward kinematics of random valid joint configurations, 5 mm–2 cm tolerances, 0–2
 //! spheres near the motion, orientation windows on some segments. Each task is then certified
 //! ([`certificate`]) and given a `time.max` of 2–3 times the certificate's rest-to-rest duration
-//! (the straight joint path's when there is no certificate).
+//! (the straight joint path's when there is no certificate), and the format's default interval
+//! bounds (the base's `time.guess` and `time.dilation` are dropped unless
+//! [`Base::time_bounds`] keeps them: an explicit lower bound pinned most final times, issue 11).
 //!
 //! Task `i` of seed `S` draws from `Rng::new(derive_seed(S, i))`, and its planner from streams
 //! derived from that task seed, so a task does not depend on how many others are generated or
@@ -26,9 +28,10 @@ use crate::problem::{self, Problem};
 pub use certificate::Certificate;
 pub use error::TaskError;
 pub use generate::Content;
+pub use write::TimeBounds;
 
 /// Bumped whenever the same seed would give other tasks.
-pub const GENERATOR_VERSION: u32 = 1;
+pub const GENERATOR_VERSION: u32 = 2;
 
 /// A base problem file, read and resolved once.
 #[derive(Clone, Debug)]
@@ -46,6 +49,8 @@ pub struct Base {
     model_path: PathBuf,
     /// `time.max` of the base.
     time_max: f64,
+    /// Whether the tasks keep the base's `time.guess` and `time.dilation` (default: no).
+    pub time_bounds: TimeBounds,
 }
 
 impl Base {
@@ -84,6 +89,7 @@ impl Base {
             fnv: crate::output::fnv1a64(&bytes),
             table,
             time_max: problem.time.max_duration,
+            time_bounds: TimeBounds::Default,
             problem,
             model,
             model_path,
@@ -187,6 +193,7 @@ pub fn generate(base: &Base, seed: u64, index: usize, dir: &Path) -> Result<Task
         reference: base.time_max,
         reference_kind: "base's time.max",
         scale: 1.0,
+        bounds: base.time_bounds,
     };
     let draft = base.resolve(&path, &header("pending", &provisional, &content))?;
     let planner_seed = derive_seed(task_seed, u64::MAX);
@@ -209,6 +216,7 @@ pub fn generate(base: &Base, seed: u64, index: usize, dir: &Path) -> Result<Task
         reference,
         reference_kind: kind,
         scale: max / base.time_max,
+        bounds: base.time_bounds,
     };
     let summary = |c: &Certificate| match c.method() {
         Some(m) => format!(

@@ -5,7 +5,9 @@
 //! task file), `[limits]`, `[grid]` (as `nodes_per_segment`), `[floor]`, `[[capsules]]`,
 //! `[self_collision]`, `[output]`, `[scp]` and any other table. The base's `name`,
 //! `[[waypoints]]`, `[[orientation_windows]]` and `[[obstacles]]` are replaced, and in `[time]`
-//! `max` is the task's, `guess` and `dilation` the base's scaled by the same factor as `max`.
+//! `max` is the task's. The base's `guess` and `dilation` are dropped, so that the task takes the
+//! format's defaults (`guess = max`, interval bounds that do not pin the final time: issue 11);
+//! with [`TimeBounds::Base`] they are kept, scaled by the same factor as `max`.
 
 use std::fmt::Write as _;
 
@@ -35,8 +37,19 @@ pub struct TimeSpec {
     /// The duration `max` is a multiple of, and what it is.
     pub reference: f64,
     pub reference_kind: &'static str,
-    /// `max / base max`, applied to the base's `guess` and `dilation` when it sets them.
+    /// `max / base max`, applied to the base's `guess` and `dilation` when they are kept.
     pub scale: f64,
+    pub bounds: TimeBounds,
+}
+
+/// Where a task's `time.guess` and `time.dilation` come from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TimeBounds {
+    /// The format's defaults: the base's are dropped.
+    #[default]
+    Default,
+    /// The base's, scaled like `max` (`bench --keep-time-bounds`).
+    Base,
 }
 
 const CORE: [&str; 10] = [
@@ -256,6 +269,32 @@ fn spheres(o: &mut String, c: &Content) {
 }
 
 fn time(o: &mut String, base: &toml::Table, t: &TimeSpec) {
+    let base_time = match base.get("time") {
+        Some(toml::Value::Table(tt)) => tt.clone(),
+        _ => toml::Table::new(),
+    };
+    let bounds = ["guess", "dilation"];
+    let dropped: Vec<&str> = bounds
+        .into_iter()
+        .filter(|k| t.bounds == TimeBounds::Default && base_time.contains_key(*k))
+        .collect();
+    if !dropped.is_empty() {
+        let [lo, hi] = crate::problem::DEFAULT_DILATION;
+        let _ = writeln!(
+            o,
+            "# The base's time.{} left out: the format's defaults, guess = max and dilation =",
+            dropped.join(" and time.")
+        );
+        let _ = writeln!(
+            o,
+            "# [{lo}, {hi}] · guess = [{}, {}] s, let the robot's limits set the final time, not an",
+            fixed(lo * t.max, DECIMALS_TIME + 2),
+            fixed(hi * t.max, DECIMALS_TIME + 2),
+        );
+        o.push_str(
+            "# interval lower bound (issue 11); `bench --keep-time-bounds` keeps the base's.\n",
+        );
+    }
     o.push_str("[time]\n");
     let _ = writeln!(
         o,
@@ -265,14 +304,11 @@ fn time(o: &mut String, base: &toml::Table, t: &TimeSpec) {
         t.reference_kind,
         t.reference
     );
-    let base_time = match base.get("time") {
-        Some(toml::Value::Table(tt)) => tt.clone(),
-        _ => toml::Table::new(),
-    };
     let scaled = |v: &toml::Value| v.as_float().or(v.as_integer().map(|i| i as f64));
     for (k, v) in &base_time {
         match k.as_str() {
             "max" => {}
+            _ if dropped.contains(&k.as_str()) => {}
             "guess" => {
                 if let Some(g) = scaled(v) {
                     let _ = writeln!(
@@ -289,7 +325,7 @@ fn time(o: &mut String, base: &toml::Table, t: &TimeSpec) {
                     .unwrap_or_default();
                 let _ = writeln!(
                     o,
-                    "dilation = {}   # the base's, scaled like max",
+                    "dilation = {}   # the base's, scaled like max (--keep-time-bounds)",
                     vector(&d, 6)
                 );
             }

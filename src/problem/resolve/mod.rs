@@ -15,6 +15,8 @@ pub mod sizes;
 mod time;
 mod waypoints;
 
+pub use time::DEFAULT_DILATION;
+
 use super::error::ProblemError;
 use super::file::ProblemFile;
 use super::read::ParsedProblem;
