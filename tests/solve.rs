@@ -698,3 +698,25 @@ fn run_ok(args: &[&str]) -> Output {
     assert_exit(&o, 0);
     o
 }
+
+/// A time limit under the velocity limits' lower bound (0.687107 s on this quarter turn of a
+/// one-joint arm, by hand in the file) ends `infeasible` at once with the fix; just over it the
+/// solve runs and claims no infeasibility (the true minimum, 0.765 s, is longer still, so it
+/// need not converge).
+#[test]
+fn a_time_limit_under_the_speed_bound_is_infeasible_at_once() {
+    let problem = repo("tests/problems/one_joint_time.toml");
+    let under = solve(&problem, &["--quiet", "--set", "time.max=0.687"]);
+    assert_exit(&under.output, 1);
+    let s = under.summary();
+    assert_eq!(s["status"], "infeasible", "{s:#}");
+    assert_eq!(s["iterations"], 0, "{s:#}");
+    let message = s["status_message"].as_str().unwrap();
+    for part in ["east → north", "raise time.max to at least 0.688 s"] {
+        assert!(message.contains(part), "{part:?} not in {message}");
+    }
+    let over = solve(&problem, &["--quiet", "--set", "time.max=0.688"]);
+    let s = over.summary();
+    assert_ne!(s["status"], "infeasible", "{s:#}");
+    assert!(s["iterations"].as_u64().unwrap() > 0, "{s:#}");
+}

@@ -107,6 +107,13 @@ impl MotionBound {
             .fold(0.0, f64::max)
     }
 
+    /// The end-effector's weights: `w[i]` bounds its speed per unit of joint i's speed, in
+    /// every configuration.
+    pub fn ee_weights(&self) -> &[f64] {
+        // `new` pushes the end-effector's row last.
+        self.rows.last().map_or(&[], Vec::as_slice)
+    }
+
     /// The largest rotation of the end-effector along the same path (rad).
     pub fn rotation(&self, qa: &[f64], qb: &[f64]) -> f64 {
         self.angular

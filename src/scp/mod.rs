@@ -33,6 +33,7 @@ mod sparse;
 mod starts;
 mod status;
 mod subproblem;
+mod time_bound;
 mod trust_region;
 
 use std::time::Instant;

@@ -10,7 +10,8 @@
 //!
 //! Its status is the verdict: `converged` exactly when the returned trajectory passes every
 //! dense check; otherwise `infeasible` when IK found a waypoint out of reach (the evidence
-//! named), else `not_converged` with what failed.
+//! named), else `not_converged` with what failed. A `time.max` below the velocity limits'
+//! lower bound (`time_bound.rs`) is `infeasible` before any start runs.
 
 use std::time::Instant;
 
@@ -42,6 +43,10 @@ pub fn solve_verified(
 ) -> Solution {
     let clock = Instant::now();
     let disc = Discretizer::new(problem, settings);
+    // A time limit shorter than the velocity limits allow: no start can meet it.
+    if let Some(solution) = super::time_bound::impossible(&disc, settings, check) {
+        return solution;
+    }
     let ik_nodes = init::node_configurations(problem);
     // The `ik_seed` guess goes first only when it respects the task at the waypoints;
     // otherwise it is the last resort.
