@@ -123,6 +123,11 @@ struct CheckJson {
     value: Option<f64>,
     limit: Option<f64>,
     passed: bool,
+    /// Where the worst value is (`self_collision`: the capsule pair and the time).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pair: Option<[String; 2]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    time: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -226,6 +231,8 @@ fn summary(report: &Report) -> Summary {
                             value: finite(c.value),
                             limit: finite(c.limit),
                             passed: c.passed,
+                            pair: c.worst_at.as_ref().map(|w| w.pair.clone()),
+                            time: c.worst_at.as_ref().and_then(|w| finite(w.time)),
                         },
                     )
                 })

@@ -98,6 +98,17 @@ pub struct Check {
     /// Tolerance: `passed = value ≤ limit`.
     pub limit: f64,
     pub passed: bool,
+    /// Where the worst value was found, when the check knows (`self_collision`: the pair).
+    pub worst_at: Option<WorstAt>,
+}
+
+/// The place of a check's worst value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorstAt {
+    /// The two capsules' names.
+    pub pair: [String; 2],
+    /// Rollout time (s).
+    pub time: f64,
 }
 
 impl Check {
@@ -107,7 +118,20 @@ impl Check {
             value,
             limit,
             passed: value <= limit,
+            worst_at: None,
         }
+    }
+
+    /// `name (value > limit)`, with the place when known: `… at upper_arm–wrist_1, t = 1.234 s`.
+    pub fn phrase(&self) -> String {
+        let at = match &self.worst_at {
+            Some(WorstAt { pair: [a, b], time }) => format!(" at {a}–{b}, t = {time:.3} s"),
+            None => String::new(),
+        };
+        format!(
+            "{} ({:.3e} > {:.3e}){at}",
+            self.name, self.value, self.limit
+        )
     }
 }
 
@@ -155,12 +179,7 @@ impl Verification {
                 )
             })
             .collect();
-        out.extend(
-            self.checks
-                .iter()
-                .filter(|c| !c.passed)
-                .map(|c| format!("{} ({:.3e} > {:.3e})", c.name, c.value, c.limit)),
-        );
+        out.extend(self.checks.iter().filter(|c| !c.passed).map(Check::phrase));
         out
     }
 }
@@ -264,7 +283,16 @@ pub fn verify(problem: &Problem, nodes: &NodeTrajectory, dense: &DenseTrajectory
         checks.push(Check::new(format!("obstacle:{}", o.name), -c, 0.0));
     }
     if !problem.self_collision.is_empty() {
-        checks.push(Check::new("self_collision", -path.self_gap, 0.0));
+        let mut check = Check::new("self_collision", -path.self_gap, 0.0);
+        let name = |c: usize| problem.capsules.get(c).map(|c| c.name.clone());
+        check.worst_at = path.self_gap_at.and_then(|(i, time)| {
+            let [a, b] = *problem.self_collision.get(i)?;
+            Some(WorstAt {
+                pair: [name(a)?, name(b)?],
+                time,
+            })
+        });
+        checks.push(check);
     }
 
     // Rest at both ends, on the rollout.
@@ -541,6 +569,12 @@ mod tests {
             "{}",
             c.value
         );
+        // The failure names its pair and a time within the motion.
+        let at = c.worst_at.clone().unwrap_or_else(|| panic!("no place"));
+        assert_eq!(at.pair, ["upper".to_string(), "hand".to_string()]);
+        assert!((0.0..=v.final_time).contains(&at.time), "{}", at.time);
+        let phrase = v.failures().join("; ");
+        assert!(phrase.contains("self_collision (") && phrase.contains(" at upper–hand, t = "));
     }
 
     #[test]

@@ -43,6 +43,8 @@ pub(crate) struct PathWorst {
     pub clearance: Vec<f64>,
     /// Min self-collision gap minus the margin.
     pub self_gap: f64,
+    /// Where `self_gap` was found: the pair's index in `problem.self_collision` and the time.
+    pub self_gap_at: Option<(usize, f64)>,
 }
 
 pub(crate) fn rotation_matrix(q: &UnitQuaternion<f64>) -> Matrix3<f64> {
@@ -60,10 +62,13 @@ pub(crate) fn path_worst(problem: &Problem, prop: &Propagation, times: &[f64]) -
     let least_of = crate::parallel::map(&searches, crate::parallel::threads(), |&d| {
         least(problem, d, &samples)
     });
-    for (d, value) in searches.into_iter().zip(least_of) {
+    for (d, (value, at)) in searches.into_iter().zip(least_of) {
         match d {
             Distance::Obstacle(o) => worst.clearance[o] = value,
-            Distance::SelfCollision => worst.self_gap = value,
+            Distance::SelfCollision => {
+                worst.self_gap = value;
+                worst.self_gap_at = at.and_then(|(s, i)| Some((i, *times.get(s)?)));
+            }
         }
     }
     worst
@@ -122,6 +127,7 @@ fn sweep(problem: &Problem, prop: &Propagation, times: &[f64]) -> (PathWorst, Sa
         windows: vec![f64::NEG_INFINITY; windows.len()],
         clearance: vec![f64::INFINITY; problem.obstacles.len()],
         self_gap: f64::INFINITY,
+        self_gap_at: None,
     };
     let capsules = problem.capsules.len();
     let mut samples = Samples {
@@ -171,13 +177,14 @@ fn sweep(problem: &Problem, prop: &Propagation, times: &[f64]) -> (PathWorst, Sa
 /// Samples apart at which the seed's bounds are computed.
 const SEED_STRIDE: usize = 8;
 
-/// The least search result of distance `d` over the samples: every search at the seed sample,
-/// then every search its running bound does not rule out.
-fn least(problem: &Problem, d: Distance, samples: &Samples) -> f64 {
+/// The least search result of distance `d` over the samples, with the (sample, item) it was
+/// found at (the first such in search order; `None` when nothing was searched or it is NaN):
+/// every search at the seed sample, then every search its running bound does not rule out.
+fn least(problem: &Problem, d: Distance, samples: &Samples) -> Least {
     let items = d.len(problem);
     let n = samples.len();
     if items == 0 || n == 0 {
-        return f64::INFINITY;
+        return (f64::INFINITY, None);
     }
     let least_bound = |s: usize| {
         (0..items).fold(f64::INFINITY, |m, i| {
@@ -200,31 +207,41 @@ fn least(problem: &Problem, d: Distance, samples: &Samples) -> f64 {
             if s > 0 {
                 *lower -= d.drift(problem, samples, s, i);
             }
-            if skippable(*lower, best) {
+            if skippable(*lower, best.0) {
                 continue;
             }
             *lower = d.bound(problem, samples.at(s), i);
-            if s != seed && !skippable(*lower, best) {
+            if s != seed && !skippable(*lower, best.0) {
                 jobs.push((s, i));
             }
         }
     }
-    lesser(best, run(problem, d, samples, &jobs))
+    let rest = run(problem, d, samples, &jobs);
+    (
+        lesser(best.0, rest.0),
+        if rest.0 < best.0 { rest.1 } else { best.1 },
+    )
 }
 
-/// The least value of the searches `(sample, item)`, [`LANES`] at a time.
-fn run(problem: &Problem, d: Distance, samples: &Samples, jobs: &[(usize, usize)]) -> f64 {
-    jobs.chunks(LANES).fold(f64::INFINITY, |best, chunk| {
-        // A short last chunk repeats its last search.
-        let searches: [Search; LANES] = std::array::from_fn(|l| {
-            let (s, i) = chunk[l.min(chunk.len() - 1)];
-            d.search(problem, samples.at(s), i)
-        });
-        let minima = checks::minima(&searches);
-        chunk.iter().zip(minima).fold(best, |best, (&(_, i), m)| {
-            lesser(best, d.value(problem, i, m))
+/// A least value and the (sample, item) of the search that found it.
+type Least = (f64, Option<(usize, usize)>);
+
+/// The least value of the searches `(sample, item)`, [`LANES`] at a time, and the first search
+/// that found it.
+fn run(problem: &Problem, d: Distance, samples: &Samples, jobs: &[(usize, usize)]) -> Least {
+    jobs.chunks(LANES)
+        .fold((f64::INFINITY, None), |best, chunk| {
+            // A short last chunk repeats its last search.
+            let searches: [Search; LANES] = std::array::from_fn(|l| {
+                let (s, i) = chunk[l.min(chunk.len() - 1)];
+                d.search(problem, samples.at(s), i)
+            });
+            let minima = checks::minima(&searches);
+            chunk.iter().zip(minima).fold(best, |(v, at), (&job, m)| {
+                let value = d.value(problem, job.1, m);
+                (lesser(v, value), if value < v { Some(job) } else { at })
+            })
         })
-    })
 }
 
 /// One distance check: an obstacle's clearance of every capsule, or the gap of every checked
