@@ -1,6 +1,7 @@
 //! The sequence of IK branches through the waypoints that moves the joints least: one
-//! candidate configuration per waypoint, minimising Σ cost(q_i, q_{i+1}) with
-//! cost(a, b) = Σ_j |b_j − a_j| / qd_max_j (the travel, each joint in time at full speed), by
+//! candidate configuration per waypoint, minimising Σ cost(q_i, q_{i+1}) with the caller's
+//! cost (the starts': the travel Σ_j |b_j − a_j| / qd_max_j, each joint in time at full speed,
+//! plus a penalty per joint wall crossed, see `walls.rs`), by
 //! dynamic programming over the layers of candidates, keeping the k best partial sequences per
 //! candidate (so the 2nd, 3rd… best sequences come out too). Ties go to the earlier candidate.
 
@@ -13,17 +14,14 @@ struct Entry {
 }
 
 /// Up to `k` sequences (one candidate index per layer), cheapest first. Empty when a layer is.
-pub fn best_sequences(layers: &[Vec<Vec<f64>>], weights: &[f64], k: usize) -> Vec<Vec<usize>> {
+pub fn best_sequences(
+    layers: &[Vec<Vec<f64>>],
+    cost: &dyn Fn(&[f64], &[f64]) -> f64,
+    k: usize,
+) -> Vec<Vec<usize>> {
     if layers.is_empty() || layers.iter().any(|l| l.is_empty()) || k == 0 {
         return Vec::new();
     }
-    let cost = |a: &[f64], b: &[f64]| -> f64 {
-        a.iter()
-            .zip(b)
-            .zip(weights)
-            .map(|((x, y), w)| (y - x).abs() * w)
-            .sum()
-    };
     // table[layer][candidate] = up to k entries, cheapest first.
     let mut table: Vec<Vec<Vec<Entry>>> = vec![
         layers[0]
@@ -115,7 +113,10 @@ mod tests {
             }
         }
         all.sort_by(|x, y| cost(x).total_cmp(&cost(y)));
-        let best = best_sequences(&layers, &weights, 4);
+        let travel = |a: &[f64], b: &[f64]| -> f64 {
+            (0..2).map(|j| (b[j] - a[j]).abs() * weights[j]).sum()
+        };
+        let best = best_sequences(&layers, &travel, 4);
         assert_eq!(best.len(), 4);
         for (got, want) in best.iter().zip(&all) {
             assert!(
@@ -123,6 +124,6 @@ mod tests {
                 "{got:?} vs {want:?}"
             );
         }
-        assert!(best_sequences(&[vec![], vec![vec![0.0]]], &weights, 2).is_empty());
+        assert!(best_sequences(&[vec![], vec![vec![0.0]]], &travel, 2).is_empty());
     }
 }

@@ -2,8 +2,9 @@
 //! from the task rather than from one IK seed:
 //!
 //! 1. per waypoint, the valid configurations IK reaches from several seeds (`waypoints.rs`);
-//! 2. the branch sequences through them that move the joints least, best first
-//!    (`branches.rs`);
+//! 2. the branch sequences through them that move the joints least, best first, never across
+//!    a joint wall (a joint value at which the links collide whatever the other joints are:
+//!    `walls.rs`) while another sequence avoids it (`branches.rs`);
 //! 3. between consecutive waypoints, the straight joint segment when it is valid, else a
 //!    shortened RRT-Connect path from [`crate::planning::connect`] (deterministic seed), its
 //!    knots spread over the segment's nodes (`paths.rs`); the time scaling is the initial
@@ -14,7 +15,10 @@
 
 mod branches;
 mod paths;
+mod walls;
 mod waypoints;
+
+pub use walls::Walls;
 
 use crate::planning::rng::derive_seed;
 use crate::planning::{self, Checker, PlannerSettings, RrtSettings};
@@ -26,6 +30,9 @@ const ROOT_SEED: u64 = 0x7A0E_5EED;
 const RRT_SAMPLES: usize = 1500;
 /// Shortcut attempts on a guess's RRT path.
 const SHORTCUTS: usize = 60;
+/// Cost of crossing a joint wall in a branch sequence (s of travel): more than any travel
+/// within joint limits, so a sequence crosses one only when every sequence does.
+const WALL_COST: f64 = 1e6;
 
 /// The node configurations of one further start.
 #[derive(Clone, Debug, PartialEq)]
@@ -72,7 +79,14 @@ pub fn plans(problem: &Problem, count: usize, refined: usize) -> Plans {
             }
         })
         .collect();
-    let sequences = branches::best_sequences(&layers, &weights, count.div_ceil(2) + 1);
+    let walls = Walls::find(problem);
+    let cost = |a: &[f64], b: &[f64]| -> f64 {
+        let travel: f64 = (a.iter().zip(b).zip(&weights))
+            .map(|((x, y), w)| (y - x).abs() * w)
+            .sum();
+        travel + WALL_COST * walls.crossings(a, b) as f64
+    };
+    let sequences = branches::best_sequences(&layers, &cost, count.div_ceil(2) + 1);
     let mut starts: Vec<StartPlan> = Vec::new();
     for k in 0..count {
         // Even starts: the best sequence, another planner seed; odd: the next-best sequences.
