@@ -720,3 +720,22 @@ fn a_time_limit_under_the_speed_bound_is_infeasible_at_once() {
     assert_ne!(s["status"], "infeasible", "{s:#}");
     assert!(s["iterations"].as_u64().unwrap() > 0, "{s:#}");
 }
+
+/// `scp.time_limit`: a start that reaches it ends `time_limit` after the iteration it was
+/// reached in, and no further start begins. With a limit of 1 ns every start is past it after
+/// its first iteration, so the outcome is deterministic: one start, one iteration, exit 1.
+#[test]
+fn time_limit_stops_the_loop_and_the_further_starts() {
+    let run = solve(
+        &repo("problems/fr3v2_pick_place.toml"),
+        &["--quiet", "--set", "scp.time_limit=1e-9"],
+    );
+    assert_exit(&run.output, 1);
+    let s = run.summary();
+    assert_eq!(s["status"], "not_converged", "{}", s["status_message"]);
+    let starts = s["starts"].as_array().unwrap();
+    assert_eq!(starts.len(), 1, "{starts:?}");
+    assert_eq!(starts[0]["status"], "time_limit");
+    assert_eq!(starts[0]["iterations"], 1);
+    assert!(s["status_message"].as_str().unwrap().contains("time_limit"));
+}

@@ -38,6 +38,12 @@ settings! {
     pub struct ScpSettings {
         /// Iteration limit.
         pub max_iterations: usize = 200,
+        /// Wall-clock limit of the whole solve, over every start (s); 0 = none. Checked after
+        /// each SCP iteration and before each further batch of starts: a start that reaches it
+        /// ends `time_limit`, no further start begins, and the best start so far is returned.
+        /// With a limit the outcome can depend on the machine's speed; without one (the
+        /// default) it never does.
+        pub time_limit: f64 = 0.0,
         /// Weight of the final time (per second) in the cost.
         pub lam_cost: f64 = 1.0,
         /// Initial weight of the virtual control in the merit: the L1 norm of a candidate's
@@ -129,6 +135,13 @@ impl SettingsError {
 }
 
 impl ScpSettings {
+    /// The moment a solve that began at `start` must stop, if `time_limit` sets one.
+    pub fn deadline(&self, start: std::time::Instant) -> Option<std::time::Instant> {
+        (self.time_limit > 0.0)
+            .then(|| start.checked_add(std::time::Duration::from_secs_f64(self.time_limit)))
+            .flatten()
+    }
+
     /// Checks every value; the error names the setting and its range.
     pub fn validate(&self) -> Result<(), SettingsError> {
         let d = ScpSettings::default();
@@ -154,6 +167,7 @@ impl ScpSettings {
         }
         let non_negative = [
             ("margin_distance", self.margin_distance, d.margin_distance),
+            ("time_limit", self.time_limit, d.time_limit),
             ("margin_angle", self.margin_angle, d.margin_angle),
             (
                 "screen_threshold",
@@ -215,6 +229,25 @@ impl ScpSettings {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn time_limit_zero_is_none_and_positive_is_a_deadline() {
+        let start = std::time::Instant::now();
+        assert_eq!(ScpSettings::default().deadline(start), None);
+        let limited = ScpSettings {
+            time_limit: 2.5,
+            ..ScpSettings::default()
+        };
+        assert_eq!(
+            limited.deadline(start),
+            Some(start + std::time::Duration::from_millis(2500))
+        );
+        let negative = ScpSettings {
+            time_limit: -1.0,
+            ..ScpSettings::default()
+        };
+        assert_eq!(negative.validate().map_err(|e| e.key), Err("time_limit"));
+    }
 
     /// The `[scp]` table of docs/problem-format.md: (key, default) per row.
     fn docs_table() -> Vec<(String, String)> {

@@ -68,7 +68,7 @@ pub fn solve(
     let disc = Discretizer::new(problem, settings);
     let guess = init::initial_guess(problem, &disc.layout);
     let ms_initial_guess = ms(clock);
-    let mut solution = run(&disc, settings, guess, observe);
+    let mut solution = run(&disc, settings, guess, settings.deadline(clock), observe);
     solution.ms_initial_guess = ms_initial_guess;
     solution.starts = vec![StartReport {
         index: 0,
@@ -88,6 +88,7 @@ fn run(
     disc: &Discretizer,
     settings: &ScpSettings,
     guess: InitialGuess,
+    deadline: Option<Instant>,
     observe: &mut dyn FnMut(&IterationRecord),
 ) -> Solution {
     let problem = disc.problem;
@@ -109,6 +110,12 @@ fn run(
         records.push(record);
         if ended.is_some() {
             status = ended;
+            break;
+        }
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            status = Some(ScpStatus::TimeLimit {
+                violated: ptr.violated(),
+            });
             break;
         }
     }

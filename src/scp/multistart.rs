@@ -42,6 +42,7 @@ pub fn solve_verified(
     observe: &mut dyn FnMut(&IterationRecord),
 ) -> Solution {
     let clock = Instant::now();
+    let deadline = settings.deadline(clock);
     let disc = Discretizer::new(problem, settings);
     // A time limit shorter than the velocity limits allow: no start can meet it.
     if let Some(solution) = super::time_bound::impossible(&disc, settings, check) {
@@ -55,7 +56,7 @@ pub fn solve_verified(
     let mut done = Vec::new();
     let ik_start = |observe: &mut dyn FnMut(&IterationRecord)| {
         let guess = init::timed_guess(problem, &disc.layout, ik_nodes.clone());
-        let solution = run(&disc, settings, guess, observe);
+        let solution = run(&disc, settings, guess, deadline, observe);
         let failed = check(&solution.nodes);
         Outcome::new(0, IK_SEED_GUESS.into(), 0, solution, failed)
     };
@@ -70,10 +71,10 @@ pub fn solve_verified(
         evidence = plans.evidence;
         // With a waypoint out of reach no start can pass: do not spend them.
         if evidence.is_none() {
-            further(&disc, settings, check, &plans.starts, &mut done);
+            further(&disc, settings, check, &plans.starts, deadline, &mut done);
         }
     }
-    if !first_ok && !done.iter().any(Outcome::passed) {
+    if !first_ok && !done.iter().any(Outcome::passed) && (done.is_empty() || !past(deadline)) {
         done.push(ik_start(&mut |_| {}));
     }
     let starts: Vec<StartReport> = {
@@ -120,12 +121,18 @@ fn further(
     settings: &ScpSettings,
     check: &DenseCheck,
     plans: &[starts::StartPlan],
+    deadline: Option<Instant>,
     done: &mut Vec<Outcome>,
 ) {
     let threads = crate::parallel::threads().min(BATCH);
     for (b, batch) in plans.chunks(BATCH).enumerate() {
+        // At the time limit no further batch begins (but the first always runs, so that a
+        // solve returns a start of its own).
+        if !done.is_empty() && past(deadline) {
+            break;
+        }
         let results = crate::parallel::map(batch, threads, |plan| {
-            let solution = planned(disc, settings, plan);
+            let solution = planned(disc, settings, plan, deadline);
             let failed = check(&solution.nodes);
             (solution, failed)
         });
@@ -147,7 +154,12 @@ fn further(
 
 /// The solve of one planned start: on the problem's grid, or first on the plan's denser grid
 /// and then from that solution's configurations at the problem's nodes.
-fn planned(disc: &Discretizer, settings: &ScpSettings, plan: &starts::StartPlan) -> Solution {
+fn planned(
+    disc: &Discretizer,
+    settings: &ScpSettings,
+    plan: &starts::StartPlan,
+    deadline: Option<Instant>,
+) -> Solution {
     let problem = disc.problem;
     let mut nodes_q = plan.nodes_q.clone();
     if plan.refine > 1
@@ -155,11 +167,16 @@ fn planned(disc: &Discretizer, settings: &ScpSettings, plan: &starts::StartPlan)
     {
         let dense_disc = Discretizer::new(&dense, settings);
         let guess = init::timed_guess(&dense, &dense_disc.layout, nodes_q);
-        let first = run(&dense_disc, settings, guess, &mut |_| {});
+        let first = run(&dense_disc, settings, guess, deadline, &mut |_| {});
         nodes_q = first.nodes.q.into_iter().step_by(plan.refine).collect();
     }
     let guess = init::timed_guess(problem, &disc.layout, nodes_q);
-    run(disc, settings, guess, &mut |_| {})
+    run(disc, settings, guess, deadline, &mut |_| {})
+}
+
+/// Whether the solve's time limit, if it has one, has passed.
+fn past(deadline: Option<Instant>) -> bool {
+    deadline.is_some_and(|d| Instant::now() >= d)
 }
 
 /// A start that ran.

@@ -11,6 +11,8 @@ pub enum ScpStatus {
     Converged,
     /// The iteration limit was reached first; the message says what was still violated.
     IterationLimit { violated: String },
+    /// The solve's wall-clock limit (`scp.time_limit`) was reached first.
+    TimeLimit { violated: String },
     /// Stationary but still violating a constraint (named in `violated`) with the penalty
     /// weights at their limit: a local failure, not a proof that the constraint cannot be met.
     Stalled { violated: String },
@@ -32,12 +34,13 @@ pub enum ScpStatus {
 
 impl ScpStatus {
     /// Short machine-readable name: `converged`, `iteration_limit`, `stalled`,
-    /// `trust_region_collapsed`, `subproblem_failed` (how one loop ended), `not_converged`,
+    /// `trust_region_collapsed`, `subproblem_failed`, `time_limit` (how one loop ended), `not_converged`,
     /// `infeasible` (the verdict over the starts).
     pub fn code(&self) -> &'static str {
         match self {
             ScpStatus::Converged => "converged",
             ScpStatus::IterationLimit { .. } => "iteration_limit",
+            ScpStatus::TimeLimit { .. } => "time_limit",
             ScpStatus::Stalled { .. } => "stalled",
             ScpStatus::ProvablyInfeasible { .. } => "infeasible",
             ScpStatus::TrustRegionCollapsed { .. } => "trust_region_collapsed",
@@ -53,6 +56,9 @@ impl ScpStatus {
             ScpStatus::Converged => "converged".into(),
             ScpStatus::IterationLimit { violated } => {
                 format!("iteration limit reached; still violated: {violated}")
+            }
+            ScpStatus::TimeLimit { violated } => {
+                format!("time limit (scp.time_limit) reached; still violated: {violated}")
             }
             ScpStatus::Stalled { violated } => {
                 format!(

@@ -123,7 +123,7 @@ pub(super) fn impossible(
     let nodes_q = init::node_configurations(problem);
     let mut guess = init::timed_guess(problem, &disc.layout, nodes_q);
     guess.infeasible = Some(evidence.clone());
-    let mut solution = run(disc, settings, guess, &mut |_| {});
+    let mut solution = run(disc, settings, guess, None, &mut |_| {});
     let passed = check(&solution.nodes).is_empty();
     solution.starts = vec![StartReport {
         index: 0,
