@@ -4,8 +4,11 @@ through `trajopt`, each checked for what must never happen.
 
     python3 scripts/campaign.py --seed 13 --problems 3000 --models 2000 --args 250
 
-Every run has a 20 s limit and runs at nice 10, one at a time. A run fails the campaign when it
-panics (exit 101 or "panicked"), dies of a signal, times out, writes NaN/inf into an output,
+Every run runs at nice 10, one at a time per campaign process (several campaigns with other
+seeds and work folders may run at once). A run fails the campaign when it panics (exit 101 or
+"panicked"), dies of a signal, uses over 20 s of CPU time (user + system, both threads counted:
+wall time on a shared 2-core VM measures the neighbours as much as trajopt) or is still running
+after 120 s of wall time (killed as a hang), writes NaN/inf into an output,
 leaves a `.tmp-` folder or file behind, or exits 2 with a message lacking a place
 (`file:line:col`, a file path or a `--flag`) or a `hint:`. The counts are printed as JSON; the
 failing cases are kept under the work folder (default /tmp/trajopt-campaign) for replay.
@@ -17,11 +20,16 @@ the model's end-effector (the `ee` beside `model` in a shipped problem that uses
 `--ee` otherwise, so multi-leaf models get past "ambiguous end-effector" but the default is
 still tried.
 """
-import argparse, json, os, random, re, shutil, signal, subprocess, sys, time
+import argparse, json, os, random, re, resource, shutil, signal, subprocess, sys, time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
 EXE = REPO / "target/release/trajopt"
+# A run fails the campaign past 20 s of CPU time (user + system, both threads counted): wall time
+# on this shared 2-core VM measures the neighbours as much as trajopt. A run still going after
+# WALL_LIMIT s of wall time is killed and counted as a hang.
+CPU_LIMIT = 20
+WALL_LIMIT = 120
 EXTREMES = ["0", "-1", "1e308", "-1e308", "1e-300", "nan", "inf", "-inf", "1e9", "1e10",
             "9223372036854775807", "100000", "2", "0.5", "-0.0", "1e5", "3"]
 OUTPUT_FLAGS = [[], ["--no-mcap"], ["--no-html"], ["--no-plots"], ["--no-mcap", "--no-html", "--no-plots"]]
@@ -63,14 +71,18 @@ def mutate_text(text, rng, numbers=True):
     return text
 
 
-def run(cmd, cwd, timeout=20):
-    start = time.monotonic()
+def run(cmd, cwd, timeout=WALL_LIMIT):
+    """Exit code, stdout, stderr, wall seconds and CPU seconds (user + system) of one run. One
+    run at a time, so the children's usage before and after is this run's."""
+    start, before = time.monotonic(), resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = lambda: (lambda after: after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)(
+        resource.getrusage(resource.RUSAGE_CHILDREN))
     try:
         p = subprocess.run(["nice", "-n", "10", str(EXE)] + cmd, cwd=cwd, capture_output=True,
                            timeout=timeout)
-        return p.returncode, p.stdout.decode("utf-8", "replace"), p.stderr.decode("utf-8", "replace"), time.monotonic() - start
+        return p.returncode, p.stdout.decode("utf-8", "replace"), p.stderr.decode("utf-8", "replace"), time.monotonic() - start, cpu()
     except subprocess.TimeoutExpired:
-        return "timeout", "", "", timeout
+        return "timeout", "", "", timeout, cpu()
 
 
 NONFINITE = re.compile(r"\b(NaN|nan|inf|-inf|Infinity|null)\b")
@@ -93,10 +105,12 @@ def outputs_nonfinite(out):
 
 
 def judge(kind, case, cmd, result, work, out, counts, failures):
-    code, stdout, stderr, seconds = result
+    code, stdout, stderr, seconds, cpu = result
     problems = []
     if code == "timeout":
-        problems.append("over 20 s")
+        problems.append(f"over {WALL_LIMIT} s wall (killed)")
+    elif cpu > CPU_LIMIT:
+        problems.append(f"over {CPU_LIMIT} s CPU ({cpu:.1f} s)")
     elif code < 0:
         problems.append(f"signal {-code}")
     elif code == 101 or "panicked" in stderr:
@@ -118,6 +132,7 @@ def judge(kind, case, cmd, result, work, out, counts, failures):
     counts["runs"] += 1
     counts[f"exit_{code}"] = counts.get(f"exit_{code}", 0) + 1
     counts["max_seconds"] = max(counts["max_seconds"], round(seconds, 2))
+    counts["max_cpu_seconds"] = max(counts.get("max_cpu_seconds", 0.0), round(cpu, 2))
     for p in problems:
         key = p.split(" [")[0].split(" {")[0]
         counts["fail_" + key.split()[0]] = counts.get("fail_" + key.split()[0], 0) + 1
