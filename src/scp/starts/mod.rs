@@ -260,4 +260,26 @@ mod tests {
         let evidence = plans(&problem, 2, 0).evidence.unwrap_or_default();
         assert!(evidence.contains("out of reach"), "{evidence}");
     }
+
+    /// On a UR5e task whose wp2 the home seed reaches only past the elbow's fold (or the
+    /// shoulder lift's wall), every waypoint still gets a candidate between the folds, so the
+    /// best sequence's start crosses no joint wall from node to node (with one branch per
+    /// waypoint and its whole-turn equivalents, every sequence crossed one).
+    #[test]
+    fn a_ur5e_start_crosses_no_joint_wall() {
+        let problem = load("tests/problems/ur5e_elbow_sides.toml");
+        let walls = Walls::find(&problem);
+        let plans = plans(&problem, 1, 0);
+        let start = plans.starts.first().expect("a start");
+        for (k, pair) in start.nodes_q.windows(2).enumerate() {
+            assert_eq!(
+                walls.crossings(&pair[0], &pair[1]),
+                0,
+                "nodes {k}-{}: {:?} -> {:?}",
+                k + 1,
+                pair[0],
+                pair[1]
+            );
+        }
+    }
 }

@@ -12,9 +12,14 @@ use crate::planning::rng::derive_seed;
 use crate::planning::{CheckSettings, Checker, Rng, equivalents};
 use crate::problem::Problem;
 
-/// Most distinct valid configurations kept per waypoint.
-const MAX_CANDIDATES: usize = 6;
-/// Random restarts stop once this many valid configurations are found.
+/// Most distinct valid configurations kept per waypoint (whole-turn equivalents included).
+const MAX_CANDIDATES: usize = 12;
+/// Whole-turn equivalents tried per IK solution (itself included).
+const EQUIVALENTS: usize = 4;
+/// Random restarts stop once this many IK branches (configurations that are not whole-turn
+/// equivalents of each other) have a valid configuration. Counting equivalents instead would
+/// stop at one branch on an arm with ±2π joints, whose equivalents fill the count at once:
+/// the sequences would then have no candidate on the other side of a joint wall.
 const ENOUGH: usize = 3;
 /// Pseudo-random IK restarts per waypoint at most.
 const RANDOM_SEEDS: usize = 16;
@@ -114,10 +119,11 @@ fn search(problem: &Problem, i: usize, previous: &[Vec<f64>], seed: u64) -> Cand
     };
     let mut rng = Rng::new(seed);
     let mut random = 0;
+    let mut branches = 0;
     loop {
         let start = if let Some(q) = structured.get(found.seeds) {
             q.clone()
-        } else if random < RANDOM_SEEDS && found.valid.len() < ENOUGH {
+        } else if random < RANDOM_SEEDS && branches < ENOUGH {
             random += 1;
             (0..problem.nq())
                 .map(|j| sample(&mut rng, limits.q_min[j], limits.q_max[j]))
@@ -154,13 +160,18 @@ fn search(problem: &Problem, i: usize, previous: &[Vec<f64>], seed: u64) -> Cand
         if error > REACH_FRACTION * waypoint.tolerance {
             continue;
         }
-        for e in equivalents(problem, &q, &q, 2) {
-            if found.valid.len() < MAX_CANDIDATES
-                && !found.valid.iter().any(|v| same_branch(v, &e))
-                && checker.valid(&e)
-            {
+        let equivalent = equivalents(problem, &q, &q, EQUIVALENTS);
+        if (equivalent.iter()).any(|e| found.valid.iter().any(|v| same_branch(v, e))) {
+            continue; // a branch found before
+        }
+        let before = found.valid.len();
+        for e in equivalent {
+            if found.valid.len() < MAX_CANDIDATES && checker.valid(&e) {
                 found.valid.push(e);
             }
+        }
+        if found.valid.len() > before {
+            branches += 1;
         }
     }
     found
