@@ -130,6 +130,7 @@ def judge(kind, case, cmd, result, work, out, counts, failures):
     if leftovers:
         problems.append(f"leftovers {leftovers}")
     counts["runs"] += 1
+    counts[f"runs_{kind}"] = counts.get(f"runs_{kind}", 0) + 1
     counts[f"exit_{code}"] = counts.get(f"exit_{code}", 0) + 1
     counts["max_seconds"] = max(counts["max_seconds"], round(seconds, 2))
     counts["max_cpu_seconds"] = max(counts.get("max_cpu_seconds", 0.0), round(cpu, 2))
@@ -143,6 +144,8 @@ def judge(kind, case, cmd, result, work, out, counts, failures):
             shutil.copy(f, keep)
         (keep / "report.txt").write_text(f"{cmd}\n{problems}\n--- stderr\n{stderr[-3000:]}\n")
         failures.append((kind, case, problems))
+    # The counts so far, after every run: a campaign stopped early still says what it ran.
+    (work / "counts.json").write_text(json.dumps(dict(counts, failures=len(failures)), sort_keys=True))
 
 
 def main():
