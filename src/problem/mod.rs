@@ -36,6 +36,13 @@ pub use settings::{ScpSettings, SettingsError};
 pub use template::{TemplateInput, template};
 pub use trajectory::NodeTrajectory;
 
+/// The problem of a file under the crate's root, for unit tests (panics with the error).
+#[cfg(test)]
+pub(crate) fn load_for_test(relative: &str) -> Problem {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(relative);
+    load(&path).unwrap_or_else(|e| panic!("{e}")).0
+}
+
 /// Reads the problem file at `path`, loads its robot model (relative to the file) and resolves
 /// both into a [`Problem`] and its solver settings.
 pub fn load(path: &Path) -> Result<(Problem, ScpSettings), ProblemError> {

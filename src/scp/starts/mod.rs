@@ -213,12 +213,7 @@ mod tests {
     use super::*;
     use crate::kinematics::fk;
 
-    fn load(path: &str) -> Problem {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
-        crate::problem::load(&path)
-            .unwrap_or_else(|e| panic!("{e}"))
-            .0
-    }
+    use crate::problem::load_for_test as load;
 
     /// Every start's waypoint nodes reach their waypoints (forward kinematics) within the
     /// limits, the starts differ, and building them twice gives the same starts.

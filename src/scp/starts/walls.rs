@@ -166,12 +166,7 @@ fn depends_on_alone(
 mod tests {
     use super::*;
 
-    fn load(path: &str) -> Problem {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
-        crate::problem::load(&path)
-            .unwrap_or_else(|e| panic!("{e}"))
-            .0
-    }
+    use crate::problem::load_for_test as load;
 
     /// The UR5e's elbow has walls at ±π (the forearm folded onto the upper arm) and only
     /// there; the shoulder lift has some (the elbow inside the base column, which lies on the

@@ -10,12 +10,7 @@ use crate::kinematics::fk;
 use crate::planning::Rng;
 use crate::testing::jacobian;
 
-fn load(path: &str) -> Problem {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
-    crate::problem::load(&path)
-        .unwrap_or_else(|e| panic!("{e}"))
-        .0
-}
+use crate::problem::load_for_test as load;
 
 /// The end-effector velocity at `q` for joint speeds `qd`, by central differences of FK.
 fn ee_velocity(problem: &Problem, q: &[f64], qd: &[f64]) -> f64 {
