@@ -112,7 +112,7 @@ fn run(
             status = ended;
             break;
         }
-        if deadline.is_some_and(|d| Instant::now() >= d) {
+        if past(deadline) {
             status = Some(ScpStatus::TimeLimit {
                 violated: ptr.violated(),
             });
@@ -129,6 +129,11 @@ fn run(
         ms_initial_guess: 0.0,
         starts: Vec::new(),
     }
+}
+
+/// Whether the solve's time limit, if it has one, has passed.
+fn past(deadline: Option<Instant>) -> bool {
+    deadline.is_some_and(|d| Instant::now() >= d)
 }
 
 /// The state of the PTR loop: the reference trajectory z with its linearisation, the weights,

@@ -19,7 +19,7 @@ use super::discretize::Discretizer;
 use super::init::{self, IK_SEED_GUESS};
 use super::starts;
 use super::status::{IterationRecord, ScpStatus, Solution, StartReport};
-use super::{ScpSettings, ms, run};
+use super::{ScpSettings, ms, past, run};
 use crate::problem::NodeTrajectory;
 use crate::problem::Problem;
 
@@ -172,11 +172,6 @@ fn planned(
     }
     let guess = init::timed_guess(problem, &disc.layout, nodes_q);
     run(disc, settings, guess, deadline, &mut |_| {})
-}
-
-/// Whether the solve's time limit, if it has one, has passed.
-fn past(deadline: Option<Instant>) -> bool {
-    deadline.is_some_and(|d| Instant::now() >= d)
 }
 
 /// A start that ran.
